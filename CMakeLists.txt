@@ -1,0 +1,71 @@
+cmake_minimum_required(VERSION 3.22)
+project(rclrc VERSION 0.1.0 LANGUAGES CXX)
+
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+option(RCLRC_BUILD_TESTS "Build the tests" ON)
+option(RCLRC_BUILD_BENCH "Build the benchmarks" ON)
+option(RCLRC_BUILD_PYTHON "Build the Python module" ON)
+option(RCLRC_BUILD_APPS "Build the command-line tool" ON)
+
+include(GNUInstallDirs)
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(yaml-cpp REQUIRED)
+find_package(urdfdom REQUIRED)
+
+set(RCLRC_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor -Wold-style-cast -Wcast-align
+    -Wunused -Woverloaded-virtual -Wconversion -Wno-sign-conversion -Wnull-dereference -Wdouble-promotion
+    -Wformat=2 -Wimplicit-fallthrough)
+
+file(GLOB_RECURSE RCLRC_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
+file(READ ${CMAKE_CURRENT_SOURCE_DIR}/models/panda.yaml PANDA_YAML)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/models/panda.yaml)
+configure_file(cmake/panda_model_text.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/generated/panda_model_text.hpp @ONLY)
+add_library(rclrc SHARED ${RCLRC_SOURCES})
+add_library(rclrc::rclrc ALIAS rclrc)
+target_include_directories(rclrc PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_link_libraries(rclrc PUBLIC Eigen3::Eigen PRIVATE yaml-cpp ${urdfdom_LIBRARIES})
+target_include_directories(rclrc SYSTEM PRIVATE ${urdfdom_INCLUDE_DIRS} ${CMAKE_CURRENT_BINARY_DIR}/generated)
+target_compile_options(rclrc PRIVATE ${RCLRC_WARNINGS})
+target_compile_definitions(rclrc PRIVATE RCLRC_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
+set_target_properties(rclrc PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION 0)
+
+if(RCLRC_BUILD_APPS)
+  add_subdirectory(apps)
+endif()
+if(RCLRC_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(RCLRC_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()
+if(RCLRC_BUILD_PYTHON)
+  add_subdirectory(python)
+endif()
+
+# Install: headers, library, exported package (find_package(rclrc) -> rclrc::rclrc), models.
+install(DIRECTORY include/rclrc DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(FILES models/panda.yaml DESTINATION ${CMAKE_INSTALL_DATADIR}/rclrc/models)
+install(TARGETS rclrc EXPORT rclrcTargets
+  LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(EXPORT rclrcTargets NAMESPACE rclrc:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/rclrc)
+include(CMakePackageConfigHelpers)
+configure_package_config_file(cmake/rclrcConfig.cmake.in ${CMAKE_CURRENT_BINARY_DIR}/rclrcConfig.cmake
+  INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/rclrc)
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/rclrcConfigVersion.cmake
+  COMPATIBILITY SameMajorVersion)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/rclrcConfig.cmake ${CMAKE_CURRENT_BINARY_DIR}/rclrcConfigVersion.cmake
+  DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/rclrc)

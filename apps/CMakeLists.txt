@@ -1,0 +1,7 @@
+find_package(CLI11 REQUIRED)
+file(GLOB RCLRC_APP_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+add_executable(rclrc_cli ${RCLRC_APP_SOURCES})
+set_target_properties(rclrc_cli PROPERTIES OUTPUT_NAME rclrc)
+target_link_libraries(rclrc_cli PRIVATE rclrc::rclrc CLI11::CLI11)
+target_compile_options(rclrc_cli PRIVATE ${RCLRC_WARNINGS})
+install(TARGETS rclrc_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

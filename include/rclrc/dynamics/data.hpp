@@ -1,0 +1,34 @@
+#pragma once
+// Workspace for every algorithm of a Model: sized once by Data(model); no algorithm allocates afterwards.
+#include <Eigen/Cholesky>
+#include <vector>
+
+#include "rclrc/model/model.hpp"
+
+namespace rclrc {
+
+struct Data {
+  explicit Data(const Model& model);
+
+  int n = 0;
+  // Kinematics (forwardKinematics).
+  std::vector<Transform> X_up;    ///< X_{i-1}^i(q): motion coords, frame i-1 -> frame i (n)
+  std::vector<Transform> X_0i;    ///< frame 0 -> frame i (n); its pose(): frame i in frame 0
+  Transform X_0f;                 ///< frame 0 -> flange
+  std::vector<Vec6> S;            ///< joint motion axes s_i in frame i (n)
+  // Recursions.
+  std::vector<Vec6> v, u, ud, f;  ///< body velocity, auxiliary velocity, its rate, body force (n)
+  std::vector<Vec10> I_c;         ///< composite inertias for CRBA (n), as 10-vectors
+  VectorX tau;                    ///< output of rnea / inverseDynamics (n)
+  VectorX friction;               ///< output of frictionTorque (n)
+  VectorX g;                      ///< output of gravityTorque (n)
+  VectorX qdd;                    ///< output of forwardDynamics (n)
+  MatrixX M;                      ///< output of crba (n x n, both triangles)
+  MatrixX C;                      ///< output of coriolisMatrix (n x n)
+  Eigen::LLT<MatrixX> M_llt;      ///< factor of M used by forwardDynamics
+  Eigen::Matrix<double, 6, Eigen::Dynamic> J;  ///< flange geometric Jacobian (6 x n), [angular; linear], frame 0
+  Vec6 Jdot_qd = Vec6::Zero();    ///< flange J̇ q̇, [angular; linear], frame 0
+  VectorX tmp_n;                  ///< scratch (n)
+};
+
+}  // namespace rclrc

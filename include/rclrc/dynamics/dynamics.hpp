@@ -1,0 +1,50 @@
+#pragma once
+// Rigid-body algorithms as free functions over (const Model&, Data&), results in Data (and returned by
+// reference). Inputs are checked by assert only: validate at the boundary (control/, python/).
+// Dynamics: M(q) ζ̇ + C(q,q̇) ζ + G(q) with the Christoffel-consistent C (NOTES §3), friction F(q̇).
+#include "rclrc/dynamics/data.hpp"
+
+namespace rclrc {
+
+/// Joint transforms X_up, frame poses X_0i and the flange pose X_0f.
+void forwardKinematics(const Model& model, Data& data, const VectorX& q);
+
+/// Generalized recursive Newton–Euler: data.tau = M(q) zetad + C(q, qd) zeta + G(q) (no friction).
+/// With zeta = qd and zetad = qdd this is the usual inverse dynamics.
+const VectorX& rnea(const Model& model, Data& data, const VectorX& q, const VectorX& qd, const VectorX& zeta,
+                    const VectorX& zetad);
+
+/// data.friction = F(q̇) = f_v q̇ + f_c s(q̇) + f_o.
+const VectorX& frictionTorque(const Model& model, Data& data, const VectorX& qd);
+
+/// data.tau = M q̈ + C q̇ + G + F(q̇).
+const VectorX& inverseDynamics(const Model& model, Data& data, const VectorX& q, const VectorX& qd,
+                               const VectorX& qdd);
+
+/// data.g = G(q).
+const VectorX& gravityTorque(const Model& model, Data& data, const VectorX& q);
+
+/// data.M = M(q) by the composite rigid body algorithm (both triangles filled).
+const MatrixX& crba(const Model& model, Data& data, const VectorX& q);
+
+/// data.C = C(q, q̇), the Christoffel-consistent factorization (Ṁ = C + Cᵀ).
+const MatrixX& coriolisMatrix(const Model& model, Data& data, const VectorX& q, const VectorX& qd);
+
+/// data.qdd = M(q)^{-1} (tau - C q̇ - G - F(q̇)). Uses data.M, data.M_llt.
+const VectorX& forwardDynamics(const Model& model, Data& data, const VectorX& q, const VectorX& qd,
+                               const VectorX& tau);
+
+/// Kinetic energy ½ q̇ᵀ M q̇ and potential energy -Σ m_i gᵀ p_com,i (for energy tests).
+double kineticEnergy(const Model& model, Data& data, const VectorX& q, const VectorX& qd);
+double potentialEnergy(const Model& model, Data& data, const VectorX& q);
+
+/// Flange geometric Jacobian data.J (6 x n, angular rows first, frame 0) and data.Jdot_qd.
+/// Calls forwardKinematics.
+void flangeJacobian(const Model& model, Data& data, const VectorX& q, const VectorX& qd);
+
+/// Pose of the flange in frame 0 as a 4x4 homogeneous matrix (after forwardKinematics).
+Eigen::Matrix4d flangePose(const Data& data);
+/// Pose of frame i (1..n) in frame 0 as a 4x4 homogeneous matrix (after forwardKinematics).
+Eigen::Matrix4d framePose(const Data& data, int i);
+
+}  // namespace rclrc

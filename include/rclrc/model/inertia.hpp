@@ -1,0 +1,47 @@
+#pragma once
+// Link inertial parameters. Notation (docs/notation.md), per link i, in link frame i:
+//   W_i = [m, m c_x, m c_y, m c_z, J_xx, J_yy, J_zz, J_xy, J_xz, J_yz]
+// with J the inertia matrix about the frame-i ORIGIN (matrix entries, J_xy = -∫xy dm),
+// J_o = J_c + m (c^T c I - c c^T).
+#include <string>
+
+#include "rclrc/spatial/spatial.hpp"
+
+namespace rclrc {
+
+/// Index of each standard parameter inside W_i.
+enum ParamIndex : int { kM = 0, kMCx, kMCy, kMCz, kJxx, kJyy, kJzz, kJxy, kJxz, kJyz, kParamsPerLink };
+
+/// Mass, centre of mass and inertia about the CoM of one rigid body, all in the body frame.
+struct RigidBodyInertia {
+  double mass = 0.0;
+  Vec3 com = Vec3::Zero();            ///< c [m], from frame origin to CoM
+  Mat3 inertia_com = Mat3::Zero();    ///< J_c, about the CoM, frame axes [kg m^2]
+
+  /// J_c from the six matrix entries [Ixx, Iyy, Izz, Ixy, Ixz, Iyz] (URDF order).
+  static Mat3 inertiaFromEntries(const Eigen::Matrix<double, 6, 1>& e);
+  /// The paper's W_i of this body.
+  Vec10 toParameters() const;
+  /// Inverse of toParameters (requires W(0) > 0).
+  static RigidBodyInertia fromParameters(const Vec10& W);
+  /// Inertia about the frame origin, J_o.
+  Mat3 inertiaOrigin() const;
+  /// This body seen from another frame: pose of the body frame B in frame A, returns the inertia in A.
+  RigidBodyInertia transformedTo(const Mat3& R_AB, const Vec3& p_AB) const;
+  /// Sum of two bodies expressed in the same frame.
+  RigidBodyInertia operator+(const RigidBodyInertia& o) const;
+  /// Physical validity: m > 0, J_c positive definite, triangle inequality of principal moments.
+  /// Returns true if valid; otherwise false and the reason in *why.
+  bool isPhysicallyValid(std::string* why = nullptr, double tol = 0.0) const;
+};
+
+/// Spatial inertia as a 6x6 matrix from W_i: [J_o, h^; -h^, m I], h = m c.
+Mat6 spatialInertia(const Vec10& W);
+
+/// I(W) x for x = [w; v] without forming the 6x6 matrix: [J_o w + h x v; m v - h x w].
+Vec6 inertiaTimes(const Vec10& W, const Vec6& x);
+
+/// K(x) with I(W) x = K(x) W (NOTES §3), columns in the order of W_i.
+Mat6x10 inertiaRegressor(const Vec6& x);
+
+}  // namespace rclrc

@@ -1,0 +1,80 @@
+#pragma once
+// A serial kinematic chain with a fixed base (frame 0) and n joints. Built once, then const.
+//
+// Frames: frame 0 is the base; frame i is attached to link i, after joint i. Frame i's pose in frame i-1 is
+//   T_{i-1,i}(q_i) = T_tree_i * T_joint(q_i)
+// where T_tree_i is constant (for modified DH: RotX(alpha_{i-1}) TransX(a_{i-1}) TransZ(d_i) RotZ(offset_i))
+// and T_joint rotates about (revolute) or translates along (prismatic) the unit axis of joint i, expressed in
+// frame i (for DH: z). The spatial axis s_i is [axis; 0] (revolute) or [0; axis] (prismatic).
+// Link parameters W_i are about the frame-i origin in frame-i axes (inertia.hpp).
+#include <string>
+#include <vector>
+
+#include "rclrc/model/inertia.hpp"
+
+namespace rclrc {
+
+enum class JointType { Revolute, Prismatic };
+
+/// Optional joint limits (each vector empty when the model file gives none).
+struct JointLimits {
+  VectorX q_min, q_max, qd_max, qdd_max, tau_max;
+  bool hasPosition() const { return q_min.size() > 0; }
+  bool hasVelocity() const { return qd_max.size() > 0; }
+  bool hasAcceleration() const { return qdd_max.size() > 0; }
+  bool hasTorque() const { return tau_max.size() > 0; }
+};
+
+/// Per-joint friction F_j = f_v q̇_j + f_c s(q̇_j) + f_o with s = sign, or s = tanh(q̇/eps) when eps > 0.
+struct FrictionModel {
+  VectorX viscous, coulomb, offset;  ///< f_v, f_c, f_o, each n (zeros when absent)
+  VectorX smoothing;                 ///< eps [rad/s] per joint; 0 means exact sign
+};
+
+/// One joint and the link after it.
+struct Joint {
+  std::string name;
+  JointType type = JointType::Revolute;
+  Transform X_tree;              ///< frame i-1 -> pre-joint frame of i (constant)
+  Vec3 axis = Vec3::UnitZ();     ///< unit axis in frame i
+  Vec10 W = Vec10::Zero();       ///< link inertial parameters W_i (inertia.hpp)
+  /// Spatial joint axis s_i in frame i.
+  Vec6 motionAxis() const {
+    Vec6 s = Vec6::Zero();
+    if (type == JointType::Revolute) s.head<3>() = axis; else s.tail<3>() = axis;
+    return s;
+  }
+};
+
+class Model {
+ public:
+  std::string name = "robot";
+  std::vector<Joint> joints;              ///< base to tip
+  Vec3 gravity{0.0, 0.0, -9.81};          ///< gravity acceleration in frame 0 [m/s^2]
+  Transform X_flange;                     ///< frame n -> flange frame (identity when none)
+  JointLimits limits;
+  FrictionModel friction;
+  VectorX home;                           ///< nominal posture (zeros when none)
+  std::vector<std::string> link_names;    ///< n names (for messages and exports)
+
+  int dof() const { return static_cast<int>(joints.size()); }
+  int numLinkParameters() const { return kParamsPerLink * dof(); }
+  /// All link parameters stacked [W_1; ...; W_n] (10n).
+  VectorX linkParameters() const;
+  void setLinkParameters(const VectorX& W);
+  /// [f_v; f_c; f_o] (3n).
+  VectorX frictionParameters() const;
+  void setFrictionParameters(const VectorX& W_fric);
+  /// Coulomb shape s(qd_j) of joint j (sign or tanh, see FrictionModel).
+  double coulombShape(int j, double qd) const {
+    const double eps = friction.smoothing[j];
+    return eps > 0.0 ? std::tanh(qd / eps) : (qd > 0.0 ? 1.0 : (qd < 0.0 ? -1.0 : 0.0));
+  }
+  /// Fills defaults (friction zeros, home zeros, names) and checks consistency; throws std::invalid_argument.
+  void finalize();
+
+  /// The built-in Franka Emika Panda (same content as models/panda.yaml).
+  static Model panda();
+};
+
+}  // namespace rclrc

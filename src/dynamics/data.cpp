@@ -1,0 +1,28 @@
+#include "rclrc/dynamics/data.hpp"
+
+namespace rclrc {
+
+Data::Data(const Model& model)
+    : n(model.dof()),
+      X_up(n),
+      X_0i(n),
+      S(n),
+      v(n, Vec6::Zero()),
+      u(n, Vec6::Zero()),
+      ud(n, Vec6::Zero()),
+      f(n, Vec6::Zero()),
+      I_c(n, Vec10::Zero()),
+      tau(VectorX::Zero(n)),
+      friction(VectorX::Zero(n)),
+      g(VectorX::Zero(n)),
+      qdd(VectorX::Zero(n)),
+      M(MatrixX::Zero(n, n)),
+      C(MatrixX::Zero(n, n)),
+      M_llt(n),
+      J(6, n),
+      tmp_n(VectorX::Zero(n)) {
+  for (int i = 0; i < n; ++i) S[i] = model.joints[i].motionAxis();
+  J.setZero();
+}
+
+}  // namespace rclrc

@@ -1,0 +1,229 @@
+#include "rclrc/dynamics/dynamics.hpp"
+
+#include <cassert>
+
+namespace rclrc {
+namespace {
+
+/// X_{i-1}^i(q_i) = X_J(q_i) X_tree_i.
+inline void jointTransform(const Joint& joint, double q, Transform& X) {
+  const Transform& T = joint.X_tree;
+  if (joint.type == JointType::Revolute) {
+    const double c = std::cos(q), s = std::sin(q);
+    if (joint.axis.x() == 0.0 && joint.axis.y() == 0.0 && joint.axis.z() == 1.0) {
+      // RotZ(q)^T E_tree, written out (the common modified-DH case).
+      X.E.row(0) = c * T.E.row(0) + s * T.E.row(1);
+      X.E.row(1) = -s * T.E.row(0) + c * T.E.row(1);
+      X.E.row(2) = T.E.row(2);
+    } else {
+      X.E.noalias() = rotAxis(joint.axis, q).transpose() * T.E;
+    }
+    X.r = T.r;
+  } else {
+    X.E = T.E;
+    X.r = T.r + T.E.transpose() * (joint.axis * q);
+  }
+}
+
+/// Parent-frame inertia of a body given in child coordinates: X^T I X, all as 10-vectors (W order).
+inline Vec10 inertiaToParent(const Transform& X, const Vec10& W) {
+  const double m = W[kM];
+  const Vec3 h = W.segment<3>(kMCx);
+  Mat3 J;
+  J << W[kJxx], W[kJxy], W[kJxz], W[kJxy], W[kJyy], W[kJyz], W[kJxz], W[kJyz], W[kJzz];
+  const Vec3 y = X.E.transpose() * h;   // first moment, parent axes, about the child origin
+  const Vec3 hp = y + m * X.r;          // first moment about the parent origin
+  const Mat3 rx = skew(X.r);
+  const Mat3 Jp = X.E.transpose() * J * X.E - rx * skew(y) - skew(hp) * rx;
+  Vec10 out;
+  out << m, hp, Jp(0, 0), Jp(1, 1), Jp(2, 2), Jp(0, 1), Jp(0, 2), Jp(1, 2);
+  return out;
+}
+
+/// Shared generalized RNEA. gravity_on = false drops G (used for C(q, q̇) columns).
+void rneaImpl(const Model& model, Data& data, const VectorX& qd, const VectorX& zeta, const VectorX& zetad,
+              bool gravity_on) {
+  const int n = data.n;
+  const bool same = (&zeta == &qd) || zeta == qd;
+  Vec6 a0 = Vec6::Zero();
+  if (gravity_on) a0.tail<3>() = -model.gravity;  // base "accelerates up" (NOTES E5)
+  for (int i = 0; i < n; ++i) {
+    const Transform& X = data.X_up[i];
+    const Vec6& s = data.S[i];
+    const Vec10& W = model.joints[i].W;
+    if (i == 0) {
+      data.v[i] = qd[i] * s;
+      data.ud[i] = X.apply(a0) + zetad[i] * s;
+    } else {
+      data.v[i] = X.apply(data.v[i - 1]) + qd[i] * s;
+      data.ud[i] = X.apply(data.ud[i - 1]) + zetad[i] * s;
+    }
+    if (same) {
+      data.ud[i] += crossMotion(data.v[i], qd[i] * s);
+      data.f[i] = inertiaTimes(W, data.ud[i]) + crossForce(data.v[i], inertiaTimes(W, data.v[i]));
+    } else {
+      data.u[i] = (i == 0 ? Vec6::Zero() : X.apply(data.u[i - 1])) + zeta[i] * s;
+      data.ud[i] += crossMotion(data.v[i], zeta[i] * s);
+      // Christoffel-consistent body force: I u̇ + ½[v×* I u + u×* I v − I (v × u)] (NOTES §3).
+      const Vec6 Iu = inertiaTimes(W, data.u[i]), Iv = inertiaTimes(W, data.v[i]);
+      data.f[i] = inertiaTimes(W, data.ud[i]) +
+                  0.5 * (crossForce(data.v[i], Iu) + crossForce(data.u[i], Iv) -
+                         inertiaTimes(W, crossMotion(data.v[i], data.u[i])));
+    }
+  }
+  for (int i = n - 1; i >= 0; --i) {
+    data.tau[i] = data.S[i].dot(data.f[i]);
+    if (i > 0) data.f[i - 1] += data.X_up[i].applyTranspose(data.f[i]);
+  }
+}
+
+void updateJointTransforms(const Model& model, Data& data, const VectorX& q) {
+  for (int i = 0; i < data.n; ++i) jointTransform(model.joints[i], q[i], data.X_up[i]);
+}
+
+}  // namespace
+
+void forwardKinematics(const Model& model, Data& data, const VectorX& q) {
+  assert(q.size() == data.n);
+  updateJointTransforms(model, data, q);
+  for (int i = 0; i < data.n; ++i) data.X_0i[i] = i == 0 ? data.X_up[0] : data.X_up[i] * data.X_0i[i - 1];
+  data.X_0f = model.X_flange * data.X_0i[data.n - 1];
+}
+
+const VectorX& rnea(const Model& model, Data& data, const VectorX& q, const VectorX& qd, const VectorX& zeta,
+                    const VectorX& zetad) {
+  assert(q.size() == data.n && qd.size() == data.n && zeta.size() == data.n && zetad.size() == data.n);
+  updateJointTransforms(model, data, q);
+  rneaImpl(model, data, qd, zeta, zetad, true);
+  return data.tau;
+}
+
+const VectorX& frictionTorque(const Model& model, Data& data, const VectorX& qd) {
+  assert(qd.size() == data.n);
+  const FrictionModel& fr = model.friction;
+  for (int j = 0; j < data.n; ++j)
+    data.friction[j] = fr.viscous[j] * qd[j] + fr.coulomb[j] * model.coulombShape(j, qd[j]) + fr.offset[j];
+  return data.friction;
+}
+
+const VectorX& inverseDynamics(const Model& model, Data& data, const VectorX& q, const VectorX& qd,
+                               const VectorX& qdd) {
+  rnea(model, data, q, qd, qd, qdd);
+  data.tau += frictionTorque(model, data, qd);
+  return data.tau;
+}
+
+const VectorX& gravityTorque(const Model& model, Data& data, const VectorX& q) {
+  assert(q.size() == data.n);
+  updateJointTransforms(model, data, q);
+  data.tmp_n.setZero();
+  rneaImpl(model, data, data.tmp_n, data.tmp_n, data.tmp_n, true);
+  data.g = data.tau;
+  return data.g;
+}
+
+const MatrixX& crba(const Model& model, Data& data, const VectorX& q) {
+  assert(q.size() == data.n);
+  const int n = data.n;
+  updateJointTransforms(model, data, q);
+  for (int i = 0; i < n; ++i) data.I_c[i] = model.joints[i].W;
+  for (int i = n - 1; i > 0; --i) data.I_c[i - 1] += inertiaToParent(data.X_up[i], data.I_c[i]);
+  for (int i = 0; i < n; ++i) {
+    Vec6 F = inertiaTimes(data.I_c[i], data.S[i]);
+    data.M(i, i) = data.S[i].dot(F);
+    for (int j = i; j > 0; --j) {
+      F = data.X_up[j].applyTranspose(F);
+      data.M(i, j - 1) = data.M(j - 1, i) = data.S[j - 1].dot(F);
+    }
+  }
+  return data.M;
+}
+
+const MatrixX& coriolisMatrix(const Model& model, Data& data, const VectorX& q, const VectorX& qd) {
+  assert(q.size() == data.n && qd.size() == data.n);
+  updateJointTransforms(model, data, q);
+  // Column j of C is the generalized RNEA with ζ = e_j, ζ̇ = 0 and no gravity. data.g serves as ζ̇ = 0
+  // scratch only through tmp_n; zeta uses data.qdd as scratch (restored to zero afterwards).
+  data.tmp_n.setZero();
+  VectorX& e = data.qdd;
+  e.setZero();
+  for (int j = 0; j < data.n; ++j) {
+    e[j] = 1.0;
+    rneaImpl(model, data, qd, e, data.tmp_n, false);
+    data.C.col(j) = data.tau;
+    e[j] = 0.0;
+  }
+  return data.C;
+}
+
+const VectorX& forwardDynamics(const Model& model, Data& data, const VectorX& q, const VectorX& qd,
+                               const VectorX& tau) {
+  assert(tau.size() == data.n);
+  crba(model, data, q);  // also updates X_up
+  data.tmp_n.setZero();
+  rneaImpl(model, data, qd, qd, data.tmp_n, true);  // C q̇ + G
+  data.qdd = tau - data.tau - frictionTorque(model, data, qd);
+  data.M_llt.compute(data.M);
+  data.M_llt.solveInPlace(data.qdd);
+  return data.qdd;
+}
+
+double kineticEnergy(const Model& model, Data& data, const VectorX& q, const VectorX& qd) {
+  crba(model, data, q);
+  return 0.5 * qd.dot(data.M * qd);
+}
+
+double potentialEnergy(const Model& model, Data& data, const VectorX& q) {
+  forwardKinematics(model, data, q);
+  double U = 0.0;
+  for (int i = 0; i < data.n; ++i) {
+    const Vec10& W = model.joints[i].W;
+    const Vec3 h0 = data.X_0i[i].rotation() * W.segment<3>(kMCx) + W[kM] * data.X_0i[i].translation();
+    U -= model.gravity.dot(h0);
+  }
+  return U;
+}
+
+void flangeJacobian(const Model& model, Data& data, const VectorX& q, const VectorX& qd) {
+  forwardKinematics(model, data, q);
+  const Vec3 p_f = data.X_0f.translation();
+  for (int i = 0; i < data.n; ++i) {
+    const Vec3 z = data.X_0i[i].rotation() * model.joints[i].axis;
+    if (model.joints[i].type == JointType::Revolute) {
+      data.J.col(i) << z, z.cross(p_f - data.X_0i[i].translation());
+    } else {
+      data.J.col(i) << Vec3::Zero(), z;
+    }
+  }
+  // J̇ q̇: flange acceleration with q̈ = 0 and no gravity, as classical acceleration of the flange origin.
+  Vec6 v = Vec6::Zero(), a = Vec6::Zero();
+  for (int i = 0; i < data.n; ++i) {
+    v = data.X_up[i].apply(v);
+    a = data.X_up[i].apply(a);
+    const Vec6 vJ = qd[i] * data.S[i];
+    v += vJ;
+    a += crossMotion(v, vJ);
+  }
+  v = model.X_flange.apply(v);
+  a = model.X_flange.apply(a);
+  const Mat3 R = data.X_0f.rotation();
+  data.Jdot_qd.head<3>() = R * a.head<3>();
+  data.Jdot_qd.tail<3>() = R * (a.tail<3>() + v.head<3>().cross(v.tail<3>()));
+}
+
+Eigen::Matrix4d flangePose(const Data& data) {
+  Eigen::Matrix4d T = Eigen::Matrix4d::Identity();
+  T.topLeftCorner<3, 3>() = data.X_0f.rotation();
+  T.topRightCorner<3, 1>() = data.X_0f.translation();
+  return T;
+}
+
+Eigen::Matrix4d framePose(const Data& data, int i) {
+  assert(i >= 1 && i <= data.n);
+  Eigen::Matrix4d T = Eigen::Matrix4d::Identity();
+  T.topLeftCorner<3, 3>() = data.X_0i[i - 1].rotation();
+  T.topRightCorner<3, 1>() = data.X_0i[i - 1].translation();
+  return T;
+}
+
+}  // namespace rclrc

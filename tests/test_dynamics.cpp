@@ -1,0 +1,69 @@
+// Dynamics invariants on the Panda and on random chains (fixed seeds).
+#include <gtest/gtest.h>
+
+#include <Eigen/Eigenvalues>
+
+#include "rclrc/dynamics/dynamics.hpp"
+#include "test_helpers.hpp"
+
+using namespace rclrc;
+using rclrc::test::randomChain;
+using rclrc::test::randomVector;
+using rclrc::test::relErr;
+
+namespace {
+
+std::vector<Model> models() {
+  std::vector<Model> ms{Model::panda()};
+  unsigned seed = 11;
+  for (int n : {1, 2, 3, 6, 7, 9, 12}) ms.push_back(randomChain(n, seed++, n % 3 == 0));
+  return ms;
+}
+
+}  // namespace
+
+TEST(PandaSanity, FlangeAtZeroAndGravityOnJoint1) {
+  const Model m = Model::panda();
+  Data d(m);
+  forwardKinematics(m, d, VectorX::Zero(7));
+  const Vec3 p = flangePose(d).topRightCorner<3, 1>();
+  EXPECT_NEAR(p.x(), 0.088, 1e-12);
+  EXPECT_NEAR(p.y(), 0.0, 1e-12);
+  EXPECT_NEAR(p.z(), 0.926, 1e-12);
+  std::mt19937 rng(3);
+  for (int k = 0; k < 20; ++k) EXPECT_NEAR(gravityTorque(m, d, randomVector(7, rng, 2.5))[0], 0.0, 1e-12);
+}
+
+TEST(DynamicsInvariants, MassMatrixSymmetricPositiveAndEqualsRneaColumns) {
+  for (const Model& m : models()) {
+    Data d(m);
+    const int n = m.dof();
+    std::mt19937 rng(42);
+    for (int k = 0; k < 5; ++k) {
+      const VectorX q = randomVector(n, rng, 3.0), qd = randomVector(n, rng, 2.0);
+      const MatrixX M = crba(m, d, q);
+      EXPECT_LT((M - M.transpose()).cwiseAbs().maxCoeff(), 1e-14);
+      EXPECT_GT(Eigen::SelfAdjointEigenSolver<MatrixX>(M).eigenvalues().minCoeff(), 0.0);
+      const VectorX g = gravityTorque(m, d, q);
+      for (int j = 0; j < n; ++j) {
+        const VectorX col = rnea(m, d, q, VectorX::Zero(n), VectorX::Zero(n), VectorX::Unit(n, j)) - g;
+        EXPECT_LT(relErr(col, M.col(j)), 1e-12) << m.name;
+      }
+      // C(q, 0) = 0 and Ṁ = C + Cᵀ by central differences.
+      EXPECT_LT(coriolisMatrix(m, d, q, VectorX::Zero(n)).cwiseAbs().maxCoeff(), 1e-14);
+      const MatrixX C = coriolisMatrix(m, d, q, qd);
+      const double h = 1e-6;
+      const MatrixX Mp = crba(m, d, q + h * qd), Mm = crba(m, d, q - h * qd);
+      const MatrixX Mdot = (Mp - Mm) / (2 * h);
+      EXPECT_LT(relErr(Mdot, MatrixX(C + C.transpose())), 1e-7) << m.name;
+      // Generalized RNEA: M ζ̇ + C ζ + G.
+      const VectorX z = randomVector(n, rng), zd = randomVector(n, rng);
+      const VectorX expect = M * zd + C * z + g;
+      EXPECT_LT(relErr(rnea(m, d, q, qd, z, zd), expect), 1e-12) << m.name;
+      // Forward ∘ inverse dynamics = identity.
+      const VectorX qdd = randomVector(n, rng, 5.0);
+      const VectorX tau = inverseDynamics(m, d, q, qd, qdd);
+      EXPECT_LT(relErr(forwardDynamics(m, d, q, qd, tau), qdd), 1e-10) << m.name;
+    }
+  }
+}

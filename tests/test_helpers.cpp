@@ -1,0 +1,55 @@
+#include "test_helpers.hpp"
+
+#include <numbers>
+
+namespace rclrc::test {
+
+VectorX randomVector(int n, std::mt19937& rng, double scale) {
+  std::uniform_real_distribution<double> U(-scale, scale);
+  VectorX v(n);
+  for (int i = 0; i < n; ++i) v[i] = U(rng);
+  return v;
+}
+
+Model randomChain(int n, unsigned seed, bool allow_prismatic) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> U(-1.0, 1.0), P(0.0, 1.0);
+  const double half_pi = std::numbers::pi / 2;
+  Model m;
+  m.name = "chain" + std::to_string(n);
+  for (int i = 0; i < n; ++i) {
+    Joint j;
+    const double r = P(rng);
+    const double alpha = r < 0.3 ? 0.0 : (r < 0.6 ? half_pi : (r < 0.8 ? -half_pi : U(rng) * 3.0));
+    const double a = P(rng) < 0.4 ? 0.0 : 0.4 * U(rng);
+    const double d = P(rng) < 0.4 ? 0.0 : 0.4 * U(rng);
+    const double offset = P(rng) < 0.5 ? 0.0 : U(rng) * 3.0;
+    const Mat3 R = rotX(alpha) * rotZ(offset);
+    j.X_tree = Transform::fromPose(R, Vec3(a, 0, 0) + rotX(alpha) * Vec3(0, 0, d));
+    j.type = (allow_prismatic && P(rng) < 0.25) ? JointType::Prismatic : JointType::Revolute;
+    RigidBodyInertia b;
+    b.mass = 0.5 + 3.0 * P(rng);
+    b.com = Vec3(U(rng), U(rng), U(rng)) * 0.15;
+    // Random principal moments that satisfy the triangle inequality, random orientation.
+    const Vec3 d3(0.01 + 0.1 * P(rng), 0.01 + 0.1 * P(rng), 0.01 + 0.1 * P(rng));
+    Vec3 pm = d3;
+    const double s = d3.sum() / 2.0;
+    pm = Vec3(s - d3[0] / 2, s - d3[1] / 2, s - d3[2] / 2);  // a+b>c holds for these
+    const Mat3 Q = rotAxis(Vec3(U(rng), U(rng), U(rng)).normalized(), 3.0 * U(rng));
+    b.inertia_com = Q * pm.asDiagonal() * Q.transpose();
+    j.W = b.toParameters();
+    m.joints.push_back(j);
+  }
+  m.X_flange = Transform::fromPose(Mat3::Identity(), Vec3(0, 0, 0.1));
+  m.gravity = Vec3(0, 0, -9.81);
+  m.finalize();
+  std::uniform_real_distribution<double> F(0.0, 0.5);
+  for (int i = 0; i < n; ++i) {
+    m.friction.viscous[i] = F(rng);
+    m.friction.coulomb[i] = F(rng);
+    m.friction.offset[i] = F(rng) - 0.25;
+  }
+  return m;
+}
+
+}  // namespace rclrc::test
