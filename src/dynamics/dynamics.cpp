@@ -25,21 +25,6 @@ inline void jointTransform(const Joint& joint, double q, Transform& X) {
   }
 }
 
-/// Parent-frame inertia of a body given in child coordinates: X^T I X, all as 10-vectors (W order).
-inline Vec10 inertiaToParent(const Transform& X, const Vec10& W) {
-  const double m = W[kM];
-  const Vec3 h = W.segment<3>(kMCx);
-  Mat3 J;
-  J << W[kJxx], W[kJxy], W[kJxz], W[kJxy], W[kJyy], W[kJyz], W[kJxz], W[kJyz], W[kJzz];
-  const Vec3 y = X.E.transpose() * h;   // first moment, parent axes, about the child origin
-  const Vec3 hp = y + m * X.r;          // first moment about the parent origin
-  const Mat3 rx = skew(X.r);
-  const Mat3 Jp = X.E.transpose() * J * X.E - rx * skew(y) - skew(hp) * rx;
-  Vec10 out;
-  out << m, hp, Jp(0, 0), Jp(1, 1), Jp(2, 2), Jp(0, 1), Jp(0, 2), Jp(1, 2);
-  return out;
-}
-
 /// Shared generalized RNEA. gravity_on = false drops G (used for C(q, q̇) columns).
 void rneaImpl(const Model& model, Data& data, const VectorX& qd, const VectorX& zeta, const VectorX& zetad,
               bool gravity_on) {
@@ -82,6 +67,12 @@ void updateJointTransforms(const Model& model, Data& data, const VectorX& q) {
 }
 
 }  // namespace
+
+void computeJointTransforms(const Model& model, const VectorX& q, std::vector<Transform>& X_up) {
+  assert(q.size() == model.dof() && static_cast<int>(X_up.size()) == model.dof());
+  for (int i = 0; i < model.dof(); ++i) jointTransform(model.joints[i], q[i], X_up[i]);
+}
+
 
 void forwardKinematics(const Model& model, Data& data, const VectorX& q) {
   assert(q.size() == data.n);

@@ -6,6 +6,9 @@
 
 namespace rclrc {
 
+/// X_{i-1}^i(q_i) = X_J(q_i) X_tree_i for every joint into X_up (size n, preallocated).
+void computeJointTransforms(const Model& model, const VectorX& q, std::vector<Transform>& X_up);
+
 /// Joint transforms X_up, frame poses X_0i and the flange pose X_0f.
 void forwardKinematics(const Model& model, Data& data, const VectorX& q);
 

@@ -41,6 +41,22 @@ Mat6 spatialInertia(const Vec10& W);
 /// I(W) x for x = [w; v] without forming the 6x6 matrix: [J_o w + h x v; m v - h x w].
 Vec6 inertiaTimes(const Vec10& W, const Vec6& x);
 
+/// The inertia X^T I(W) X seen from the parent frame A of a Transform X (A -> B), as a 10-vector. Linear in W
+/// (the transfer map A_X of NOTES §4).
+inline Vec10 inertiaToParent(const Transform& X, const Vec10& W) {
+  const double m = W[kM];
+  const Vec3 h = W.segment<3>(kMCx);
+  Mat3 J;
+  J << W[kJxx], W[kJxy], W[kJxz], W[kJxy], W[kJyy], W[kJyz], W[kJxz], W[kJyz], W[kJzz];
+  const Vec3 y = X.E.transpose() * h;  // first moment in parent axes, about the child origin
+  const Vec3 hp = y + m * X.r;         // first moment about the parent origin
+  const Mat3 rx = skew(X.r);
+  const Mat3 Jp = X.E.transpose() * J * X.E - rx * skew(y) - skew(hp) * rx;
+  Vec10 out;
+  out << m, hp, Jp(0, 0), Jp(1, 1), Jp(2, 2), Jp(0, 1), Jp(0, 2), Jp(1, 2);
+  return out;
+}
+
 /// K(x) with I(W) x = K(x) W (NOTES §3), columns in the order of W_i.
 Mat6x10 inertiaRegressor(const Vec6& x);
 
