@@ -1,0 +1,132 @@
+#include "rclrc/regressors/regressors.hpp"
+
+#include <cassert>
+
+#include "rclrc/dynamics/dynamics.hpp"
+
+namespace rclrc {
+
+RegressorData::RegressorData(const Model& model)
+    : n(model.dof()),
+      Y(MatrixX::Zero(n, 10 * n)),
+      Y1(MatrixX::Zero(n, 10 * n)),
+      Y2(MatrixX::Zero(n, 10 * n)),
+      YG(MatrixX::Zero(n, 10 * n)),
+      Yfric(MatrixX::Zero(n, 3 * n)),
+      X_up(n),
+      S(n),
+      v(n),
+      u(n),
+      ud(n),
+      ag(n),
+      Sk(n),
+      Tk(n),
+      F(n) {
+  for (int i = 0; i < n; ++i) S[i] = model.joints[i].motionAxis();
+}
+
+namespace {
+
+/// crf(m) K(x) column by column: m ×* (K(x) e_l).
+inline Mat6x10 crossForceK(const Vec6& m, const Mat6x10& K) {
+  Mat6x10 out;
+  for (int l = 0; l < 10; ++l) out.col(l) = crossForce(m, K.col(l));
+  return out;
+}
+
+}  // namespace
+
+const MatrixX& regressor(const Model& model, RegressorData& rd, const VectorX& q, const VectorX& qd,
+                         const VectorX& zeta, const VectorX& zetad) {
+  const int n = rd.n;
+  assert(q.size() == n && qd.size() == n && zeta.size() == n && zetad.size() == n);
+  computeJointTransforms(model, q, rd.X_up);
+  const bool same = (&zeta == &qd) || zeta == qd;
+  Vec6 a0 = Vec6::Zero();
+  a0.tail<3>() = -model.gravity;
+  for (int i = 0; i < n; ++i) {
+    const Transform& X = rd.X_up[i];
+    const Vec6& s = rd.S[i];
+    rd.v[i] = (i == 0 ? Vec6::Zero() : X.apply(rd.v[i - 1])) + qd[i] * s;
+    rd.u[i] = same ? rd.v[i] : Vec6((i == 0 ? Vec6::Zero() : X.apply(rd.u[i - 1])) + zeta[i] * s);
+    rd.ud[i] = X.apply(i == 0 ? a0 : rd.ud[i - 1]) + zetad[i] * s + crossMotion(rd.v[i], zeta[i] * s);
+    if (same) {
+      rd.F[i] = inertiaRegressor(rd.ud[i]) + crossForceK(rd.v[i], inertiaRegressor(rd.v[i]));
+    } else {
+      const Mat6x10 Ku = inertiaRegressor(rd.u[i]), Kv = inertiaRegressor(rd.v[i]);
+      rd.F[i] = inertiaRegressor(rd.ud[i]) +
+                0.5 * (crossForceK(rd.v[i], Ku) + crossForceK(rd.u[i], Kv) -
+                       inertiaRegressor(crossMotion(rd.v[i], rd.u[i])));
+    }
+  }
+  // Φ[k, (i, l)] = s_kᵀ X*_{i→k} F_i(:, l) = (X_{k→i} s_k)ᵀ F_i(:, l): carry each axis s_k up to body i.
+  rd.Y.setZero();
+  for (int i = 0; i < n; ++i) {
+    for (int k = 0; k < i; ++k) rd.Sk[k] = rd.X_up[i].apply(rd.Sk[k]);
+    rd.Sk[i] = rd.S[i];
+    for (int k = 0; k <= i; ++k) rd.Y.block<1, 10>(k, 10 * i).noalias() = rd.Sk[k].transpose() * rd.F[i];
+  }
+  return rd.Y;
+}
+
+void momentumRegressors(const Model& model, RegressorData& rd, const VectorX& q, const VectorX& qd) {
+  const int n = rd.n;
+  assert(q.size() == n && qd.size() == n);
+  computeJointTransforms(model, q, rd.X_up);
+  Vec6 ag0 = Vec6::Zero();
+  ag0.tail<3>() = -model.gravity;
+  for (int i = 0; i < n; ++i) {
+    const Transform& X = rd.X_up[i];
+    rd.v[i] = (i == 0 ? Vec6::Zero() : X.apply(rd.v[i - 1])) + qd[i] * rd.S[i];
+    rd.ag[i] = X.apply(i == 0 ? ag0 : rd.ag[i - 1]);
+  }
+  // Φ1[k,(i,l)] = s_kᵀ X* K(v_i), Φ2[k,(i,l)] = (v_k × s_k)ᵀ X* K(v_i), Φ_G[k,(i,l)] = s_kᵀ X* K(a^g_i)
+  // (NOTES §3, E3): carry s_k and v_k × s_k up to body i.
+  for (int i = 0; i < n; ++i) {
+    for (int k = 0; k < i; ++k) {
+      rd.Sk[k] = rd.X_up[i].apply(rd.Sk[k]);
+      rd.Tk[k] = rd.X_up[i].apply(rd.Tk[k]);
+    }
+    rd.Sk[i] = rd.S[i];
+    rd.Tk[i] = crossMotion(rd.v[i], rd.S[i]);
+    for (int k = 0; k <= i; ++k) {
+      rd.Y1.block<1, 10>(k, 10 * i) = inertiaRegressorRow(rd.Sk[k], rd.v[i]);
+      rd.Y2.block<1, 10>(k, 10 * i) = inertiaRegressorRow(rd.Tk[k], rd.v[i]);
+      rd.YG.block<1, 10>(k, 10 * i) = inertiaRegressorRow(rd.Sk[k], rd.ag[i]);
+    }
+    for (int k = i + 1; k < n; ++k) {
+      rd.Y1.block<1, 10>(k, 10 * i).setZero();
+      rd.Y2.block<1, 10>(k, 10 * i).setZero();
+      rd.YG.block<1, 10>(k, 10 * i).setZero();
+    }
+  }
+}
+
+const MatrixX& gravityRegressor(const Model& model, RegressorData& rd, const VectorX& q) {
+  const int n = rd.n;
+  assert(q.size() == n);
+  computeJointTransforms(model, q, rd.X_up);
+  Vec6 ag0 = Vec6::Zero();
+  ag0.tail<3>() = -model.gravity;
+  rd.YG.setZero();
+  for (int i = 0; i < n; ++i) {
+    rd.ag[i] = rd.X_up[i].apply(i == 0 ? ag0 : rd.ag[i - 1]);
+    for (int k = 0; k < i; ++k) rd.Sk[k] = rd.X_up[i].apply(rd.Sk[k]);
+    rd.Sk[i] = rd.S[i];
+    for (int k = 0; k <= i; ++k) rd.YG.block<1, 10>(k, 10 * i) = inertiaRegressorRow(rd.Sk[k], rd.ag[i]);
+  }
+  return rd.YG;
+}
+
+const MatrixX& frictionRegressor(const Model& model, RegressorData& rd, const VectorX& qd) {
+  const int n = rd.n;
+  assert(qd.size() == n);
+  for (int j = 0; j < n; ++j) {
+    rd.Yfric(j, j) = qd[j];
+    rd.Yfric(j, n + j) = model.coulombShape(j, qd[j]);
+    rd.Yfric(j, 2 * n + j) = 1.0;
+  }
+  return rd.Yfric;
+}
+
+}  // namespace rclrc

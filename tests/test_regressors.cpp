@@ -1,0 +1,65 @@
+// Regressor identities on the Panda and random chains (fixed seeds).
+#include <gtest/gtest.h>
+
+#include "rclrc/dynamics/dynamics.hpp"
+#include "rclrc/regressors/regressors.hpp"
+#include "test_helpers.hpp"
+
+using namespace rclrc;
+using rclrc::test::randomChain;
+using rclrc::test::randomVector;
+using rclrc::test::relErr;
+
+namespace {
+std::vector<Model> models() {
+  std::vector<Model> ms{Model::panda()};
+  unsigned seed = 101;
+  for (int n : {1, 2, 4, 7, 9, 12}) ms.push_back(randomChain(n, seed++, n % 2 == 0));
+  return ms;
+}
+}  // namespace
+
+TEST(Regressors, SlotineLiMomentumCoriolisGravityFriction) {
+  for (const Model& m : models()) {
+    Data d(m);
+    RegressorData rd(m);
+    const int n = m.dof();
+    const VectorX W = m.linkParameters();
+    std::mt19937 rng(7);
+    for (int k = 0; k < 5; ++k) {
+      const VectorX q = randomVector(n, rng, 3.0), qd = randomVector(n, rng, 2.0);
+      const VectorX z = randomVector(n, rng, 2.0), zd = randomVector(n, rng, 4.0);
+      const VectorX tau = rnea(m, d, q, qd, z, zd);
+      EXPECT_LT(relErr(VectorX(regressor(m, rd, q, qd, z, zd) * W), tau), 1e-12) << m.name;
+      const VectorX tau_id = rnea(m, d, q, qd, qd, zd);
+      EXPECT_LT(relErr(VectorX(regressor(m, rd, q, qd, qd, zd) * W), tau_id), 1e-12) << m.name;
+      momentumRegressors(m, rd, q, qd);
+      const MatrixX M = crba(m, d, q);
+      const MatrixX C = coriolisMatrix(m, d, q, qd);
+      const VectorX G = gravityTorque(m, d, q);
+      EXPECT_LT(relErr(VectorX(rd.Y1 * W), VectorX(M * qd)), 1e-12) << m.name;
+      EXPECT_LT(relErr(VectorX(rd.Y2 * W), VectorX(C.transpose() * qd)), 1e-12) << m.name;
+      EXPECT_LT(relErr(VectorX(rd.YG * W), G), 1e-12) << m.name;
+      const MatrixX YG = rd.YG;
+      EXPECT_LT(relErr(gravityRegressor(m, rd, q), YG), 1e-14);
+      EXPECT_LT(relErr(VectorX(frictionRegressor(m, rd, qd) * m.frictionParameters()),
+                       frictionTorque(m, d, qd)), 1e-14);
+    }
+  }
+}
+
+TEST(Regressors, CoriolisTransposeRegressorIsMdotMinusC) {
+  // Φ2 W = Ṁ q̇ − C q̇ (Ṁ by central differences).
+  for (const Model& m : models()) {
+    Data d(m);
+    RegressorData rd(m);
+    const int n = m.dof();
+    std::mt19937 rng(9);
+    const VectorX q = randomVector(n, rng, 3.0), qd = randomVector(n, rng, 2.0);
+    const double h = 1e-6;
+    const MatrixX Mp = crba(m, d, q + h * qd), Mm = crba(m, d, q - h * qd);
+    const VectorX expect = (Mp - Mm) / (2 * h) * qd - coriolisMatrix(m, d, q, qd) * qd;
+    momentumRegressors(m, rd, q, qd);
+    EXPECT_LT(relErr(VectorX(rd.Y2 * m.linkParameters()), expect), 1e-6) << m.name;
+  }
+}
