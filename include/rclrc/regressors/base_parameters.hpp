@@ -1,0 +1,39 @@
+#pragma once
+// Base (identifiable) link parameters: W_base = P_p W_link, Φ_base = Φ P_m (docs/notation.md, NOTES §4).
+#include <string>
+#include <vector>
+
+#include "rclrc/model/model.hpp"
+
+namespace rclrc {
+
+enum class BaseParameterMethod {
+  Rpna,  ///< recursive parameter nullspace algorithm (Wensing, Niemeyer, Slotine 2017), on the kinematic tree
+  Qr,    ///< Gautier's numerical method: column-pivoted QR of a regressor stacked over random samples
+};
+
+struct BaseParameters {
+  int m = 0;                     ///< number of base parameters
+  std::vector<int> selected;     ///< the m standard-parameter columns kept (P_m = I(:, selected)), ascending
+  MatrixX P_m;                   ///< 10n × m selection
+  MatrixX P_p;                   ///< m × 10n, P_p P_m = I, P_p Z = 0
+  MatrixX Z;                     ///< 10n × (10n − m) nullspace basis (regressors annihilate it)
+  std::vector<std::string> names;  ///< e.g. "J2xx - J2yy + J3yy + 0.0999 m3 + ..." (m strings)
+  BaseParameterMethod method = BaseParameterMethod::Rpna;
+
+  /// W_base = P_p W_link.
+  VectorX project(const VectorX& W_link) const { return P_p * W_link; }
+};
+
+/// Name of standard parameter column c (0-based) of the n × 10n layout, e.g. "m3", "mcx3", "J3xy".
+std::string standardParameterName(int column);
+
+/// Base parameters of a model. Throws std::invalid_argument for unsupported input.
+/// `samples` and `seed` are used by the QR method only; `tol` is the rank tolerance (relative).
+BaseParameters computeBaseParameters(const Model& model, BaseParameterMethod method = BaseParameterMethod::Rpna,
+                                     int samples = 0, unsigned seed = 1, double tol = 1e-9);
+
+/// Apply P_m without a matrix product: out (rows × m) = Y(:, selected).
+void selectColumns(const BaseParameters& bp, const MatrixX& Y, MatrixX& out);
+
+}  // namespace rclrc

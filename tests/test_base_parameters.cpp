@@ -1,0 +1,120 @@
+// Base parameters: RPNA and Gautier's QR agree, regressors annihilate the nullspace, Panda has m = 43.
+#include <gtest/gtest.h>
+
+#include <Eigen/SVD>
+
+#include "rclrc/dynamics/dynamics.hpp"
+#include "rclrc/regressors/base_parameters.hpp"
+#include "rclrc/regressors/regressors.hpp"
+#include "test_helpers.hpp"
+
+using namespace rclrc;
+using rclrc::test::randomChain;
+using rclrc::test::randomVector;
+
+namespace {
+
+int numericalRank(const MatrixX& A, double tol = 1e-9) {
+  Eigen::JacobiSVD<MatrixX> svd(A);
+  const auto& s = svd.singularValues();
+  int r = 0;
+  while (r < s.size() && s[r] > tol * s[0]) ++r;
+  return r;
+}
+
+/// Stacked Φ(q, q̇, q̇, q̈) over random samples (the numerical identifiability reference).
+MatrixX stackedRegressor(const Model& m, int samples, unsigned seed) {
+  RegressorData rd(m);
+  const int n = m.dof();
+  std::mt19937 rng(seed);
+  MatrixX A(samples * n, 10 * n);
+  for (int k = 0; k < samples; ++k) {
+    const VectorX q = randomVector(n, rng, 3.0), qd = randomVector(n, rng, 2.0), qdd = randomVector(n, rng, 5.0);
+    A.middleRows(k * n, n) = regressor(m, rd, q, qd, qd, qdd);
+  }
+  return A;
+}
+
+void checkAnnihilation(const Model& m, const BaseParameters& bp, unsigned seed) {
+  RegressorData rd(m);
+  const int n = m.dof();
+  std::mt19937 rng(seed);
+  const MatrixX PmPp = bp.P_m * bp.P_p;
+  for (int k = 0; k < 4; ++k) {
+    const VectorX q = randomVector(n, rng, 3.0), qd = randomVector(n, rng, 2.0);
+    const VectorX z = randomVector(n, rng, 2.0), zd = randomVector(n, rng, 4.0);
+    const MatrixX Y = regressor(m, rd, q, qd, z, zd);
+    EXPECT_LT((Y * PmPp - Y).cwiseAbs().maxCoeff(), 1e-9 * std::max(1.0, Y.cwiseAbs().maxCoeff())) << m.name;
+    momentumRegressors(m, rd, q, qd);
+    for (const MatrixX* P : {&rd.Y1, &rd.Y2, &rd.YG})
+      EXPECT_LT((*P * PmPp - *P).cwiseAbs().maxCoeff(), 1e-9 * std::max(1.0, P->cwiseAbs().maxCoeff())) << m.name;
+  }
+}
+
+}  // namespace
+
+TEST(BaseParameters, PandaHas43AndRpnaKeepsKhalilSet) {
+  const Model m = Model::panda();
+  const BaseParameters bp = computeBaseParameters(m, BaseParameterMethod::Rpna);
+  EXPECT_EQ(bp.m, 43);
+  EXPECT_EQ(bp.m + 3 * m.dof(), 64);
+  // Link 1 keeps {Jzz}; links 2–7 keep {mcx, mcy, Jxx, Jzz, Jxy, Jxz, Jyz} (NOTES §4).
+  std::vector<int> expect{6};
+  for (int i = 1; i < 7; ++i)
+    for (int l : {kMCx, kMCy, kJxx, kJzz, kJxy, kJxz, kJyz}) expect.push_back(10 * i + l);
+  EXPECT_EQ(bp.selected, expect);
+  EXPECT_LT((bp.P_p * bp.P_m - MatrixX::Identity(43, 43)).cwiseAbs().maxCoeff(), 1e-12);
+  EXPECT_LT((bp.P_p * bp.Z).cwiseAbs().maxCoeff(), 1e-12);
+  ASSERT_EQ(bp.names.size(), 43u);
+  EXPECT_EQ(bp.names[0], "J1zz + J2yy");
+  checkAnnihilation(m, bp, 5);
+  EXPECT_EQ(numericalRank(stackedRegressor(m, 60, 3)), 43);
+}
+
+TEST(BaseParameters, RpnaAndQrSpanTheSameSpaceOnRandomChains) {
+  unsigned seed = 300;
+  for (int n : {1, 2, 3, 5, 7, 9, 12}) {
+    for (bool prismatic : {false, true}) {
+      const Model m = randomChain(n, seed++, prismatic);
+      const BaseParameters a = computeBaseParameters(m, BaseParameterMethod::Rpna);
+      const BaseParameters b = computeBaseParameters(m, BaseParameterMethod::Qr);
+      const int rank = numericalRank(stackedRegressor(m, std::max(60, 10 * n), seed + 1000));
+      EXPECT_EQ(a.m, rank) << m.name << " prismatic=" << prismatic;
+      EXPECT_EQ(b.m, rank) << m.name;
+      // Same nullspace: [Z_a Z_b] has rank 10n − m.
+      MatrixX ZZ(10 * n, a.Z.cols() + b.Z.cols());
+      ZZ << a.Z, b.Z;
+      EXPECT_EQ(numericalRank(ZZ), 10 * n - a.m) << m.name;
+      checkAnnihilation(m, a, seed);
+      checkAnnihilation(m, b, seed);
+      // Base parameter values agree: both maps give the same regressor output.
+      const VectorX W = m.linkParameters();
+      RegressorData rd(m);
+      std::mt19937 rng(seed);
+      const VectorX q = randomVector(n, rng, 3.0), qd = randomVector(n, rng, 2.0), qdd = randomVector(n, rng);
+      const MatrixX Y = regressor(m, rd, q, qd, qd, qdd);
+      MatrixX Ya(n, a.m), Yb(n, b.m);
+      selectColumns(a, Y, Ya);
+      selectColumns(b, Y, Yb);
+      EXPECT_LT((Ya * a.project(W) - Y * W).cwiseAbs().maxCoeff(), 1e-9) << m.name;
+      EXPECT_LT((Yb * b.project(W) - Y * W).cwiseAbs().maxCoeff(), 1e-9) << m.name;
+    }
+  }
+}
+
+TEST(BaseParameters, SpecialGeometry) {
+  // Parallel axes (planar arm, all alpha = 0) with vertical axes: gravity does not enter.
+  Model m = randomChain(4, 77);
+  for (auto& j : m.joints) j.X_tree = Transform::fromPose(Mat3::Identity(), Vec3(0.3, 0.0, 0.05));
+  const BaseParameters a = computeBaseParameters(m, BaseParameterMethod::Rpna);
+  const BaseParameters b = computeBaseParameters(m, BaseParameterMethod::Qr);
+  EXPECT_EQ(a.m, b.m);
+  EXPECT_EQ(a.m, numericalRank(stackedRegressor(m, 60, 4)));
+  checkAnnihilation(m, a, 8);
+  // First axis horizontal (not parallel to gravity).
+  Model h = randomChain(5, 78);
+  h.joints[0].X_tree = Transform::fromPose(rotX(1.5707963267948966), Vec3(0, 0, 0.2));
+  const BaseParameters c = computeBaseParameters(h, BaseParameterMethod::Rpna);
+  EXPECT_EQ(c.m, numericalRank(stackedRegressor(h, 80, 5)));
+  checkAnnihilation(h, c, 9);
+}
