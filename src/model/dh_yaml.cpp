@@ -2,6 +2,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <limits>
 #include <set>
@@ -48,10 +49,25 @@ class Reader {
     return v;
   }
 
+  std::string text(const YAML::Node& node, const std::string& field) const {
+    if (!node.IsScalar()) fail(field, "expected a string");
+    return node.Scalar();
+  }
+
+  std::string textOr(const YAML::Node& parent, const char* key, const std::string& field,
+                     const std::string& fallback) const {
+    const YAML::Node n = parent[key];
+    return n ? text(n, field) : fallback;
+  }
+
+  /// Every key a known scalar, none repeated (yaml-cpp accepts duplicates; the spec forbids them).
   void onlyKeys(const YAML::Node& node, const std::string& field, const std::set<std::string>& allowed) const {
     if (!node.IsMap()) fail(field.empty() ? "document" : field, "expected a mapping");
+    std::set<std::string> seen;
     for (const auto& kv : node) {
-      const std::string key = kv.first.as<std::string>();
+      if (!kv.first.IsScalar()) fail(field.empty() ? "document" : field, "keys must be plain names");
+      const std::string key = kv.first.Scalar();
+      if (!seen.insert(key).second) fail(field.empty() ? key : field + "." + key, "duplicate key");
       if (!allowed.count(key)) {
         std::string list;
         for (const auto& a : allowed) list += (list.empty() ? "" : ", ") + a;
@@ -73,7 +89,9 @@ Transform dhTree(double a, double alpha, double d, double offset) {
 
 }  // namespace
 
-Model parseDhYaml(const std::string& text, const std::string& source) {
+namespace {
+
+Model parseDhYamlImpl(const std::string& text, const std::string& source) {
   const Reader rd(source);
   YAML::Node root;
   try {
@@ -85,7 +103,7 @@ Model parseDhYaml(const std::string& text, const std::string& source) {
   rd.onlyKeys(root, "", {"name", "gravity", "joints", "flange", "home"});
 
   Model model;
-  model.name = root["name"] ? root["name"].as<std::string>() : "robot";
+  model.name = rd.textOr(root, "name", "name", "robot");
   if (root["gravity"]) model.gravity = rd.vector(root["gravity"], "gravity", 3);
 
   const YAML::Node joints = root["joints"];
@@ -103,13 +121,13 @@ Model parseDhYaml(const std::string& text, const std::string& source) {
     const std::string f = "joints[" + std::to_string(i) + "]";
     rd.onlyKeys(j, f, {"name", "a", "alpha", "d", "offset", "type", "mass", "com", "inertia", "friction", "limits"});
     Joint joint;
-    joint.name = j["name"] ? j["name"].as<std::string>() : "joint" + std::to_string(i + 1);
+    joint.name = rd.textOr(j, "name", f + ".name", "joint" + std::to_string(i + 1));
     const double a = rd.number(j["a"], f + ".a");
     const double alpha = rd.number(j["alpha"], f + ".alpha");
     const double d = rd.number(j["d"], f + ".d");
     const double offset = rd.numberOr(j, "offset", f + ".offset", 0.0);
     if (j["type"]) {
-      const std::string t = j["type"].as<std::string>();
+      const std::string t = rd.text(j["type"], f + ".type");
       if (t == "revolute") joint.type = JointType::Revolute;
       else if (t == "prismatic") joint.type = JointType::Prismatic;
       else rd.fail(f + ".type", "unsupported joint type '" + t + "' (expected revolute or prismatic)");
@@ -165,11 +183,25 @@ Model parseDhYaml(const std::string& text, const std::string& source) {
   return model;
 }
 
+}  // namespace
+
+Model parseDhYaml(const std::string& text, const std::string& source) {
+  try {
+    return parseDhYamlImpl(text, source);
+  } catch (const YAML::Exception& e) {
+    // Safety net: no yaml-cpp exception leaves the loader without the source name.
+    throw LoadError(source + ": " + e.what());
+  }
+}
+
 Model loadDhYaml(const std::string& path) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec)) throw LoadError(path + ": cannot read file (is a directory)");
   std::ifstream in(path);
   if (!in) throw LoadError(path + ": cannot open file");
   std::stringstream ss;
   ss << in.rdbuf();
+  if (in.bad()) throw LoadError(path + ": cannot read file");
   return parseDhYaml(ss.str(), path);
 }
 
