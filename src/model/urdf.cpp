@@ -1,0 +1,234 @@
+// URDF loader (urdfdom): the serial chain from link `root` down to link `tip`.
+//
+// Rules (also in loaders.hpp):
+// - Frame 0 is the root link frame; frame i is the child link frame of the i-th moving joint on the path.
+//   X_tree_i = (fixed joint origins since frame i-1) * (origin of joint i); the axis is the URDF <axis>.
+// - Every body rigidly attached to a moving link through fixed joints (on the path or hanging off it, also
+//   below `tip`) is merged into that link. Bodies fixed to the root are part of the fixed base and ignored;
+//   side branches that start with a moving joint are not part of the chain and are ignored.
+// - The fixed tail from the last moving joint down to `tip` becomes Model::X_flange.
+// - A link without <inertial> (or with mass and inertia all zero) is massless; any other <inertial> must be
+//   physically valid. The chain as a whole must carry mass.
+// - Limits: <limit lower upper> when lower < upper (lower == upper, e.g. both omitted, means unlimited;
+//   continuous joints are unlimited), velocity and effort when > 0 (0 or absent means unlimited), qdd_max =
+//   inf. <dynamics damping friction> -> viscous and Coulomb friction.
+#include <console_bridge/console.h>
+#include <urdf_parser/urdf_parser.h>
+
+#include <Eigen/Geometry>
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <limits>
+#include <sstream>
+
+#include "rclrc/model/loaders.hpp"
+
+namespace rclrc {
+namespace {
+
+/// Pose of a child frame in its parent: x_parent = R x_child + p.
+struct Pose {
+  Mat3 R = Mat3::Identity();
+  Vec3 p = Vec3::Zero();
+  Pose operator*(const Pose& o) const { return {R * o.R, p + R * o.p}; }
+};
+
+Pose toPose(const urdf::Pose& u) {
+  // urdfdom stores rpy as a quaternion; R = Rz(yaw) Ry(pitch) Rx(roll).
+  const Eigen::Quaterniond quat(u.rotation.w, u.rotation.x, u.rotation.y, u.rotation.z);
+  return {quat.normalized().toRotationMatrix(), Vec3(u.position.x, u.position.y, u.position.z)};
+}
+
+/// Collects urdfdom's error log while alive (urdfdom reports parse failures only through console_bridge).
+class ErrorCapture : public console_bridge::OutputHandler {
+ public:
+  ErrorCapture() { console_bridge::useOutputHandler(this); }
+  ~ErrorCapture() override { console_bridge::restorePreviousOutputHandler(); }
+  ErrorCapture(const ErrorCapture&) = delete;
+  ErrorCapture& operator=(const ErrorCapture&) = delete;
+  void log(const std::string& text, console_bridge::LogLevel level, const char*, int) override {
+    if (level < console_bridge::CONSOLE_BRIDGE_LOG_ERROR) return;
+    if (!text_.empty()) text_ += "; ";
+    text_ += text;
+  }
+  const std::string& text() const { return text_; }
+
+ private:
+  std::string text_;
+};
+
+class UrdfReader {
+ public:
+  explicit UrdfReader(std::string source) : source_(std::move(source)) {}
+
+  [[noreturn]] void fail(const std::string& element, const std::string& reason) const {
+    throw LoadError(source_ + ": " + element + ": " + reason);
+  }
+
+  /// The link's own inertial in the link frame (mass 0 when absent).
+  RigidBodyInertia linkBody(const urdf::Link& link) const {
+    RigidBodyInertia body;
+    if (!link.inertial) return body;
+    const urdf::Inertial& in = *link.inertial;
+    Eigen::Matrix<double, 6, 1> e;
+    e << in.ixx, in.iyy, in.izz, in.ixy, in.ixz, in.iyz;
+    if (in.mass == 0.0 && e.isZero(0.0)) return body;  // placeholder inertial: massless
+    RigidBodyInertia own;                              // in the <inertial><origin> frame, about the CoM
+    own.mass = in.mass;
+    own.inertia_com = RigidBodyInertia::inertiaFromEntries(e);
+    std::string why;
+    if (!own.isPhysicallyValid(&why)) fail("link '" + link.name + "' <inertial>", why);
+    const Pose c = toPose(in.origin);
+    return own.transformedTo(c.R, c.p);  // CoM = origin xyz, J = R J_c R^T
+  }
+
+  /// The link and everything attached to it by fixed joints (recursively), in the link frame.
+  RigidBodyInertia rigidSubtree(const urdf::Link& link) const {
+    RigidBodyInertia body = linkBody(link);
+    for (const auto& joint : link.child_joints) {
+      if (joint->type != urdf::Joint::FIXED) continue;
+      for (const auto& child : link.child_links)
+        if (child->name == joint->child_link_name) {
+          const Pose X = toPose(joint->parent_to_joint_origin_transform);
+          body = body + rigidSubtree(*child).transformedTo(X.R, X.p);
+        }
+    }
+    return body;
+  }
+
+ private:
+  std::string source_;
+};
+
+std::string someLinkNames(const urdf::ModelInterface& m) {
+  std::string list;
+  int k = 0;
+  for (const auto& [name, link] : m.links_) {
+    if (k++ == 6) return list + ", ... (" + std::to_string(m.links_.size()) + " links)";
+    list += (list.empty() ? "" : ", ") + ("'" + name + "'");
+  }
+  return list;
+}
+
+}  // namespace
+
+Model parseUrdf(const std::string& text, const std::string& root, const std::string& tip,
+                const std::string& source) {
+  const UrdfReader rd(source);
+  urdf::ModelInterfaceSharedPtr urdf_model;
+  {
+    ErrorCapture errors;
+    try {
+      urdf_model = urdf::parseURDF(text);
+    } catch (const std::exception& e) {
+      rd.fail("invalid URDF", e.what());
+    }
+    if (!urdf_model)
+      rd.fail("invalid URDF", errors.text().empty() ? "urdfdom could not parse it" : errors.text());
+  }
+  const urdf::ModelInterface& um = *urdf_model;
+  const urdf::LinkConstSharedPtr root_link = um.getLink(root), tip_link = um.getLink(tip);
+  if (!root_link) rd.fail("root link '" + root + "'", "no such link (links: " + someLinkNames(um) + ")");
+  if (!tip_link) rd.fail("tip link '" + tip + "'", "no such link (links: " + someLinkNames(um) + ")");
+
+  // Joints on the path root -> tip.
+  std::vector<urdf::JointConstSharedPtr> path;
+  for (urdf::LinkConstSharedPtr l = tip_link; l->name != root;) {
+    const urdf::LinkConstSharedPtr parent = l->getParent();
+    if (!l->parent_joint || !parent)
+      rd.fail("tip link '" + tip + "'", "is not below root link '" + root + "'");
+    path.push_back(l->parent_joint);
+    l = parent;
+  }
+  std::reverse(path.begin(), path.end());
+
+  Model model;
+  model.name = um.getName();
+  const double inf = std::numeric_limits<double>::infinity();
+  std::vector<double> qmin, qmax, qdmax, taumax, fv, fc;
+  bool any_limits = false;
+  double total_mass = 0.0;
+  Pose acc;  // frame i-1 -> parent link of the next joint (through fixed joints)
+  for (const auto& uj : path) {
+    const std::string el = "joint '" + uj->name + "'";
+    const Pose origin = toPose(uj->parent_to_joint_origin_transform);
+    if (uj->type == urdf::Joint::FIXED) {
+      acc = acc * origin;
+      continue;
+    }
+    Joint joint;
+    joint.name = uj->name;
+    switch (uj->type) {
+      case urdf::Joint::REVOLUTE:
+      case urdf::Joint::CONTINUOUS:
+        joint.type = JointType::Revolute;
+        break;
+      case urdf::Joint::PRISMATIC:
+        joint.type = JointType::Prismatic;
+        break;
+      case urdf::Joint::FLOATING:
+        rd.fail(el, "unsupported joint type 'floating' (a serial chain needs 1-DoF joints)");
+      case urdf::Joint::PLANAR:
+        rd.fail(el, "unsupported joint type 'planar' (a serial chain needs 1-DoF joints)");
+      default:
+        rd.fail(el, "unknown joint type");
+    }
+    if (uj->mimic) rd.fail(el, "mimic joints are not supported (joint '" + uj->mimic->joint_name + "')");
+    const Vec3 axis(uj->axis.x, uj->axis.y, uj->axis.z);
+    if (!(axis.norm() > 1e-9)) rd.fail(el + " <axis>", "zero axis");
+    joint.axis = axis.normalized();
+    const Pose tree = acc * origin;
+    joint.X_tree = Transform::fromPose(tree.R, tree.p);
+    acc = Pose{};
+
+    const urdf::LinkConstSharedPtr child = um.getLink(uj->child_link_name);
+    const RigidBodyInertia body = rd.rigidSubtree(*child);
+    joint.W = body.mass > 0.0 ? body.toParameters() : Vec10::Zero();
+    total_mass += body.mass;
+
+    double lo = -inf, hi = inf, qd = inf, tau = inf;
+    if (const auto& lim = uj->limits) {
+      any_limits = true;
+      if (uj->type != urdf::Joint::CONTINUOUS) {
+        if (lim->lower > lim->upper)
+          rd.fail(el + " <limit>", "lower (" + std::to_string(lim->lower) + ") is above upper (" +
+                                       std::to_string(lim->upper) + ")");
+        if (lim->lower < lim->upper) lo = lim->lower, hi = lim->upper;
+      }
+      if (lim->velocity > 0.0) qd = lim->velocity;
+      if (lim->effort > 0.0) tau = lim->effort;
+    }
+    qmin.push_back(lo), qmax.push_back(hi), qdmax.push_back(qd), taumax.push_back(tau);
+    fv.push_back(uj->dynamics ? uj->dynamics->damping : 0.0);
+    fc.push_back(uj->dynamics ? uj->dynamics->friction : 0.0);
+    model.joints.push_back(joint);
+    model.link_names.push_back(uj->child_link_name);
+  }
+  if (model.joints.empty()) rd.fail("chain '" + root + "' -> '" + tip + "'", "has no moving joint");
+  if (!(total_mass > 0.0))
+    rd.fail("chain '" + root + "' -> '" + tip + "'", "has no mass (no moving link carries an <inertial>)");
+  model.X_flange = Transform::fromPose(acc.R, acc.p);
+
+  const int n = model.dof();
+  auto vec = [n](const std::vector<double>& v) { return VectorX(Eigen::Map<const VectorX>(v.data(), n)); };
+  if (any_limits) model.limits = {vec(qmin), vec(qmax), vec(qdmax), VectorX::Constant(n, inf), vec(taumax)};
+  model.friction.viscous = vec(fv);
+  model.friction.coulomb = vec(fc);
+  try {
+    model.finalize();
+  } catch (const std::invalid_argument& e) {
+    throw LoadError(source + ": " + e.what());
+  }
+  return model;
+}
+
+Model loadUrdf(const std::string& path, const std::string& root, const std::string& tip) {
+  std::ifstream in(path);
+  if (!in) throw LoadError(path + ": cannot open file");
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return parseUrdf(ss.str(), root, tip, path);
+}
+
+}  // namespace rclrc
