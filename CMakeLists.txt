@@ -16,6 +16,11 @@ option(RCLRC_BUILD_PYTHON "Build the Python module" ON)
 option(RCLRC_BUILD_APPS "Build the command-line tool" ON)
 
 include(GNUInstallDirs)
+# Installed executables find librclrc next to them (relocatable prefix; without it bin/rclrc fails to start
+# outside the system library paths).
+if(NOT DEFINED CMAKE_INSTALL_RPATH)
+  set(CMAKE_INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
+endif()
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(yaml-cpp REQUIRED)

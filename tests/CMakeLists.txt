@@ -11,3 +11,8 @@ foreach(src ${RCLRC_TEST_SOURCES})
   target_compile_definitions(${name} PRIVATE RCLRC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
 endforeach()
+
+# Install into a temporary prefix, build examples/ against it with find_package(rclrc) and run the example.
+add_test(NAME install_and_example
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/install_test.sh ${CMAKE_COMMAND} ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
+set_tests_properties(install_and_example PROPERTIES TIMEOUT 600 LABELS install)
