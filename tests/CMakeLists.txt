@@ -31,3 +31,8 @@ set_target_properties(mujoco::mujoco PROPERTIES INTERFACE_INCLUDE_DIRECTORIES "$
 if(TARGET test_mujoco_oracle)
   target_link_libraries(test_mujoco_oracle PRIVATE mujoco::mujoco)
 endif()
+
+# Install into a temporary prefix, build examples/ against it with find_package(rclrc) and run the example.
+add_test(NAME install_and_example
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/install_test.sh ${CMAKE_COMMAND} ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
+set_tests_properties(install_and_example PROPERTIES TIMEOUT 600 LABELS install)
