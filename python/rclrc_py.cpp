@@ -1,0 +1,206 @@
+// Python module `rclrc`: a Robot holding one Model (const after loading) and its Data workspace.
+// Conventions are those of docs/notation.md: parameters [W_1; ...; W_n], W_i = [m, mc, J_xx, J_yy, J_zz,
+// J_xy, J_xz, J_yz] about the frame-i origin; friction [f_v; f_c; f_o]; Jacobians [angular; linear] in frame
+// 0.
+#include <pybind11/eigen.h>
+#include <pybind11/numpy.h>
+#include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
+
+#include <string>
+#include <utility>
+
+#include "arg_check.hpp"
+#include "rclrc/dynamics/dynamics.hpp"
+#include "rclrc/model/loaders.hpp"
+
+// Temporary guard: loadUrdf and toMjcf are declared in loaders.hpp but implemented on other branches. Weak
+// references let the module load without them (the methods then raise NotImplementedError) and bind to the
+// real functions as soon as librclrc defines them. Remove once both have landed on main.
+namespace rclrc {
+Model loadUrdf(const std::string& path, const std::string& root, const std::string& tip)
+    __attribute__((weak));
+std::string toMjcf(const Model& model) __attribute__((weak));
+}  // namespace rclrc
+
+namespace py = pybind11;
+using rclrc::py_util::ArrayD;
+using rclrc::py_util::copyVector;
+
+namespace {
+
+class Robot {
+ public:
+  explicit Robot(rclrc::Model m) : model_(std::move(m)), data_(model_) {}
+
+  const rclrc::Model& model() const { return model_; }
+  int dof() const { return model_.dof(); }
+
+  rclrc::VectorX rnea(const ArrayD& q, const ArrayD& qd, const ArrayD& zeta, const ArrayD& zetad) {
+    setQ(q);
+    setQd(qd);
+    copyVector(zeta, "zeta", dof(), zeta_);
+    copyVector(zetad, "zetad", dof(), zetad_);
+    return rclrc::rnea(model_, data_, q_, qd_, zeta_, zetad_);
+  }
+  rclrc::VectorX inverseDynamics(const ArrayD& q, const ArrayD& qd, const ArrayD& qdd) {
+    setQ(q);
+    setQd(qd);
+    copyVector(qdd, "qdd", dof(), zetad_);
+    return rclrc::inverseDynamics(model_, data_, q_, qd_, zetad_);
+  }
+  rclrc::MatrixX massMatrix(const ArrayD& q) {
+    setQ(q);
+    return rclrc::crba(model_, data_, q_);
+  }
+  rclrc::MatrixX coriolisMatrix(const ArrayD& q, const ArrayD& qd) {
+    setQ(q);
+    setQd(qd);
+    return rclrc::coriolisMatrix(model_, data_, q_, qd_);
+  }
+  rclrc::VectorX gravityTorque(const ArrayD& q) {
+    setQ(q);
+    return rclrc::gravityTorque(model_, data_, q_);
+  }
+  rclrc::VectorX frictionTorque(const ArrayD& qd) {
+    setQd(qd);
+    return rclrc::frictionTorque(model_, data_, qd_);
+  }
+  rclrc::VectorX forwardDynamics(const ArrayD& q, const ArrayD& qd, const ArrayD& tau) {
+    setQ(q);
+    setQd(qd);
+    copyVector(tau, "tau", dof(), zeta_);
+    return rclrc::forwardDynamics(model_, data_, q_, qd_, zeta_);
+  }
+  Eigen::Matrix4d forwardKinematics(const ArrayD& q) {
+    setQ(q);
+    rclrc::forwardKinematics(model_, data_, q_);
+    return rclrc::flangePose(data_);
+  }
+  Eigen::Matrix4d framePose(const ArrayD& q, int i) {
+    setQ(q);
+    rclrc::py_util::checkIndex(i, "i", 0, dof());
+    if (i == 0) return Eigen::Matrix4d::Identity();
+    rclrc::forwardKinematics(model_, data_, q_);
+    return rclrc::framePose(data_, i);
+  }
+  rclrc::MatrixX jacobian(const ArrayD& q) {
+    setQ(q);
+    qd_.setZero(dof());  // J does not depend on q̇; only J̇ q̇ does
+    rclrc::flangeJacobian(model_, data_, q_, qd_);
+    return data_.J;
+  }
+
+ private:
+  void setQ(const ArrayD& q) { copyVector(q, "q", dof(), q_); }
+  void setQd(const ArrayD& qd) { copyVector(qd, "qd", dof(), qd_); }
+
+  rclrc::Model model_;
+  rclrc::Data data_;  // sized from model_, so declared after it
+  rclrc::VectorX q_, qd_, zeta_, zetad_;
+};
+
+[[noreturn]] void notLinkedYet(const std::string& what) {
+  PyErr_SetString(PyExc_NotImplementedError, (what + " is not in this build of librclrc").c_str());
+  throw py::error_already_set();
+}
+
+py::object limitsDict(const rclrc::JointLimits& lim) {
+  py::dict d;
+  const std::pair<const char*, const rclrc::VectorX*> items[] = {{"q_min", &lim.q_min},
+                                                                 {"q_max", &lim.q_max},
+                                                                 {"qd_max", &lim.qd_max},
+                                                                 {"qdd_max", &lim.qdd_max},
+                                                                 {"tau_max", &lim.tau_max}};
+  for (const auto& [key, v] : items)
+    if (v->size() > 0) d[key] = py::cast(*v);
+  if (d.empty()) return py::none();
+  return d;
+}
+
+}  // namespace
+
+PYBIND11_MODULE(rclrc, m) {
+  m.doc() =
+      "rclrc: rigid-body dynamics (spatial recursive Newton-Euler) of serial manipulators.\n\n"
+      "Conventions (docs/notation.md): frame 0 is the base; parameters per link W_i = [m, m c_x, m c_y, m "
+      "c_z,\n"
+      "J_xx, J_yy, J_zz, J_xy, J_xz, J_yz] about the frame-i origin; friction [f_v; f_c; f_o]; Jacobians\n"
+      "[angular; linear] in frame 0. Array arguments accept any sequence of numbers; wrong sizes or "
+      "non-finite\n"
+      "entries raise ValueError naming the argument.";
+  m.attr("__version__") = RCLRC_VERSION;
+
+  py::register_exception<rclrc::LoadError>(m, "LoadError", PyExc_RuntimeError);
+  m.attr("LoadError").attr("__doc__") =
+      "Raised when a model file cannot be loaded; the message names the file, the field and the reason.";
+
+  py::class_<Robot>(m, "Robot",
+                    "A serial manipulator: one model (fixed after loading) and its preallocated workspace.\n"
+                    "Methods are not thread-safe on one Robot (they share the workspace).")
+      .def_static(
+          "panda", [] { return Robot(rclrc::Model::panda()); },
+          "The built-in Franka Emika Panda (same content as models/panda.yaml).")
+      .def_static(
+          "from_yaml", [](const std::string& path) { return Robot(rclrc::loadDhYaml(path)); },
+          py::arg("path"),
+          "Load a modified-DH (Craig) YAML model file. Raises rclrc.LoadError naming the file and field.")
+      .def_static(
+          "from_urdf",
+          [](const std::string& path, const std::string& root, const std::string& tip) {
+            if (&rclrc::loadUrdf == nullptr) notLinkedYet("rclrc.Robot.from_urdf (rclrc::loadUrdf)");
+            return Robot(rclrc::loadUrdf(path, root, tip));
+          },
+          py::arg("path"), py::arg("root"), py::arg("tip"),
+          "Load the chain from link `root` down to link `tip` of a URDF file (fixed joints merged).\n"
+          "Raises rclrc.LoadError naming the file, element and reason.")
+      .def_property_readonly("dof", &Robot::dof, "Number of joints n.")
+      .def_property_readonly(
+          "name", [](const Robot& r) { return r.model().name; }, "Model name.")
+      .def_property_readonly(
+          "home", [](const Robot& r) { return rclrc::VectorX(r.model().home); },
+          "Nominal posture (n), zeros when the model file gives none.")
+      .def_property_readonly(
+          "limits", [](const Robot& r) { return limitsDict(r.model().limits); },
+          "Joint limits as a dict with the keys among q_min, q_max, qd_max, qdd_max, tau_max that the model\n"
+          "gives (each an array of n), or None when it gives no limits.")
+      .def(
+          "parameters", [](const Robot& r) { return r.model().linkParameters(); },
+          "Link parameters [W_1; ...; W_n] (10n), W_i = [m, m c_x, m c_y, m c_z, J_xx, J_yy, J_zz, J_xy, "
+          "J_xz,\n"
+          "J_yz] in frame i about its origin.")
+      .def(
+          "friction_parameters", [](const Robot& r) { return r.model().frictionParameters(); },
+          "Friction parameters [f_v; f_c; f_o] (3n): all viscous, then all Coulomb, then all offsets.")
+      .def("rnea", &Robot::rnea, py::arg("q"), py::arg("qd"), py::arg("zeta"), py::arg("zetad"),
+           "Generalized RNEA: M(q) zetad + C(q, qd) zeta + G(q) (n), without friction.\n"
+           "With zeta = qd, zetad = qdd it is the rigid-body inverse dynamics.")
+      .def("inverse_dynamics", &Robot::inverseDynamics, py::arg("q"), py::arg("qd"), py::arg("qdd"),
+           "Joint torques M(q) qdd + C(q, qd) qd + G(q) + F(qd) (n), friction included.")
+      .def("mass_matrix", &Robot::massMatrix, py::arg("q"),
+           "Joint-space inertia matrix M(q) (n x n), by CRBA.")
+      .def("coriolis_matrix", &Robot::coriolisMatrix, py::arg("q"), py::arg("qd"),
+           "Christoffel-consistent Coriolis matrix C(q, qd) (n x n), with dM/dt = C + C^T.")
+      .def("gravity_torque", &Robot::gravityTorque, py::arg("q"), "Gravity torque G(q) (n).")
+      .def("friction_torque", &Robot::frictionTorque, py::arg("qd"),
+           "Friction torque F(qd) = f_v qd + f_c s(qd) + f_o (n).")
+      .def("forward_dynamics", &Robot::forwardDynamics, py::arg("q"), py::arg("qd"), py::arg("tau"),
+           "Joint accelerations M(q)^-1 (tau - C(q, qd) qd - G(q) - F(qd)) (n).")
+      .def("forward_kinematics", &Robot::forwardKinematics, py::arg("q"),
+           "Flange pose in frame 0 as a 4x4 homogeneous matrix.")
+      .def("frame_pose", &Robot::framePose, py::arg("q"), py::arg("i"),
+           "Pose of frame i (0..n; 0 is the base, identity) in frame 0 as a 4x4 homogeneous matrix.")
+      .def("jacobian", &Robot::jacobian, py::arg("q"),
+           "Flange geometric Jacobian (6 x n) in frame 0, angular rows first; the linear rows give the\n"
+           "velocity of the flange origin.")
+      .def(
+          "to_mjcf",
+          [](const Robot& r) {
+            if (&rclrc::toMjcf == nullptr) notLinkedYet("rclrc.Robot.to_mjcf (rclrc::toMjcf)");
+            return rclrc::toMjcf(r.model());
+          },
+          "MJCF (MuJoCo XML) text of the model: bodies, joints and inertias; friction is not exported.")
+      .def("__repr__", [](const Robot& r) {
+        return "<rclrc.Robot '" + r.model().name + "' with " + std::to_string(r.dof()) + " joints>";
+      });
+}
