@@ -1,0 +1,18 @@
+// main of rclrc_bench (all bench_*.cpp files register into it).
+#include <benchmark/benchmark.h>
+
+#include <string>
+
+#include "bench_common.hpp"
+#include "mjcf_model.hpp"
+
+int main(int argc, char** argv) {
+  benchmark::Initialize(&argc, argv);
+  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
+  benchmark::AddCustomContext("mjcf_source",
+                              rclrc::bench::haveRclrcToMjcf() ? "rclrc::toMjcf" : "bench-local");
+  benchmark::AddCustomContext("states_cycled", std::to_string(rclrc::bench::kNumStates));
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  return 0;
+}
