@@ -8,8 +8,7 @@ find_package(pybind11 2.10 CONFIG REQUIRED)
 file(GLOB RCLRC_PY_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 # NO_EXTRAS: no LTO (its serial-LTRANS linker warning) and no stripping; the module is thin glue.
 pybind11_add_module(rclrc_py NO_EXTRAS ${RCLRC_PY_SOURCES})
-set_target_properties(rclrc_py PROPERTIES OUTPUT_NAME rclrc LIBRARY_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}
-  INSTALL_RPATH ${CMAKE_INSTALL_FULL_LIBDIR})
+set_target_properties(rclrc_py PROPERTIES OUTPUT_NAME rclrc LIBRARY_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
 target_include_directories(rclrc_py PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(rclrc_py PRIVATE rclrc::rclrc)
 target_compile_options(rclrc_py PRIVATE ${RCLRC_WARNINGS})
@@ -23,6 +22,9 @@ else()
   set(_rclrc_py_dir lib/python${PYTHON_VERSION_MAJOR}.${PYTHON_VERSION_MINOR}/dist-packages)
 endif()
 set(RCLRC_PYTHON_INSTALL_DIR ${_rclrc_py_dir} CACHE STRING "Install directory of the Python module")
+# Relative RUNPATH to librclrc, so the install also works under `cmake --install --prefix`.
+file(RELATIVE_PATH _rclrc_py_to_lib /${RCLRC_PYTHON_INSTALL_DIR} /${CMAKE_INSTALL_LIBDIR})
+set_target_properties(rclrc_py PROPERTIES INSTALL_RPATH "$ORIGIN/${_rclrc_py_to_lib}")
 install(TARGETS rclrc_py LIBRARY DESTINATION ${RCLRC_PYTHON_INSTALL_DIR})
 
 if(RCLRC_BUILD_TESTS)
