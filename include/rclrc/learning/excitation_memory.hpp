@@ -1,0 +1,162 @@
+#pragma once
+// Excitation memory and data selection of RCLRC (paper eqs. (7), (9); NOTES §6, §10).
+//
+//   Θ_k = Σ_{window} T Φ_fᵀ Φ_f  (N×N),   N_k = Σ_{window} T Φ_fᵀ τ_f  (N),
+//   σ_k = λ_min(Θ_k);  if σ_k > σ_e:  (Θ_e, N_e, σ_e) ← (Θ_k, N_k, σ_k),
+//   ξ = N_e - Θ_e Ŵ once σ_e ≥ σ (interval excitation reached), else ξ = N_k - Θ_k Ŵ.
+//
+// The sliding window is kept as block sums, never as Φ_f samples (NOTES §6: a sample ring for τ_d = 30 s at
+// 1 kHz, n = 7, N = 64 would take 109 MB). See ExcitationMemory for the exact window and the numerics.
+#include <Eigen/Cholesky>
+#include <Eigen/Eigenvalues>
+#include <cstdint>
+
+#include "rclrc/spatial/spatial.hpp"
+
+namespace rclrc {
+
+/// λ_min of a symmetric matrix A in the three steps used by the data selection, each usable on its own:
+///  1. certifyAbove(A, s): LLT of A - s I. It succeeds iff (to rounding) λ_min(A) > s, and fails at the first
+///     non-positive pivot, so the common "no new maximum" case is cheap.
+///  2. refine(A, s) after a successful certifyAbove: shifted inverse iteration with the factor just computed,
+///     warm-started from the previous eigenvector. Since every eigenvalue exceeds s, it converges to λ_min,
+///     fast when s is just below λ_min (ratio (λ_1 - s)/(λ_2 - s)). The eigenvalue is read from the shifted
+///     Rayleigh quotient s + xᵀy/yᵀy (y = (A - sI)⁻¹x), which keeps the small difference λ_1 - s accurate.
+///     Stops when the residual ‖(A - sI)ŷ - δŷ‖ ≤ tolerance·(s + δ), at most max_iterations solves; if it
+///     does not converge, it falls back to a full eigenvalue solve (bounded cost, counted in fallbacks()).
+///  3. eigensolverMin(A): SelfAdjointEigenSolver, eigenvalues only (for the record and the fallback).
+/// Only the lower triangle of A is read by 1; 2 and 3 read the lower triangle too. No method allocates after
+/// construction (sizes must equal N).
+class MinEigenTracker {
+ public:
+  explicit MinEigenTracker(int N, int max_iterations = 20, double tolerance = 1e-10);
+
+  bool certifyAbove(const MatrixX& A, double shift) noexcept;
+  double refine(const MatrixX& A, double shift) noexcept;
+  double eigensolverMin(const MatrixX& A) noexcept;
+
+  /// Unit eigenvector estimate for λ_min from the last refine (the warm start of the next one).
+  const VectorX& eigenvector() const noexcept { return x_; }
+  int lastIterations() const noexcept { return last_iterations_; }
+  bool lastFellBack() const noexcept { return last_fell_back_; }
+  std::int64_t fallbacks() const noexcept { return fallbacks_; }
+  std::size_t memoryBytes() const noexcept;
+  void reset() noexcept;
+
+ private:
+  int max_iterations_;
+  double tolerance_;
+  Eigen::LLT<MatrixX, Eigen::Lower> llt_;
+  Eigen::SelfAdjointEigenSolver<MatrixX> eig_;
+  VectorX x_, y_;
+  int last_iterations_ = 0;
+  bool last_fell_back_ = false;
+  std::int64_t fallbacks_ = 0;
+};
+
+/// Sliding-window excitation matrix Θ and vector N with max-λ_min data selection.
+///
+/// Window. Samples are grouped in blocks of B = block_steps pushes. K = ⌊τ_d/(B T)⌋ (≥ 1, computed with a
+/// 1e-9 relative tolerance so that 30 s / (100 · 1 ms) gives 300). After a push the window holds the current
+/// block, with p ∈ [1, B] samples including this push, plus the last K-1 complete blocks; its length is
+/// L = (K-1)B + p samples, i.e. L T ∈ (K B T - B T, K B T] ⊆ (τ_d - 2BT, τ_d] (⊆ (τ_d - BT, τ_d] when τ_d is
+/// a multiple of B T). Until K-1 blocks have completed, the window holds every sample pushed since reset().
+/// windowSteps() returns L. B = 1 gives an exact sliding window of ⌊τ_d/T⌋ samples (and K-1 stored N×N
+/// blocks).
+///
+/// Storage. K-1 ring slots hold each complete block's sum (lower triangle of Θ packed, plus N), i.e.
+/// (K-1)(N(N+1)/2 + N) doubles: 5.1 MB for N = 64, τ_d = 30 s, T = 1 ms, B = 100. memoryBytes() is the total.
+///
+/// Numerics (no drift). The current block is accumulated from zero at each block start, so its rounding error
+/// is bounded by B samples. The sum S of the complete blocks in the window changes only at block boundaries
+/// (add the block just completed, subtract the block leaving), with Neumaier compensation (S, E): the error
+/// of S + E stays at ε‖S‖ plus ε² times the sum of all block magnitudes ever added, so it does not drift. Θ_k
+/// = (S + E) + C_current is assembled each push (O(N²)). A push does O(n N²) work, plus O(N²) at a block
+/// boundary, plus the check; never O(K N²).
+///
+/// Selection. At pushes whose count (since reset) is a multiple of check_every and whose accept flag is true,
+/// λ_min(Θ_k) > σ_e is certified by MinEigenTracker::certifyAbove and only then computed by refine; a new
+/// maximum replaces (Θ_e, N_e, σ_e) and increments selectionVersion(). So Θ_e is the argmax of λ_min over
+/// the checked, accepted steps (σ_e = 0, Θ_e = 0, N_e = 0 before the first selection).
+///
+/// State. push changes: the current block (C, c, fill), at block boundaries S, E, the ring slot and its
+/// cursor, Θ_k, N_k, the counters, and on selection Θ_e, N_e, σ_e, the version and the tracker's warm start.
+/// The object is copyable; copy-assignment between memories of equal sizes (a snapshot and its restore) does
+/// not allocate and costs a memcpy of memoryBytes().
+class ExcitationMemory {
+ public:
+  struct Options {
+    double dt = 1e-3;          ///< sample period T (s)
+    double window = 30.0;      ///< τ_d (s)
+    int block_steps = 100;     ///< B: window granularity in pushes
+    double sigma = 0.0;        ///< IE threshold σ ≥ 0: excited() once σ_e ≥ σ (and a selection exists)
+    int check_every = 1;       ///< λ_min check decimation (1 = every push)
+    int max_iterations = 20;   ///< inverse-iteration cap (then eigensolver fallback)
+    double tolerance = 1e-10;  ///< inverse-iteration relative residual tolerance
+  };
+
+  /// n ≥ 1 rows of Φ_f, N ≥ 1 parameters. Throws std::invalid_argument naming the bad option.
+  ExcitationMemory(int n, int N, const Options& options);
+
+  /// Add one sample: Φ_f (n×N), τ_f (n). accept = false skips the data selection for this push (the
+  /// controller passes false at low ‖q̇‖, NOTES §10); the window is updated regardless.
+  /// Returns true iff Θ_e was replaced. Inputs are not checked (assert only): validate before calling.
+  bool push(const Eigen::Ref<const MatrixX>& Phi_f, const Eigen::Ref<const VectorX>& tau_f,
+            bool accept = true) noexcept;
+
+  /// out = ξ = N_e - Θ_e Ŵ if excited(), else N_k - Θ_k Ŵ (eq. (9)); out has size N.
+  void xi(const Eigen::Ref<const VectorX>& W_hat, Eigen::Ref<VectorX> out) const noexcept;
+  bool excited() const noexcept { return version_ > 0 && sigma_e_ >= opt_.sigma; }
+
+  const MatrixX& theta() const noexcept { return theta_; }     ///< Θ_k (N×N, both triangles)
+  const VectorX& n() const noexcept { return nvec_; }          ///< N_k (N)
+  const MatrixX& thetaE() const noexcept { return theta_e_; }  ///< Θ_e (N×N, both triangles)
+  const VectorX& nE() const noexcept { return n_e_; }          ///< N_e (N)
+  double sigmaE() const noexcept { return sigma_e_; }          ///< σ_e = λ_min(Θ_e)
+  std::int64_t selectionVersion() const noexcept { return version_; }
+
+  /// (Θ_e + reg I)⁻¹ N_e, the least-squares fixed point of the stored data (NOTES §10 diagnostic).
+  /// Not real-time: allocates (LDLT).
+  void leastSquaresEstimate(Eigen::Ref<VectorX> out, double reg = 0.0) const;
+
+  /// Back to the state after construction.
+  void reset() noexcept;
+
+  int rows() const noexcept { return n_; }
+  int params() const noexcept { return N_; }
+  const Options& options() const noexcept { return opt_; }
+  int blocks() const noexcept { return K_; }  ///< K
+  int windowSteps() const noexcept;           ///< L, samples in the current window
+  std::int64_t pushes() const noexcept { return pushes_; }
+  std::int64_t checks() const noexcept { return checks_; }        ///< λ_min checks run
+  std::int64_t certified() const noexcept { return certified_; }  ///< checks whose LLT succeeded
+  const MinEigenTracker& tracker() const noexcept { return tracker_; }
+  std::size_t memoryBytes() const noexcept;
+
+ private:
+  void closeBlock() noexcept;
+  void compensatedAdd(const double* packed, double sign) noexcept;
+
+  int n_, N_;
+  Options opt_;
+  int K_ = 1;
+  int packed_size_ = 0;  // N(N+1)/2 + N doubles per ring slot
+  VectorX ring_;         // (K-1) slots
+  int ring_count_ = 0;   // complete blocks stored (≤ K-1)
+  int ring_oldest_ = 0;  // slot of the oldest block once the ring is full
+  int fill_ = 0;         // samples in the current block
+  MatrixX C_;            // current block Θ (lower triangle)
+  VectorX c_;            // current block N
+  MatrixX S_, E_;        // complete blocks: sum and Neumaier compensation (lower triangle)
+  VectorX s_, e_;
+  MatrixX theta_;
+  VectorX nvec_;
+  MatrixX theta_e_;
+  VectorX n_e_;
+  double sigma_e_ = 0.0;
+  std::int64_t version_ = 0;
+  std::int64_t pushes_ = 0, checks_ = 0, certified_ = 0;
+  MinEigenTracker tracker_;
+};
+
+}  // namespace rclrc

@@ -1,0 +1,241 @@
+// Excitation memory and data selection (paper eqs. (7), (9); NOTES §6).
+#include "rclrc/learning/excitation_memory.hpp"
+
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+#include <string>
+
+namespace rclrc {
+
+namespace {
+
+[[noreturn]] void badOption(const std::string& what) {
+  throw std::invalid_argument("ExcitationMemory: " + what);
+}
+
+}  // namespace
+
+// ---------------------------------------------------------------------------------------------------------
+// MinEigenTracker
+
+MinEigenTracker::MinEigenTracker(int N, int max_iterations, double tolerance)
+    : max_iterations_(max_iterations), tolerance_(tolerance), llt_(N), eig_(N), x_(N), y_(N) {
+  if (N < 1) throw std::invalid_argument("MinEigenTracker: N must be >= 1, got " + std::to_string(N));
+  if (max_iterations < 1)
+    throw std::invalid_argument("MinEigenTracker: max_iterations must be >= 1, got " +
+                                std::to_string(max_iterations));
+  if (!(tolerance > 0.0))
+    throw std::invalid_argument("MinEigenTracker: tolerance must be positive, got " +
+                                std::to_string(tolerance));
+  reset();
+}
+
+void MinEigenTracker::reset() noexcept {
+  x_.setConstant(1.0 / std::sqrt(static_cast<double>(x_.size())));
+  y_.setZero();
+  last_iterations_ = 0;
+  last_fell_back_ = false;
+  fallbacks_ = 0;
+}
+
+bool MinEigenTracker::certifyAbove(const MatrixX& A, double shift) noexcept {
+  assert(A.rows() == x_.size() && A.cols() == x_.size());
+  llt_.compute(A - shift * MatrixX::Identity(A.rows(), A.cols()));
+  return llt_.info() == Eigen::Success;
+}
+
+double MinEigenTracker::refine(const MatrixX& A, double shift) noexcept {
+  // Power iteration on (A - sI)^{-1}, whose dominant eigenvalue is 1/(λ_min - s) since A - sI > 0.
+  last_fell_back_ = false;
+  for (int it = 1; it <= max_iterations_; ++it) {
+    y_ = x_;
+    llt_.solveInPlace(y_);
+    const double yy = y_.squaredNorm();
+    const double delta = x_.dot(y_) / yy;  // Rayleigh quotient of A - sI at y: λ_min - s, from above
+    const double lambda = shift + delta;
+    // Residual of (A - sI) at ŷ = y/‖y‖: (A - sI)ŷ = x/‖y‖, so r = (x - δ y)/‖y‖; |δ - (λ_min - s)| ≤ ‖r‖.
+    const double ynorm = std::sqrt(yy);
+    double r2 = 0.0;
+    for (Eigen::Index i = 0; i < x_.size(); ++i) {
+      const double ri = x_[i] - delta * y_[i];
+      r2 += ri * ri;
+    }
+    x_ = y_ / ynorm;
+    last_iterations_ = it;
+    if (!std::isfinite(lambda)) break;
+    if (std::sqrt(r2) / ynorm <= tolerance_ * std::abs(lambda)) return lambda;
+  }
+  // Not converged (clustered λ_min or a poor start): full solve, bounded cost.
+  last_fell_back_ = true;
+  ++fallbacks_;
+  if (!x_.allFinite()) x_.setConstant(1.0 / std::sqrt(static_cast<double>(x_.size())));
+  return eigensolverMin(A);
+}
+
+double MinEigenTracker::eigensolverMin(const MatrixX& A) noexcept {
+  eig_.compute(A, Eigen::EigenvaluesOnly);
+  return eig_.info() == Eigen::Success ? eig_.eigenvalues()[0] : -std::numeric_limits<double>::infinity();
+}
+
+std::size_t MinEigenTracker::memoryBytes() const noexcept {
+  const std::size_t N = static_cast<std::size_t>(x_.size());
+  // LLT factor (N²); eigensolver: eigenvector workspace N², eigenvalues, subdiagonal, Householder
+  // coefficients.
+  return sizeof(*this) + sizeof(double) * (2 * N * N + 5 * N);
+}
+
+// ---------------------------------------------------------------------------------------------------------
+// ExcitationMemory
+
+ExcitationMemory::ExcitationMemory(int n, int N, const Options& options)
+    : n_(n), N_(N), opt_(options), tracker_(N > 0 ? N : 1, options.max_iterations, options.tolerance) {
+  if (n < 1) badOption("n must be >= 1, got " + std::to_string(n));
+  if (N < 1) badOption("N must be >= 1, got " + std::to_string(N));
+  if (!(opt_.dt > 0.0) || !std::isfinite(opt_.dt))
+    badOption("dt must be positive, got " + std::to_string(opt_.dt));
+  if (!(opt_.window > 0.0) || !std::isfinite(opt_.window))
+    badOption("window must be positive, got " + std::to_string(opt_.window));
+  if (opt_.block_steps < 1) badOption("block_steps must be >= 1, got " + std::to_string(opt_.block_steps));
+  if (opt_.check_every < 1) badOption("check_every must be >= 1, got " + std::to_string(opt_.check_every));
+  if (!(opt_.sigma >= 0.0) || !std::isfinite(opt_.sigma))
+    badOption("sigma must be >= 0, got " + std::to_string(opt_.sigma));
+  const double blocks = opt_.window / (opt_.block_steps * opt_.dt);
+  if (!(blocks * (1.0 + 1e-9) >= 1.0))
+    badOption("window (" + std::to_string(opt_.window) + " s) is shorter than one block (" +
+              std::to_string(opt_.block_steps) + " x " + std::to_string(opt_.dt) + " s)");
+  if (blocks > 1e9) badOption("window / (block_steps * dt) is too large");
+  K_ = static_cast<int>(std::floor(blocks * (1.0 + 1e-9)));
+  packed_size_ = N * (N + 1) / 2 + N;
+  ring_.resize(static_cast<Eigen::Index>(K_ - 1) * packed_size_);
+  C_.resize(N, N);
+  S_.resize(N, N);
+  E_.resize(N, N);
+  theta_.resize(N, N);
+  theta_e_.resize(N, N);
+  c_.resize(N);
+  s_.resize(N);
+  e_.resize(N);
+  nvec_.resize(N);
+  n_e_.resize(N);
+  reset();
+}
+
+void ExcitationMemory::reset() noexcept {
+  ring_.setZero();
+  ring_count_ = 0;
+  ring_oldest_ = 0;
+  fill_ = 0;
+  C_.setZero();
+  S_.setZero();
+  E_.setZero();
+  theta_.setZero();
+  theta_e_.setZero();
+  c_.setZero();
+  s_.setZero();
+  e_.setZero();
+  nvec_.setZero();
+  n_e_.setZero();
+  sigma_e_ = 0.0;
+  version_ = 0;
+  pushes_ = checks_ = certified_ = 0;
+  tracker_.reset();
+}
+
+int ExcitationMemory::windowSteps() const noexcept {
+  return ring_count_ * opt_.block_steps + fill_;
+}
+
+void ExcitationMemory::compensatedAdd(const double* packed, double sign) noexcept {
+  // Neumaier summation, element-wise: (S, E) += sign * block.
+  auto add = [](double& s, double& e, double x) {
+    const double t = s + x;
+    e += std::abs(s) >= std::abs(x) ? (s - t) + x : (x - t) + s;
+    s = t;
+  };
+  for (int j = 0; j < N_; ++j) {
+    double* s = S_.col(j).data();
+    double* e = E_.col(j).data();
+    for (int i = j; i < N_; ++i) add(s[i], e[i], sign * *packed++);
+  }
+  for (int i = 0; i < N_; ++i) add(s_[i], e_[i], sign * *packed++);
+}
+
+void ExcitationMemory::closeBlock() noexcept {
+  const int R = K_ - 1;  // ring slots for complete blocks
+  if (R > 0) {
+    int slot = 0;
+    if (ring_count_ == R) {
+      slot = ring_oldest_;
+      compensatedAdd(ring_.data() + static_cast<Eigen::Index>(slot) * packed_size_, -1.0);
+      ring_oldest_ = (ring_oldest_ + 1) % R;
+    } else {
+      slot = ring_count_++;
+    }
+    double* p = ring_.data() + static_cast<Eigen::Index>(slot) * packed_size_;
+    for (int j = 0; j < N_; ++j) {
+      Eigen::Map<VectorX>(p, N_ - j) = C_.col(j).tail(N_ - j);
+      p += N_ - j;
+    }
+    Eigen::Map<VectorX>(p, N_) = c_;
+    compensatedAdd(ring_.data() + static_cast<Eigen::Index>(slot) * packed_size_, 1.0);
+  }
+  C_.setZero();
+  c_.setZero();
+  fill_ = 0;
+}
+
+bool ExcitationMemory::push(const Eigen::Ref<const MatrixX>& Phi_f, const Eigen::Ref<const VectorX>& tau_f,
+                            bool accept) noexcept {
+  assert(Phi_f.rows() == n_ && Phi_f.cols() == N_ && tau_f.size() == n_);
+  if (fill_ == opt_.block_steps) closeBlock();
+  // Current block: C += T Φ_fᵀ Φ_f (lower triangle), c += T Φ_fᵀ τ_f (eq. (7), rectangle rule).
+  C_.selfadjointView<Eigen::Lower>().rankUpdate(Phi_f.transpose(), opt_.dt);
+  c_.noalias() += opt_.dt * (Phi_f.transpose() * tau_f);
+  ++fill_;
+  ++pushes_;
+  // Θ_k = (S + E) + C, both triangles.
+  for (int j = 0; j < N_; ++j) {
+    const int m = N_ - j;
+    theta_.col(j).tail(m) = (S_.col(j).tail(m) + E_.col(j).tail(m)) + C_.col(j).tail(m);
+    theta_.row(j).tail(m - 1) = theta_.col(j).tail(m - 1).transpose();
+  }
+  nvec_ = (s_ + e_) + c_;
+
+  if (!accept || pushes_ % opt_.check_every != 0) return false;
+  // Data selection (eq. (9)): keep Θ_k if λ_min(Θ_k) > σ_e. Certify first (cheap on failure).
+  ++checks_;
+  if (!tracker_.certifyAbove(theta_, sigma_e_)) return false;
+  ++certified_;
+  const double sigma = tracker_.refine(theta_, sigma_e_);
+  if (!(sigma > sigma_e_)) return false;
+  theta_e_ = theta_;
+  n_e_ = nvec_;
+  sigma_e_ = sigma;
+  ++version_;
+  return true;
+}
+
+void ExcitationMemory::xi(const Eigen::Ref<const VectorX>& W_hat, Eigen::Ref<VectorX> out) const noexcept {
+  assert(W_hat.size() == N_ && out.size() == N_);
+  const bool e = excited();
+  out = e ? n_e_ : nvec_;
+  out.noalias() -= (e ? theta_e_ : theta_) * W_hat;
+}
+
+void ExcitationMemory::leastSquaresEstimate(Eigen::Ref<VectorX> out, double reg) const {
+  if (out.size() != N_)
+    throw std::invalid_argument("leastSquaresEstimate: out has size " + std::to_string(out.size()) +
+                                ", expected " + std::to_string(N_));
+  const MatrixX A = theta_e_ + reg * MatrixX::Identity(N_, N_);
+  out = A.ldlt().solve(n_e_);
+}
+
+std::size_t ExcitationMemory::memoryBytes() const noexcept {
+  const auto bytes = [](const auto& m) { return sizeof(double) * static_cast<std::size_t>(m.size()); };
+  return sizeof(*this) - sizeof(tracker_) + tracker_.memoryBytes() + bytes(ring_) + bytes(C_) + bytes(c_) +
+         bytes(S_) + bytes(E_) + bytes(s_) + bytes(e_) + bytes(theta_) + bytes(nvec_) + bytes(theta_e_) +
+         bytes(n_e_);
+}
+
+}  // namespace rclrc
