@@ -26,10 +26,10 @@ inline void jointTransform(const Joint& joint, double q, Transform& X) {
 }
 
 /// Shared generalized RNEA. gravity_on = false drops G (used for C(q, q̇) columns).
-void rneaImpl(const Model& model, Data& data, const VectorX& qd, const VectorX& zeta, const VectorX& zetad,
+void rneaImpl(const Model& model, Data& data, const VecIn& qd, const VecIn& zeta, const VecIn& zetad,
               bool gravity_on) {
   const int n = data.n;
-  const bool same = (&zeta == &qd) || zeta == qd;
+  const bool same = (zeta.data() == qd.data()) || zeta == qd;
   Vec6 a0 = Vec6::Zero();
   if (gravity_on) a0.tail<3>() = -model.gravity;  // base "accelerates up" (NOTES E5)
   for (int i = 0; i < n; ++i) {
@@ -62,34 +62,34 @@ void rneaImpl(const Model& model, Data& data, const VectorX& qd, const VectorX& 
   }
 }
 
-void updateJointTransforms(const Model& model, Data& data, const VectorX& q) {
+void updateJointTransforms(const Model& model, Data& data, const VecIn& q) {
   for (int i = 0; i < data.n; ++i) jointTransform(model.joints[i], q[i], data.X_up[i]);
 }
 
 }  // namespace
 
-void computeJointTransforms(const Model& model, const VectorX& q, std::vector<Transform>& X_up) {
+void computeJointTransforms(const Model& model, const VecIn& q, std::vector<Transform>& X_up) {
   assert(q.size() == model.dof() && static_cast<int>(X_up.size()) == model.dof());
   for (int i = 0; i < model.dof(); ++i) jointTransform(model.joints[i], q[i], X_up[i]);
 }
 
 
-void forwardKinematics(const Model& model, Data& data, const VectorX& q) {
+void forwardKinematics(const Model& model, Data& data, const VecIn& q) {
   assert(q.size() == data.n);
   updateJointTransforms(model, data, q);
   for (int i = 0; i < data.n; ++i) data.X_0i[i] = i == 0 ? data.X_up[0] : data.X_up[i] * data.X_0i[i - 1];
   data.X_0f = model.X_flange * data.X_0i[data.n - 1];
 }
 
-const VectorX& rnea(const Model& model, Data& data, const VectorX& q, const VectorX& qd, const VectorX& zeta,
-                    const VectorX& zetad) {
+const VectorX& rnea(const Model& model, Data& data, const VecIn& q, const VecIn& qd, const VecIn& zeta,
+                    const VecIn& zetad) {
   assert(q.size() == data.n && qd.size() == data.n && zeta.size() == data.n && zetad.size() == data.n);
   updateJointTransforms(model, data, q);
   rneaImpl(model, data, qd, zeta, zetad, true);
   return data.tau;
 }
 
-const VectorX& frictionTorque(const Model& model, Data& data, const VectorX& qd) {
+const VectorX& frictionTorque(const Model& model, Data& data, const VecIn& qd) {
   assert(qd.size() == data.n);
   const FrictionModel& fr = model.friction;
   for (int j = 0; j < data.n; ++j)
@@ -97,14 +97,14 @@ const VectorX& frictionTorque(const Model& model, Data& data, const VectorX& qd)
   return data.friction;
 }
 
-const VectorX& inverseDynamics(const Model& model, Data& data, const VectorX& q, const VectorX& qd,
-                               const VectorX& qdd) {
+const VectorX& inverseDynamics(const Model& model, Data& data, const VecIn& q, const VecIn& qd,
+                               const VecIn& qdd) {
   rnea(model, data, q, qd, qd, qdd);
   data.tau += frictionTorque(model, data, qd);
   return data.tau;
 }
 
-const VectorX& gravityTorque(const Model& model, Data& data, const VectorX& q) {
+const VectorX& gravityTorque(const Model& model, Data& data, const VecIn& q) {
   assert(q.size() == data.n);
   updateJointTransforms(model, data, q);
   data.tmp_n.setZero();
@@ -113,7 +113,7 @@ const VectorX& gravityTorque(const Model& model, Data& data, const VectorX& q) {
   return data.g;
 }
 
-const MatrixX& crba(const Model& model, Data& data, const VectorX& q) {
+const MatrixX& crba(const Model& model, Data& data, const VecIn& q) {
   assert(q.size() == data.n);
   const int n = data.n;
   updateJointTransforms(model, data, q);
@@ -130,7 +130,7 @@ const MatrixX& crba(const Model& model, Data& data, const VectorX& q) {
   return data.M;
 }
 
-const MatrixX& coriolisMatrix(const Model& model, Data& data, const VectorX& q, const VectorX& qd) {
+const MatrixX& coriolisMatrix(const Model& model, Data& data, const VecIn& q, const VecIn& qd) {
   assert(q.size() == data.n && qd.size() == data.n);
   updateJointTransforms(model, data, q);
   // Column j of C is the generalized RNEA with ζ = e_j, ζ̇ = 0 and no gravity. data.g serves as ζ̇ = 0
@@ -147,8 +147,8 @@ const MatrixX& coriolisMatrix(const Model& model, Data& data, const VectorX& q, 
   return data.C;
 }
 
-const VectorX& forwardDynamics(const Model& model, Data& data, const VectorX& q, const VectorX& qd,
-                               const VectorX& tau) {
+const VectorX& forwardDynamics(const Model& model, Data& data, const VecIn& q, const VecIn& qd,
+                               const VecIn& tau) {
   assert(tau.size() == data.n);
   crba(model, data, q);  // also updates X_up
   data.tmp_n.setZero();
@@ -159,12 +159,12 @@ const VectorX& forwardDynamics(const Model& model, Data& data, const VectorX& q,
   return data.qdd;
 }
 
-double kineticEnergy(const Model& model, Data& data, const VectorX& q, const VectorX& qd) {
+double kineticEnergy(const Model& model, Data& data, const VecIn& q, const VecIn& qd) {
   crba(model, data, q);
   return 0.5 * qd.dot(data.M * qd);
 }
 
-double potentialEnergy(const Model& model, Data& data, const VectorX& q) {
+double potentialEnergy(const Model& model, Data& data, const VecIn& q) {
   forwardKinematics(model, data, q);
   double U = 0.0;
   for (int i = 0; i < data.n; ++i) {
@@ -175,7 +175,7 @@ double potentialEnergy(const Model& model, Data& data, const VectorX& q) {
   return U;
 }
 
-void flangeJacobian(const Model& model, Data& data, const VectorX& q, const VectorX& qd) {
+void flangeJacobian(const Model& model, Data& data, const VecIn& q, const VecIn& qd) {
   forwardKinematics(model, data, q);
   const Vec3 p_f = data.X_0f.translation();
   for (int i = 0; i < data.n; ++i) {

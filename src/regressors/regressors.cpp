@@ -36,12 +36,12 @@ inline Mat6x10 crossForceK(const Vec6& m, const Mat6x10& K) {
 
 }  // namespace
 
-const MatrixX& regressor(const Model& model, RegressorData& rd, const VectorX& q, const VectorX& qd,
-                         const VectorX& zeta, const VectorX& zetad) {
+const MatrixX& regressor(const Model& model, RegressorData& rd, const VecIn& q, const VecIn& qd,
+                         const VecIn& zeta, const VecIn& zetad) {
   const int n = rd.n;
   assert(q.size() == n && qd.size() == n && zeta.size() == n && zetad.size() == n);
   computeJointTransforms(model, q, rd.X_up);
-  const bool same = (&zeta == &qd) || zeta == qd;
+  const bool same = (zeta.data() == qd.data()) || zeta == qd;
   Vec6 a0 = Vec6::Zero();
   a0.tail<3>() = -model.gravity;
   for (int i = 0; i < n; ++i) {
@@ -69,7 +69,7 @@ const MatrixX& regressor(const Model& model, RegressorData& rd, const VectorX& q
   return rd.Y;
 }
 
-void momentumRegressors(const Model& model, RegressorData& rd, const VectorX& q, const VectorX& qd) {
+void momentumRegressors(const Model& model, RegressorData& rd, const VecIn& q, const VecIn& qd) {
   const int n = rd.n;
   assert(q.size() == n && qd.size() == n);
   computeJointTransforms(model, q, rd.X_up);
@@ -102,7 +102,7 @@ void momentumRegressors(const Model& model, RegressorData& rd, const VectorX& q,
   }
 }
 
-const MatrixX& gravityRegressor(const Model& model, RegressorData& rd, const VectorX& q) {
+const MatrixX& gravityRegressor(const Model& model, RegressorData& rd, const VecIn& q) {
   const int n = rd.n;
   assert(q.size() == n);
   computeJointTransforms(model, q, rd.X_up);
@@ -118,7 +118,7 @@ const MatrixX& gravityRegressor(const Model& model, RegressorData& rd, const Vec
   return rd.YG;
 }
 
-const MatrixX& frictionRegressor(const Model& model, RegressorData& rd, const VectorX& qd) {
+const MatrixX& frictionRegressor(const Model& model, RegressorData& rd, const VecIn& qd) {
   const int n = rd.n;
   assert(qd.size() == n);
   for (int j = 0; j < n; ++j) {

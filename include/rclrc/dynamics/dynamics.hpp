@@ -7,43 +7,43 @@
 namespace rclrc {
 
 /// X_{i-1}^i(q_i) = X_J(q_i) X_tree_i for every joint into X_up (size n, preallocated).
-void computeJointTransforms(const Model& model, const VectorX& q, std::vector<Transform>& X_up);
+void computeJointTransforms(const Model& model, const VecIn& q, std::vector<Transform>& X_up);
 
 /// Joint transforms X_up, frame poses X_0i and the flange pose X_0f.
-void forwardKinematics(const Model& model, Data& data, const VectorX& q);
+void forwardKinematics(const Model& model, Data& data, const VecIn& q);
 
 /// Generalized recursive Newton–Euler: data.tau = M(q) zetad + C(q, qd) zeta + G(q) (no friction).
 /// With zeta = qd and zetad = qdd this is the usual inverse dynamics.
-const VectorX& rnea(const Model& model, Data& data, const VectorX& q, const VectorX& qd, const VectorX& zeta,
-                    const VectorX& zetad);
+const VectorX& rnea(const Model& model, Data& data, const VecIn& q, const VecIn& qd, const VecIn& zeta,
+                    const VecIn& zetad);
 
 /// data.friction = F(q̇) = f_v q̇ + f_c s(q̇) + f_o.
-const VectorX& frictionTorque(const Model& model, Data& data, const VectorX& qd);
+const VectorX& frictionTorque(const Model& model, Data& data, const VecIn& qd);
 
 /// data.tau = M q̈ + C q̇ + G + F(q̇).
-const VectorX& inverseDynamics(const Model& model, Data& data, const VectorX& q, const VectorX& qd,
-                               const VectorX& qdd);
+const VectorX& inverseDynamics(const Model& model, Data& data, const VecIn& q, const VecIn& qd,
+                               const VecIn& qdd);
 
 /// data.g = G(q).
-const VectorX& gravityTorque(const Model& model, Data& data, const VectorX& q);
+const VectorX& gravityTorque(const Model& model, Data& data, const VecIn& q);
 
 /// data.M = M(q) by the composite rigid body algorithm (both triangles filled).
-const MatrixX& crba(const Model& model, Data& data, const VectorX& q);
+const MatrixX& crba(const Model& model, Data& data, const VecIn& q);
 
 /// data.C = C(q, q̇), the Christoffel-consistent factorization (Ṁ = C + Cᵀ).
-const MatrixX& coriolisMatrix(const Model& model, Data& data, const VectorX& q, const VectorX& qd);
+const MatrixX& coriolisMatrix(const Model& model, Data& data, const VecIn& q, const VecIn& qd);
 
 /// data.qdd = M(q)^{-1} (tau - C q̇ - G - F(q̇)). Uses data.M, data.M_llt.
-const VectorX& forwardDynamics(const Model& model, Data& data, const VectorX& q, const VectorX& qd,
-                               const VectorX& tau);
+const VectorX& forwardDynamics(const Model& model, Data& data, const VecIn& q, const VecIn& qd,
+                               const VecIn& tau);
 
 /// Kinetic energy ½ q̇ᵀ M q̇ and potential energy -Σ m_i gᵀ p_com,i (for energy tests).
-double kineticEnergy(const Model& model, Data& data, const VectorX& q, const VectorX& qd);
-double potentialEnergy(const Model& model, Data& data, const VectorX& q);
+double kineticEnergy(const Model& model, Data& data, const VecIn& q, const VecIn& qd);
+double potentialEnergy(const Model& model, Data& data, const VecIn& q);
 
 /// Flange geometric Jacobian data.J (6 x n, angular rows first, frame 0) and data.Jdot_qd.
 /// Calls forwardKinematics.
-void flangeJacobian(const Model& model, Data& data, const VectorX& q, const VectorX& qd);
+void flangeJacobian(const Model& model, Data& data, const VecIn& q, const VecIn& qd);
 
 /// Pose of the flange in frame 0 as a 4x4 homogeneous matrix (after forwardKinematics).
 Eigen::Matrix4d flangePose(const Data& data);

@@ -25,17 +25,17 @@ struct RegressorData {
 
 /// Φ(q, q̇, ζ, ζ̇) into rd.Y, with the Christoffel-consistent body block
 /// F_i = K(u̇_i) + ½[crf(v_i) K(u_i) + crf(u_i) K(v_i) − K(v_i × u_i)] (NOTES §3, E7).
-const MatrixX& regressor(const Model& model, RegressorData& rd, const VectorX& q, const VectorX& qd,
-                         const VectorX& zeta, const VectorX& zetad);
+const MatrixX& regressor(const Model& model, RegressorData& rd, const VecIn& q, const VecIn& qd,
+                         const VecIn& zeta, const VecIn& zetad);
 
 /// Φ1 (M q̇), Φ2 (Cᵀ q̇) and Φ_G (G) into rd.Y1, rd.Y2, rd.YG from one forward and one backward sweep.
-void momentumRegressors(const Model& model, RegressorData& rd, const VectorX& q, const VectorX& qd);
+void momentumRegressors(const Model& model, RegressorData& rd, const VecIn& q, const VecIn& qd);
 
 /// Φ_G(q) alone into rd.YG.
-const MatrixX& gravityRegressor(const Model& model, RegressorData& rd, const VectorX& q);
+const MatrixX& gravityRegressor(const Model& model, RegressorData& rd, const VecIn& q);
 
 /// Φ_fric(q̇) = [diag(q̇), diag(s(q̇)), I] into rd.Yfric, s = the model's Coulomb shape (sign or tanh).
-const MatrixX& frictionRegressor(const Model& model, RegressorData& rd, const VectorX& qd);
+const MatrixX& frictionRegressor(const Model& model, RegressorData& rd, const VecIn& qd);
 
 /// zᵀ K(x) (a 1 × 10 row): the parameter coefficients of the scalar zᵀ I(W) x.
 inline Eigen::Matrix<double, 1, 10> inertiaRegressorRow(const Vec6& z, const Vec6& x) {

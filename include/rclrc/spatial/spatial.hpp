@@ -16,6 +16,8 @@ using Vec10 = Eigen::Matrix<double, 10, 1>;
 using Mat6x10 = Eigen::Matrix<double, 6, 10>;
 using VectorX = Eigen::VectorXd;
 using MatrixX = Eigen::MatrixXd;
+/// Read-only view of a vector argument: binds to a VectorX (or a block of one) without copying.
+using VecIn = Eigen::Ref<const VectorX>;
 
 /// a^ : the 3x3 cross-product matrix, a^ b = a x b.
 inline Mat3 skew(const Vec3& a) {
