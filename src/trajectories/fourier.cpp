@@ -1,0 +1,188 @@
+#include "rclrc/trajectories/fourier.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <random>
+#include <stdexcept>
+#include <string>
+#include <utility>
+
+#include "rclrc/trajectories/common.hpp"
+
+namespace rclrc {
+
+namespace {
+
+// Envelope e(t) of the class comment and its derivatives.
+Smoothstep envelope(double t, double T, double Tr) noexcept {
+  if (t <= 0.0 || t >= T) return {0.0, 0.0, 0.0};
+  if (Tr <= 0.0) return {1.0, 0.0, 0.0};
+  if (t < Tr) {
+    const Smoothstep s = smoothstep5(t / Tr);
+    return {s.s, s.ds / Tr, s.dds / (Tr * Tr)};
+  }
+  if (t > T - Tr) {
+    const Smoothstep s = smoothstep5((T - t) / Tr);
+    return {s.s, -s.ds / Tr, s.dds / (Tr * Tr)};
+  }
+  return {1.0, 0.0, 0.0};
+}
+
+}  // namespace
+
+FourierTrajectory::FourierTrajectory(VectorX rest, VectorX offset, MatrixX a, MatrixX b, double omega_f,
+                                     double duration, double ramp)
+    : rest_(std::move(rest)),
+      offset_(std::move(offset)),
+      a_(std::move(a)),
+      b_(std::move(b)),
+      omega_(omega_f),
+      duration_(duration),
+      ramp_(ramp) {
+  const auto n = rest_.size();
+  if (offset_.size() != n || a_.rows() != n || b_.rows() != n || b_.cols() != a_.cols())
+    throw std::invalid_argument("FourierTrajectory: expected offset (" + std::to_string(n) + "), a and b (" +
+                                std::to_string(n) + " x H) of equal sizes");
+  if (!(omega_ > 0.0) || !(duration_ > 0.0) || ramp_ < 0.0 || 2.0 * ramp_ > duration_)
+    throw std::invalid_argument("FourierTrajectory: need omega_f > 0, duration > 0, 0 <= ramp <= duration/2");
+}
+
+void FourierTrajectory::evaluate(double t, VectorX& q, VectorX& qd, VectorX& qdd) const noexcept {
+  const Smoothstep e = envelope(t, duration_, ramp_);
+  q = rest_;
+  qd.setZero();
+  qdd.setZero();
+  if (e.s == 0.0 && e.ds == 0.0 && e.dds == 0.0) return;
+  // qd, qdd first hold Δ̇, Δ̈; q - rest holds c + Δ.
+  VectorX& x = q;
+  x = offset_;
+  for (Eigen::Index l = 0; l < a_.cols(); ++l) {
+    const double wl = omega_ * static_cast<double>(l + 1);
+    const double s = std::sin(wl * t), c = std::cos(wl * t);
+    x += (s / wl) * a_.col(l) - (c / wl) * b_.col(l);
+    qd += c * a_.col(l) + s * b_.col(l);
+    qdd += (-wl * s) * a_.col(l) + (wl * c) * b_.col(l);
+  }
+  // q = r + e x, q̇ = ė x + e ẋ, q̈ = ë x + 2 ė ẋ + e ẍ.
+  qdd = e.dds * x + 2.0 * e.ds * qd + e.s * qdd;
+  qd = e.ds * x + e.s * qd;
+  q = rest_ + e.s * x;
+}
+
+void FourierTrajectory::scaleJoint(int j, double k) {
+  offset_[j] *= k;
+  a_.row(j) *= k;
+  b_.row(j) *= k;
+}
+
+double minRmsVelocityScore(const FourierTrajectory& trajectory) {
+  const int n = trajectory.dof();
+  VectorX q(n), qd(n), qdd(n), sum = VectorX::Zero(n);
+  const long K = std::lround(trajectory.duration() / 0.01);
+  for (long k = 0; k <= K; ++k) {
+    trajectory.evaluate(0.01 * static_cast<double>(k), q, qd, qdd);
+    sum += qd.cwiseAbs2();
+  }
+  return std::sqrt(sum.minCoeff() / static_cast<double>(K + 1));
+}
+
+ExcitationDesign designExcitingTrajectory(const Model& model, const ExcitationOptions& o,
+                                          const ExcitationScorer& scorer) {
+  const int n = model.dof();
+  const JointLimits& L = model.limits;
+  if (!L.hasPosition() || !L.hasVelocity() || !L.hasAcceleration())
+    throw std::invalid_argument("designExcitingTrajectory: model '" + model.name +
+                                "' needs position, velocity and acceleration limits");
+  if (o.candidates < 1 || o.harmonics < 1 || !(o.check_dt > 0.0) || !(o.velocity_fraction > 0.0) ||
+      !(o.acceleration_fraction > 0.0) || o.position_margin < 0.0 || o.position_margin >= 0.5)
+    throw std::invalid_argument(
+        "designExcitingTrajectory: need candidates >= 1, harmonics >= 1, check_dt > 0, positive fractions "
+        "and position_margin in [0, 0.5)");
+  const VectorX& home = model.home;
+  VectorX lo(n), hi(n);
+  for (int j = 0; j < n; ++j) {
+    const double margin = o.position_margin * (L.q_max[j] - L.q_min[j]);
+    lo[j] = L.q_min[j] + margin - home[j];  // allowed excursion below home (< 0)
+    hi[j] = L.q_max[j] - margin - home[j];
+    if (!(lo[j] < 0.0 && hi[j] > 0.0))
+      throw std::invalid_argument("designExcitingTrajectory: home of joint " + std::to_string(j + 1) +
+                                  " is not inside its limits shrunk by the position margin");
+  }
+  // Sine/cosine tables on the grid, shared by all candidates: X = c + S A - C B (scaled per harmonic).
+  const int H = o.harmonics;
+  const long K = std::lround(o.duration / o.check_dt) + 1;
+  MatrixX Sn(K, H), Cn(K, H);
+  VectorX e(K), de(K), dde(K);
+  for (long k = 0; k < K; ++k) {
+    const double t = std::min(static_cast<double>(k) * o.check_dt, o.duration);
+    for (int l = 0; l < H; ++l) {
+      Sn(k, l) = std::sin(o.omega_f * (l + 1) * t);
+      Cn(k, l) = std::cos(o.omega_f * (l + 1) * t);
+    }
+    const Smoothstep s = envelope(t, o.duration, o.ramp);
+    e[k] = s.s;
+    de[k] = s.ds;
+    dde[k] = s.dds;
+  }
+  VectorX wl(H);
+  for (int l = 0; l < H; ++l) wl[l] = o.omega_f * (l + 1);
+
+  std::mt19937_64 rng(o.seed);
+  std::normal_distribution<double> N01(0.0, 1.0);
+  std::uniform_real_distribution<double> U(-1.0, 1.0);
+  ExcitationDesign best;
+  best.score = -std::numeric_limits<double>::infinity();
+  MatrixX a(n, H), b(n, H);
+  VectorX c(n);
+  for (int cand = 0; cand < o.candidates; ++cand) {
+    for (int j = 0; j < n; ++j)
+      for (int l = 0; l < H; ++l) {
+        a(j, l) = N01(rng);
+        b(j, l) = N01(rng);
+      }
+    // Δ, Δ̇, Δ̈ on the grid (K x n).
+    const MatrixX D = Sn * (a.array().rowwise() / wl.transpose().array()).matrix().transpose() -
+                      Cn * (b.array().rowwise() / wl.transpose().array()).matrix().transpose();
+    const MatrixX Dd = Cn * a.transpose() + Sn * b.transpose();
+    const MatrixX Ddd = -Sn * (a.array().rowwise() * wl.transpose().array()).matrix().transpose() +
+                        Cn * (b.array().rowwise() * wl.transpose().array()).matrix().transpose();
+    for (int j = 0; j < n; ++j) {
+      const double rms = std::sqrt(D.col(j).squaredNorm() / static_cast<double>(K));
+      c[j] = o.offset_fraction * rms * U(rng);
+    }
+    FourierTrajectory cand_traj(home, c, a, b, o.omega_f, o.duration, o.ramp);
+    bool feasible = true;
+    for (int j = 0; j < n; ++j) {
+      // Everything is linear in the joint's scale k: the largest k that satisfies every grid constraint.
+      double k_max = std::numeric_limits<double>::infinity();
+      const double vmax = o.velocity_fraction * L.qd_max[j], amax = o.acceleration_fraction * L.qdd_max[j];
+      for (long k = 0; k < K; ++k) {
+        const double x = c[j] + D(k, j);
+        const double p = e[k] * x;
+        const double v = de[k] * x + e[k] * Dd(k, j);
+        const double acc = dde[k] * x + 2.0 * de[k] * Dd(k, j) + e[k] * Ddd(k, j);
+        if (p > 0.0) k_max = std::min(k_max, hi[j] / p);
+        if (p < 0.0) k_max = std::min(k_max, lo[j] / p);
+        if (v != 0.0) k_max = std::min(k_max, vmax / std::abs(v));
+        if (acc != 0.0) k_max = std::min(k_max, amax / std::abs(acc));
+      }
+      if (!std::isfinite(k_max) || !(k_max > 0.0)) {
+        feasible = false;
+        break;
+      }
+      cand_traj.scaleJoint(j, o.scale_safety * k_max);
+    }
+    if (!feasible) continue;
+    const double score = scorer(cand_traj);
+    if (score > best.score) {
+      best.trajectory = std::move(cand_traj);
+      best.score = score;
+      best.best_index = cand;
+    }
+  }
+  if (best.best_index < 0) throw std::runtime_error("designExcitingTrajectory: no feasible candidate");
+  return best;
+}
+
+}  // namespace rclrc
