@@ -1,0 +1,49 @@
+#pragma once
+// Controller gains and options (YAML schema in README "Controller configuration"). Defaults are the paper's
+// simulation settings (section VI): α = 5, τ_d = 30 s, Λ = 10 I, Γ = 0.2 I, κ = 1,
+// K_c = diag(20,20,20,20,8,8,5) on a 7-joint robot (20 per joint otherwise), λ_d = 50, T = 1 ms, Ŵ(0) = 0.
+#include <string>
+
+#include "rclrc/model/model.hpp"
+#include "rclrc/regressors/base_parameters.hpp"
+
+namespace rclrc {
+
+enum class ControllerKind { Rclrc, Clrc, SlotineLi, Carc, ComputedTorque, Pd };
+
+/// "rclrc", "clrc", "slotine_li", "carc", "computed_torque", "pd".
+const char* toString(ControllerKind kind);
+/// Inverse of toString; throws std::invalid_argument listing the valid names.
+ControllerKind controllerKindFromString(const std::string& name);
+
+struct ControllerConfig {
+  ControllerKind kind = ControllerKind::Rclrc;
+  double dt = 1e-3;            ///< control period T [s]
+  double alpha = 5.0;          ///< filter L(s) = α/(s+α) [rad/s]
+  double tau_d = 30.0;         ///< excitation window [s]
+  VectorX Lambda;              ///< Λ (n), sliding-surface gains [1/s]
+  MatrixX Gamma;               ///< Γ (N × N, SPD), learning rates
+  double kappa = 1.0;          ///< κ, weight of the prediction error
+  VectorX K_c;                 ///< K_c (n), feedback gains [N m s/rad]
+  double lambda_d = 50.0;      ///< DDF bandwidth of the CLRC baseline [rad/s]
+  double sigma = 0.0;          ///< IE threshold σ on λ_min(Θ)
+  double accept_min_speed = 0.05;  ///< a new Θ_e is accepted only while ‖q̇‖ ≥ this [rad/s] (NOTES §10)
+  int block_steps = 100;       ///< excitation-window granularity [steps]
+  int check_every = 10;        ///< λ_min(Θ) check decimation [steps]
+  bool explicit_update = false;  ///< explicit Euler law (diverges with the paper's gains; for comparison only)
+  VectorX W0;                  ///< initial estimate Ŵ(0) (N), zeros by default
+  BaseParameterMethod base_method = BaseParameterMethod::Rpna;
+
+  /// The paper's defaults for a model whose estimate has N = m + 3n entries.
+  static ControllerConfig paperDefaults(const Model& model, int N, ControllerKind kind = ControllerKind::Rclrc);
+  /// Throws std::invalid_argument naming the field and the reason (sizes, positivity, finiteness, Γ SPD).
+  void validate(int n, int N) const;
+};
+
+/// Reads a YAML config over the paper's defaults; throws LoadError "<file>: <field>: <reason>".
+/// Scalars or per-joint lists for Lambda and K_c; Gamma a scalar, a list of N (diagonal) or an N × N list.
+ControllerConfig loadControllerConfig(const std::string& path, const Model& model, int N);
+ControllerConfig parseControllerConfig(const std::string& yaml, const Model& model, int N,
+                                       const std::string& source = "<string>");
+
+}  // namespace rclrc

@@ -1,0 +1,106 @@
+#pragma once
+// Controllers behind one real-time interface. step() is noexcept, never allocates, does no I/O and is
+// deterministic. Control law (paper eq. (10)): τ = K_c e_s + [Φ(q, q̇, q̇_r, q̈_r) P_m, Φ_fric(q̇)] Ŵ with
+// e = q_d − q, e_s = ė + Λe, q̇_r = q̇_d + Λe, q̈_r = q̈_d + Λė; estimate Ŵ = [P_p W_link; f_v; f_c; f_o].
+// Learning (eq. (11)) in the unconditionally stable semi-implicit form of NOTES §7:
+//   (Γ⁻¹ + Tκ Q) Ŵ_{k+1} = Γ⁻¹ Ŵ_k + T (Φᵀ e_s + κ b)
+// with (Q, b) = (Θ_e, N_e) for rclrc/clrc (before IE: Θ_k, N_k), (Φ_fᵀΦ_f, Φ_fᵀτ_f) for carc, 0 for slotine_li.
+//
+// Bad input (wrong sizes, NaN or Inf anywhere) returns an error Status and leaves Ŵ, every filter state and
+// the excitation memory exactly as they were. The safe command is then the last valid command (zeros before
+// the first valid step); when cmd.tau itself has the wrong size it is left untouched.
+#include <memory>
+
+#include "rclrc/control/config.hpp"
+#include "rclrc/dynamics/data.hpp"
+#include "rclrc/learning/excitation_memory.hpp"
+#include "rclrc/learning/filtered_regressor.hpp"
+
+namespace rclrc {
+
+enum class Status { Ok = 0, BadSize, NonFinite };
+const char* toString(Status s);
+
+struct Measurement {
+  VecIn q;   ///< joint positions (n)
+  VecIn qd;  ///< joint velocities (n)
+};
+struct Reference {
+  VecIn q_d, qd_d, qdd_d;  ///< desired position, velocity, acceleration (n each)
+};
+struct Command {
+  explicit Command(int n) : tau(VectorX::Zero(n)) {}
+  VectorX tau;  ///< joint torques to apply over the next period (n)
+};
+
+class Controller {
+ public:
+  virtual ~Controller() = default;
+  virtual Status step(const Measurement& meas, const Reference& ref, Command& cmd) noexcept = 0;
+  virtual void reset() noexcept = 0;
+  virtual ControllerKind kind() const noexcept = 0;
+  virtual int dof() const noexcept = 0;
+};
+
+/// rclrc, clrc, slotine_li and carc: one adaptive law, differing in the prediction-error term.
+class AdaptiveController final : public Controller {
+ public:
+  /// Keeps a reference to model (must outlive the controller). Throws std::invalid_argument on a bad config.
+  AdaptiveController(const Model& model, const ControllerConfig& config);
+  Status step(const Measurement& meas, const Reference& ref, Command& cmd) noexcept override;
+  void reset() noexcept override;
+  ControllerKind kind() const noexcept override { return cfg_.kind; }
+  int dof() const noexcept override { return n_; }
+
+  int numParameters() const noexcept { return N_; }            ///< N = m + 3n
+  const BaseParameters& baseParameters() const noexcept { return bp_; }
+  const VectorX& estimate() const noexcept { return W_; }      ///< Ŵ (N)
+  const MatrixX& regressorMatrix() const noexcept { return Y_; }  ///< [Φ P_m, Φ_fric] of the last step (n × N)
+  const MatrixX& filteredRegressor() const noexcept;            ///< Φ_f of the last step (n × N)
+  const VectorX& filteredTorque() const noexcept;               ///< τ_f of the last step (n)
+  const ExcitationMemory& memory() const noexcept { return memory_; }
+  const VectorX& slidingError() const noexcept { return es_; }  ///< e_s of the last step
+  const ControllerConfig& config() const noexcept { return cfg_; }
+  /// The true estimate vector of a model's parameters in this controller's ordering: [P_p W_link; W_fric].
+  VectorX trueParameters(const Model& plant) const;
+
+ private:
+  bool usesMemory() const noexcept { return cfg_.kind == ControllerKind::Rclrc || cfg_.kind == ControllerKind::Clrc; }
+  const Model& model_;
+  ControllerConfig cfg_;
+  int n_, m_, N_;
+  BaseParameters bp_;
+  RegressorData rd_;
+  std::unique_ptr<FilteredRegressorBase> filt_;
+  ExcitationMemory memory_;
+  VectorX W_, W_next_, rhs_, xi_, tmpN_;
+  MatrixX Y_, Ginv_, A_, ThetaInst_;
+  Eigen::LLT<MatrixX> A_llt_;
+  std::int64_t factored_version_ = -1;
+  bool factored_excited_ = false;
+  VectorX e_, ed_, es_, qr_d_, qr_dd_, tau_, tau_prev_, eps_;
+};
+
+/// Known-parameter references: computed torque τ = M(q)(q̈_d + 2Λė + Λ²e) + C q̇ + G + F, and pd: τ = K_c e_s.
+class ModelBasedController final : public Controller {
+ public:
+  ModelBasedController(const Model& model, const ControllerConfig& config);
+  Status step(const Measurement& meas, const Reference& ref, Command& cmd) noexcept override;
+  void reset() noexcept override { tau_prev_.setZero(); }
+  ControllerKind kind() const noexcept override { return cfg_.kind; }
+  int dof() const noexcept override { return model_.dof(); }
+
+ private:
+  const Model& model_;
+  ControllerConfig cfg_;
+  Data data_;
+  VectorX e_, ed_, es_, a_, tau_prev_;
+};
+
+/// Factory for every kind.
+std::unique_ptr<Controller> makeController(const Model& model, const ControllerConfig& config);
+
+/// Shared input validation (sizes, finiteness) of the real-time step.
+Status validateInput(int n, const Measurement& meas, const Reference& ref, const Command& cmd) noexcept;
+
+}  // namespace rclrc

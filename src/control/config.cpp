@@ -1,0 +1,186 @@
+#include "rclrc/control/config.hpp"
+
+#include <yaml-cpp/yaml.h>
+
+#include <Eigen/Cholesky>
+#include <cmath>
+#include <fstream>
+#include <set>
+#include <sstream>
+#include <stdexcept>
+
+#include "rclrc/model/loaders.hpp"
+
+namespace rclrc {
+
+const char* toString(ControllerKind kind) {
+  switch (kind) {
+    case ControllerKind::Rclrc: return "rclrc";
+    case ControllerKind::Clrc: return "clrc";
+    case ControllerKind::SlotineLi: return "slotine_li";
+    case ControllerKind::Carc: return "carc";
+    case ControllerKind::ComputedTorque: return "computed_torque";
+    case ControllerKind::Pd: return "pd";
+  }
+  return "?";
+}
+
+ControllerKind controllerKindFromString(const std::string& name) {
+  for (ControllerKind k : {ControllerKind::Rclrc, ControllerKind::Clrc, ControllerKind::SlotineLi, ControllerKind::Carc,
+                           ControllerKind::ComputedTorque, ControllerKind::Pd})
+    if (name == toString(k)) return k;
+  throw std::invalid_argument("unknown controller '" + name +
+                              "' (expected one of: rclrc, clrc, slotine_li, carc, computed_torque, pd)");
+}
+
+ControllerConfig ControllerConfig::paperDefaults(const Model& model, int N, ControllerKind kind) {
+  ControllerConfig c;
+  const int n = model.dof();
+  c.kind = kind;
+  c.Lambda = VectorX::Constant(n, 10.0);
+  c.Gamma = 0.2 * MatrixX::Identity(N, N);
+  c.K_c = VectorX::Constant(n, 20.0);
+  if (n == 7) c.K_c << 20, 20, 20, 20, 8, 8, 5;
+  c.W0 = VectorX::Zero(N);
+  return c;
+}
+
+void ControllerConfig::validate(int n, int N) const {
+  auto bad = [](const std::string& field, const std::string& why) {
+    throw std::invalid_argument(field + ": " + why);
+  };
+  auto positive = [&](double x, const char* field) {
+    if (!std::isfinite(x) || !(x > 0.0)) bad(field, "must be a finite number > 0, got " + std::to_string(x));
+  };
+  positive(dt, "dt");
+  positive(alpha, "alpha");
+  positive(tau_d, "tau_d");
+  positive(kappa, "kappa");
+  positive(lambda_d, "lambda_d");
+  if (!std::isfinite(sigma) || sigma < 0.0) bad("sigma", "must be a finite number >= 0");
+  if (!std::isfinite(accept_min_speed) || accept_min_speed < 0.0) bad("accept_min_speed", "must be >= 0");
+  if (block_steps < 1) bad("block_steps", "must be >= 1");
+  if (check_every < 1) bad("check_every", "must be >= 1");
+  if (tau_d < dt * block_steps) bad("tau_d", "must cover at least one block (block_steps * dt)");
+  auto vec = [&](const VectorX& v, const char* field, int size) {
+    if (v.size() != size)
+      bad(field, "expected " + std::to_string(size) + " entries, got " + std::to_string(v.size()));
+    for (int i = 0; i < size; ++i)
+      if (!std::isfinite(v[i]) || !(v[i] > 0.0))
+        bad(std::string(field) + "[" + std::to_string(i) + "]", "must be a finite number > 0");
+  };
+  vec(Lambda, "Lambda", n);
+  vec(K_c, "K_c", n);
+  if (Gamma.rows() != N || Gamma.cols() != N)
+    bad("Gamma", "expected " + std::to_string(N) + " x " + std::to_string(N) + ", got " +
+                     std::to_string(Gamma.rows()) + " x " + std::to_string(Gamma.cols()));
+  if (!Gamma.allFinite()) bad("Gamma", "non-finite entry");
+  if ((Gamma - Gamma.transpose()).cwiseAbs().maxCoeff() > 1e-12 * std::max(1.0, Gamma.cwiseAbs().maxCoeff()))
+    bad("Gamma", "must be symmetric");
+  Eigen::LLT<MatrixX> llt(Gamma);
+  if (llt.info() != Eigen::Success) bad("Gamma", "must be positive definite");
+  if (W0.size() != N) bad("W0", "expected " + std::to_string(N) + " entries, got " + std::to_string(W0.size()));
+  if (!W0.allFinite()) bad("W0", "non-finite entry");
+}
+
+namespace {
+
+double number(const YAML::Node& node, const std::string& src, const std::string& field) {
+  if (!node.IsScalar()) throw LoadError(src + ": " + field + ": expected a number");
+  double x = 0;
+  try {
+    x = node.as<double>();
+  } catch (const YAML::Exception&) {
+    throw LoadError(src + ": " + field + ": expected a number, got '" + node.Scalar() + "'");
+  }
+  if (!std::isfinite(x)) throw LoadError(src + ": " + field + ": must be finite");
+  return x;
+}
+
+VectorX perJoint(const YAML::Node& node, int size, const std::string& src, const std::string& field) {
+  if (node.IsScalar()) return VectorX::Constant(size, number(node, src, field));
+  if (!node.IsSequence() || static_cast<int>(node.size()) != size)
+    throw LoadError(src + ": " + field + ": expected a number or a list of " + std::to_string(size) + " numbers");
+  VectorX v(size);
+  for (int i = 0; i < size; ++i) v[i] = number(node[i], src, field + "[" + std::to_string(i) + "]");
+  return v;
+}
+
+}  // namespace
+
+ControllerConfig parseControllerConfig(const std::string& text, const Model& model, int N, const std::string& src) {
+  YAML::Node root;
+  try {
+    root = YAML::Load(text);
+  } catch (const YAML::Exception& e) {
+    throw LoadError(src + ": invalid YAML: " + e.what());
+  }
+  ControllerConfig c = ControllerConfig::paperDefaults(model, N);
+  if (!root || root.IsNull()) return c;
+  if (!root.IsMap()) throw LoadError(src + ": document: expected a mapping");
+  const std::set<std::string> keys{"controller", "dt", "alpha", "tau_d", "Lambda", "Gamma", "kappa", "K_c",
+                                   "lambda_d", "sigma", "accept_min_speed", "block_steps", "check_every",
+                                   "update", "W0", "base_parameters"};
+  for (const auto& kv : root) {
+    const std::string key = kv.first.as<std::string>();
+    if (!keys.count(key)) throw LoadError(src + ": " + key + ": unknown key");
+  }
+  const int n = model.dof();
+  try {
+    if (root["controller"]) c.kind = controllerKindFromString(root["controller"].as<std::string>());
+  } catch (const std::invalid_argument& e) {
+    throw LoadError(src + ": controller: " + e.what());
+  }
+  for (auto [key, dst] : {std::pair{"dt", &c.dt}, {"alpha", &c.alpha}, {"tau_d", &c.tau_d}, {"kappa", &c.kappa},
+                          {"lambda_d", &c.lambda_d}, {"sigma", &c.sigma}, {"accept_min_speed", &c.accept_min_speed}})
+    if (root[key]) *dst = number(root[key], src, key);
+  for (auto [key, dst] : {std::pair{"block_steps", &c.block_steps}, {"check_every", &c.check_every}})
+    if (root[key]) {
+      const double x = number(root[key], src, key);
+      if (x != std::floor(x) || x < 1 || x > 1e9) throw LoadError(src + ": " + key + ": expected an integer >= 1");
+      *dst = static_cast<int>(x);
+    }
+  if (root["Lambda"]) c.Lambda = perJoint(root["Lambda"], n, src, "Lambda");
+  if (root["K_c"]) c.K_c = perJoint(root["K_c"], n, src, "K_c");
+  if (root["W0"]) c.W0 = perJoint(root["W0"], N, src, "W0");
+  if (const YAML::Node g = root["Gamma"]) {
+    if (g.IsScalar()) {
+      c.Gamma = number(g, src, "Gamma") * MatrixX::Identity(N, N);
+    } else if (g.IsSequence() && static_cast<int>(g.size()) == N && g[0].IsScalar()) {
+      c.Gamma = perJoint(g, N, src, "Gamma").asDiagonal();
+    } else if (g.IsSequence() && static_cast<int>(g.size()) == N) {
+      c.Gamma.resize(N, N);
+      for (int i = 0; i < N; ++i) c.Gamma.row(i) = perJoint(g[i], N, src, "Gamma[" + std::to_string(i) + "]");
+    } else {
+      throw LoadError(src + ": Gamma: expected a number, a list of " + std::to_string(N) + " numbers or an " +
+                      std::to_string(N) + " x " + std::to_string(N) + " list of lists");
+    }
+  }
+  if (root["update"]) {
+    const std::string u = root["update"].as<std::string>();
+    if (u != "semi_implicit" && u != "explicit")
+      throw LoadError(src + ": update: expected semi_implicit or explicit, got '" + u + "'");
+    c.explicit_update = u == "explicit";
+  }
+  if (root["base_parameters"]) {
+    const std::string b = root["base_parameters"].as<std::string>();
+    if (b != "rpna" && b != "qr") throw LoadError(src + ": base_parameters: expected rpna or qr, got '" + b + "'");
+    c.base_method = b == "qr" ? BaseParameterMethod::Qr : BaseParameterMethod::Rpna;
+  }
+  try {
+    c.validate(n, N);
+  } catch (const std::invalid_argument& e) {
+    throw LoadError(src + ": " + e.what());
+  }
+  return c;
+}
+
+ControllerConfig loadControllerConfig(const std::string& path, const Model& model, int N) {
+  std::ifstream in(path);
+  if (!in) throw LoadError(path + ": cannot open file");
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return parseControllerConfig(ss.str(), model, N, path);
+}
+
+}  // namespace rclrc

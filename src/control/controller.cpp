@@ -1,0 +1,198 @@
+#include "rclrc/control/controller.hpp"
+
+#include <stdexcept>
+
+#include "rclrc/dynamics/dynamics.hpp"
+
+namespace rclrc {
+
+const char* toString(Status s) {
+  switch (s) {
+    case Status::Ok: return "ok";
+    case Status::BadSize: return "bad size: an input does not have n entries (or cmd.tau is not sized n)";
+    case Status::NonFinite: return "non-finite input (NaN or Inf)";
+  }
+  return "?";
+}
+
+Status validateInput(int n, const Measurement& meas, const Reference& ref, const Command& cmd) noexcept {
+  for (const VecIn* v : {&meas.q, &meas.qd, &ref.q_d, &ref.qd_d, &ref.qdd_d})
+    if (v->size() != n) return Status::BadSize;
+  if (cmd.tau.size() != n) return Status::BadSize;
+  for (const VecIn* v : {&meas.q, &meas.qd, &ref.q_d, &ref.qd_d, &ref.qdd_d})
+    if (!v->allFinite()) return Status::NonFinite;
+  return Status::Ok;
+}
+
+namespace {
+ExcitationMemory::Options memoryOptions(const ControllerConfig& c) {
+  ExcitationMemory::Options o;
+  o.dt = c.dt;
+  o.window = c.tau_d;
+  o.block_steps = c.block_steps;
+  o.sigma = c.sigma;
+  o.check_every = c.check_every;
+  return o;
+}
+BaseParameters checkedBaseParameters(const Model& model, const ControllerConfig& c) {
+  return computeBaseParameters(model, c.base_method);
+}
+}  // namespace
+
+AdaptiveController::AdaptiveController(const Model& model, const ControllerConfig& config)
+    : model_(model),
+      cfg_(config),
+      n_(model.dof()),
+      bp_(checkedBaseParameters(model, config)),
+      rd_(model),
+      memory_(model.dof(), bp_.m + 3 * model.dof(), memoryOptions(config)) {
+  m_ = bp_.m;
+  N_ = m_ + 3 * n_;
+  if (cfg_.kind == ControllerKind::ComputedTorque || cfg_.kind == ControllerKind::Pd)
+    throw std::invalid_argument("AdaptiveController: kind must be rclrc, clrc, slotine_li or carc");
+  cfg_.validate(n_, N_);
+  if (cfg_.kind == ControllerKind::Clrc)
+    filt_ = std::make_unique<DdfFilteredRegressor>(model_, bp_, cfg_.alpha, cfg_.lambda_d, cfg_.dt);
+  else
+    filt_ = std::make_unique<AccelerationFreeFilteredRegressor>(model_, bp_, cfg_.alpha, cfg_.dt);
+  W_ = cfg_.W0;
+  W_next_ = rhs_ = xi_ = tmpN_ = VectorX::Zero(N_);
+  Y_ = MatrixX::Zero(n_, N_);
+  Ginv_ = cfg_.Gamma.llt().solve(MatrixX::Identity(N_, N_));
+  Ginv_ = 0.5 * (Ginv_ + Ginv_.transpose()).eval();
+  A_ = Ginv_;
+  ThetaInst_ = MatrixX::Zero(N_, N_);
+  A_llt_ = Eigen::LLT<MatrixX>(N_);
+  A_llt_.compute(A_);
+  e_ = ed_ = es_ = qr_d_ = qr_dd_ = tau_ = tau_prev_ = eps_ = VectorX::Zero(n_);
+}
+
+void AdaptiveController::reset() noexcept {
+  filt_->reset();
+  memory_.reset();
+  W_ = cfg_.W0;
+  tau_prev_.setZero();
+  A_ = Ginv_;
+  A_llt_.compute(A_);
+  factored_version_ = -1;
+  factored_excited_ = false;
+}
+
+const MatrixX& AdaptiveController::filteredRegressor() const noexcept { return filt_->phiF(); }
+const VectorX& AdaptiveController::filteredTorque() const noexcept { return filt_->tauF(); }
+
+VectorX AdaptiveController::trueParameters(const Model& plant) const {
+  VectorX W(N_);
+  W << bp_.P_p * plant.linkParameters(), plant.frictionParameters();
+  return W;
+}
+
+Status AdaptiveController::step(const Measurement& meas, const Reference& ref, Command& cmd) noexcept {
+  const Status st = validateInput(n_, meas, ref, cmd);
+  if (st != Status::Ok) {
+    if (cmd.tau.size() == n_) cmd.tau = tau_prev_;
+    return st;
+  }
+  const auto& L = cfg_.Lambda;
+  e_ = ref.q_d - meas.q;
+  ed_ = ref.qd_d - meas.qd;
+  es_ = ed_ + L.cwiseProduct(e_);
+  qr_d_ = ref.qd_d + L.cwiseProduct(e_);
+  qr_dd_ = ref.qdd_d + L.cwiseProduct(ed_);
+  // Control law (10) with [Φ(q, q̇, q̇_r, q̈_r) P_m, Φ_fric(q̇)].
+  const MatrixX& Yfull = regressor(model_, rd_, meas.q, meas.qd, qr_d_, qr_dd_);
+  selectColumns(bp_, Yfull, Y_);
+  Y_.rightCols(3 * n_) = frictionRegressor(model_, rd_, meas.qd);
+  tau_ = cfg_.K_c.cwiseProduct(es_);
+  tau_.noalias() += Y_ * W_;
+
+  // Filtered regressor of the period just measured, with the torque applied over it.
+  if (cfg_.kind != ControllerKind::SlotineLi) filt_->update(meas.q, meas.qd, tau_prev_);
+  if (usesMemory()) memory_.push(filt_->phiF(), filt_->tauF(), meas.qd.norm() >= cfg_.accept_min_speed);
+
+  const double T = cfg_.dt, kappa = cfg_.kappa;
+  tmpN_.noalias() = Y_.transpose() * es_;  // Φᵀ e_s
+  if (cfg_.explicit_update) {
+    if (usesMemory()) {
+      memory_.xi(W_, xi_);
+    } else if (cfg_.kind == ControllerKind::Carc) {
+      eps_ = filt_->tauF();
+      eps_.noalias() -= filt_->phiF() * W_;  // ε of eq. (8)
+      xi_.noalias() = filt_->phiF().transpose() * eps_;
+    } else {
+      xi_.setZero();
+    }
+    tmpN_ += kappa * xi_;
+    W_.noalias() += T * cfg_.Gamma * tmpN_;
+  } else {
+    // Semi-implicit law (NOTES §7): refactor Γ⁻¹ + TκQ only when Q changes.
+    const VectorX* b = nullptr;
+    bool refactor = false;
+    if (usesMemory()) {
+      const bool ex = memory_.excited();
+      const MatrixX& Q = ex ? memory_.thetaE() : memory_.theta();
+      b = ex ? &memory_.nE() : &memory_.n();
+      refactor = !ex || !factored_excited_ || factored_version_ != memory_.selectionVersion();
+      if (refactor) {
+        A_ = Ginv_;
+        A_.noalias() += (T * kappa) * Q;
+        factored_excited_ = ex;
+        factored_version_ = memory_.selectionVersion();
+      }
+    } else if (cfg_.kind == ControllerKind::Carc) {
+      ThetaInst_.noalias() = filt_->phiF().transpose() * filt_->phiF();
+      xi_.noalias() = filt_->phiF().transpose() * filt_->tauF();
+      b = &xi_;
+      A_ = Ginv_;
+      A_.noalias() += (T * kappa) * ThetaInst_;
+      refactor = true;
+    }
+    if (refactor) A_llt_.compute(A_);
+    rhs_.noalias() = Ginv_ * W_;
+    rhs_ += T * tmpN_;
+    if (b) rhs_ += (T * kappa) * *b;
+    W_ = rhs_;
+    A_llt_.solveInPlace(W_);
+  }
+  tau_prev_ = tau_;
+  cmd.tau = tau_;
+  return Status::Ok;
+}
+
+ModelBasedController::ModelBasedController(const Model& model, const ControllerConfig& config)
+    : model_(model), cfg_(config), data_(model) {
+  const int n = model.dof();
+  if (cfg_.kind != ControllerKind::ComputedTorque && cfg_.kind != ControllerKind::Pd)
+    throw std::invalid_argument("ModelBasedController: kind must be computed_torque or pd");
+  if (cfg_.Lambda.size() != n || cfg_.K_c.size() != n)
+    throw std::invalid_argument("ModelBasedController: Lambda and K_c need " + std::to_string(n) + " entries");
+  e_ = ed_ = es_ = a_ = tau_prev_ = VectorX::Zero(n);
+}
+
+Status ModelBasedController::step(const Measurement& meas, const Reference& ref, Command& cmd) noexcept {
+  const Status st = validateInput(model_.dof(), meas, ref, cmd);
+  if (st != Status::Ok) {
+    if (cmd.tau.size() == model_.dof()) cmd.tau = tau_prev_;
+    return st;
+  }
+  const auto& L = cfg_.Lambda;
+  e_ = ref.q_d - meas.q;
+  ed_ = ref.qd_d - meas.qd;
+  if (cfg_.kind == ControllerKind::Pd) {
+    es_ = ed_ + L.cwiseProduct(e_);
+    cmd.tau = cfg_.K_c.cwiseProduct(es_);
+  } else {
+    a_ = ref.qdd_d + 2.0 * L.cwiseProduct(ed_) + L.cwiseProduct(L).cwiseProduct(e_);
+    cmd.tau = inverseDynamics(model_, data_, meas.q, meas.qd, a_);
+  }
+  tau_prev_ = cmd.tau;
+  return Status::Ok;
+}
+
+std::unique_ptr<Controller> makeController(const Model& model, const ControllerConfig& config) {
+  if (config.kind == ControllerKind::ComputedTorque || config.kind == ControllerKind::Pd)
+    return std::make_unique<ModelBasedController>(model, config);
+  return std::make_unique<AdaptiveController>(model, config);
+}
+
+}  // namespace rclrc
