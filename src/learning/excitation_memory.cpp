@@ -48,6 +48,7 @@ bool MinEigenTracker::certifyAbove(const MatrixX& A, double shift) noexcept {
 double MinEigenTracker::refine(const MatrixX& A, double shift) noexcept {
   // Power iteration on (A - sI)^{-1}, whose dominant eigenvalue is 1/(λ_min - s) since A - sI > 0.
   last_fell_back_ = false;
+  double delta_prev = std::numeric_limits<double>::infinity();
   for (int it = 1; it <= max_iterations_; ++it) {
     y_ = x_;
     llt_.solveInPlace(y_);
@@ -64,7 +65,11 @@ double MinEigenTracker::refine(const MatrixX& A, double shift) noexcept {
     x_ = y_ / ynorm;
     last_iterations_ = it;
     if (!std::isfinite(lambda)) break;
+    // Rigorous stop: the error is at most ‖r‖ (and ‖r‖²/gap). Heuristic stop: the Rayleigh quotient, whose
+    // error falls as the square of the eigenvector's, has stagnated far below the target.
     if (std::sqrt(r2) / ynorm <= tolerance_ * std::abs(lambda)) return lambda;
+    if (std::abs(delta - delta_prev) <= 1e-2 * tolerance_ * std::abs(lambda)) return lambda;
+    delta_prev = delta;
   }
   // Not converged (clustered λ_min or a poor start): full solve, bounded cost.
   last_fell_back_ = true;

@@ -22,8 +22,11 @@ namespace rclrc {
 ///     warm-started from the previous eigenvector. Since every eigenvalue exceeds s, it converges to λ_min,
 ///     fast when s is just below λ_min (ratio (λ_1 - s)/(λ_2 - s)). The eigenvalue is read from the shifted
 ///     Rayleigh quotient s + xᵀy/yᵀy (y = (A - sI)⁻¹x), which keeps the small difference λ_1 - s accurate.
-///     Stops when the residual ‖(A - sI)ŷ - δŷ‖ ≤ tolerance·(s + δ), at most max_iterations solves; if it
+///     Stops when the residual ‖(A - sI)ŷ - δŷ‖ ≤ tolerance·(s + δ) (which bounds the error), or when δ
+///     changes by less than 1e-2·tolerance·(s + δ) between iterations; at most max_iterations solves. If it
 ///     does not converge, it falls back to a full eigenvalue solve (bounded cost, counted in fallbacks()).
+///     Fallbacks happen on cold starts far from λ_min with a clustered bottom of the spectrum (e.g. the first
+///     check, shift 0); once s tracks σ_e, a few iterations suffice.
 ///  3. eigensolverMin(A): SelfAdjointEigenSolver, eigenvalues only (for the record and the fallback).
 /// Only the lower triangle of A is read by 1; 2 and 3 read the lower triangle too. No method allocates after
 /// construction (sizes must equal N).

@@ -1,0 +1,413 @@
+// Excitation memory (paper eqs. (7), (9); NOTES §6): window bookkeeping, no drift against recomputation,
+// exact λ_min selection, ξ, memory bound, determinism and no allocation in push.
+#include <gtest/gtest.h>
+
+#include <Eigen/Eigenvalues>
+#include <cmath>
+#include <random>
+#include <stdexcept>
+#include <vector>
+
+#include "alloc_guard.hpp"
+#include "rclrc/learning/excitation_memory.hpp"
+#include "test_helpers.hpp"
+
+using namespace rclrc;
+using Opt = ExcitationMemory::Options;
+
+namespace {
+
+double lambdaMin(const MatrixX& A) {
+  Eigen::SelfAdjointEigenSolver<MatrixX> es(A, Eigen::EigenvaluesOnly);
+  return es.eigenvalues()[0];
+}
+
+double maxRel(const MatrixX& A, const MatrixX& B) {
+  return (A - B).cwiseAbs().maxCoeff() / B.cwiseAbs().maxCoeff();
+}
+
+/// Test-side ring of the last `cap` samples and a from-scratch (long double) window sum.
+struct SampleRing {
+  int n, N, cap;
+  std::vector<MatrixX> Phi;
+  std::vector<VectorX> tau;
+  long count = 0;
+  SampleRing(int n_, int N_, int cap_) : n(n_), N(N_), cap(cap_), Phi(cap_), tau(cap_) {}
+  void add(const MatrixX& P, const VectorX& t) {
+    Phi[count % cap] = P;
+    tau[count % cap] = t;
+    ++count;
+  }
+  /// Scalar = long double for a reference more accurate than the memory, double for speed.
+  template <class Scalar = long double>
+  void window(int L, double dt, MatrixX& Theta, VectorX& Nv) const {
+    using Mat = Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic>;
+    using Vec = Eigen::Matrix<Scalar, Eigen::Dynamic, 1>;
+    Mat Th = Mat::Zero(N, N);
+    Vec nv = Vec::Zero(N);
+    for (long k = count - L; k < count; ++k) {
+      const Mat P = Phi[k % cap].cast<Scalar>();
+      Th.noalias() += P.transpose() * P;
+      nv.noalias() += P.transpose() * tau[k % cap].cast<Scalar>();
+    }
+    Theta = (static_cast<Scalar>(dt) * Th).template cast<double>();
+    Nv = (static_cast<Scalar>(dt) * nv).template cast<double>();
+  }
+};
+
+}  // namespace
+
+TEST(ExcitationMemory, OptionsAreValidatedWithMessages) {
+  Opt o;
+  EXPECT_EQ(ExcitationMemory(7, 64, o).blocks(), 300);
+  o.block_steps = 0;
+  try {
+    ExcitationMemory m(2, 3, o);
+    FAIL() << "no throw";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("block_steps"), std::string::npos) << e.what();
+  }
+  o = Opt{};
+  o.window = 0.05;  // shorter than one block of 100 ms
+  EXPECT_THROW(ExcitationMemory(2, 3, o), std::invalid_argument);
+  o = Opt{};
+  o.check_every = 0;
+  EXPECT_THROW(ExcitationMemory(2, 3, o), std::invalid_argument);
+  o = Opt{};
+  o.sigma = -1.0;
+  EXPECT_THROW(ExcitationMemory(2, 3, o), std::invalid_argument);
+  EXPECT_THROW(ExcitationMemory(0, 3, Opt{}), std::invalid_argument);
+}
+
+TEST(ExcitationMemory, WindowLengthAndContentsMatchDefinition) {
+  // T = 1, τ_d = 10, B = 3: K = 3, window = current block (1..3) + 2 complete blocks, L ∈ [7, 9] once full.
+  Opt o;
+  o.dt = 1.0;
+  o.window = 10.0;
+  o.block_steps = 3;
+  ExcitationMemory mem(2, 3, o);
+  EXPECT_EQ(mem.blocks(), 3);
+  std::mt19937 rng(1);
+  SampleRing ring(2, 3, 16);
+  const std::vector<int> expected{1, 2, 3, 4, 5, 6, 7, 8, 9, 7, 8, 9, 7, 8, 9, 7};
+  for (int k = 0; k < 16; ++k) {
+    const MatrixX P = MatrixX::Random(2, 3);
+    const VectorX t = VectorX::Random(2);
+    mem.push(P, t, false);
+    ring.add(P, t);
+    EXPECT_EQ(mem.windowSteps(), expected[k]) << k;
+    MatrixX Th;
+    VectorX Nv;
+    ring.window(mem.windowSteps(), o.dt, Th, Nv);
+    EXPECT_LE(maxRel(mem.theta(), Th), 1e-14) << k;
+    EXPECT_LE((mem.n() - Nv).cwiseAbs().maxCoeff() / Nv.cwiseAbs().maxCoeff(), 1e-14) << k;
+  }
+  EXPECT_EQ(mem.selectionVersion(), 0);  // accept = false throughout
+  EXPECT_EQ(mem.thetaE().cwiseAbs().maxCoeff(), 0.0);
+  EXPECT_EQ(mem.checks(), 0);
+}
+
+// 10⁶ pushes whose scale swings over 10^±3 (Φ_fᵀΦ_f over 10^±6): huge blocks leave the window while small
+// ones remain, which plain add/remove would turn into a relative error of ~1e-4.
+TEST(ExcitationMemory, NoDriftAfterMillionPushesSmallN) {
+  const int n = 2, N = 4;
+  Opt o;
+  o.dt = 1e-3;
+  o.window = 0.5;
+  o.block_steps = 10;  // K = 50, window ≤ 500 samples
+  ExcitationMemory mem(n, N, o);
+  ASSERT_EQ(mem.blocks(), 50);
+  SampleRing ring(n, N, 500);
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> U(-1.0, 1.0);
+  MatrixX P(n, N);
+  VectorX t(n);
+  double worst_theta = 0.0, worst_n = 0.0;
+  for (long k = 1; k <= 1000000; ++k) {
+    const double scale = std::pow(10.0, 3.0 * std::sin(2.0 * M_PI * static_cast<double>(k) / 7919.0));
+    for (int i = 0; i < n; ++i) {
+      for (int j = 0; j < N; ++j) P(i, j) = scale * U(rng);
+      t[i] = scale * U(rng);
+    }
+    mem.push(P, t, true);
+    ring.add(P, t);
+    if (k % 50000 == 0 || k == 1000000 || k == 1979 * 2 + 500) {
+      MatrixX Th;
+      VectorX Nv;
+      ring.window(mem.windowSteps(), o.dt, Th, Nv);
+      worst_theta = std::max(worst_theta, maxRel(mem.theta(), Th));
+      worst_n = std::max(worst_n, (mem.n() - Nv).cwiseAbs().maxCoeff() / Nv.cwiseAbs().maxCoeff());
+    }
+  }
+  EXPECT_LE(worst_theta, 1e-12);
+  EXPECT_LE(worst_n, 1e-12);
+  RecordProperty("worst_theta_rel", std::to_string(worst_theta));
+  std::printf("small N: worst relative error Theta %.2e, N %.2e\n", worst_theta, worst_n);
+}
+
+TEST(ExcitationMemory, NoDriftN64) {
+  const int n = 7, N = 64;
+  Opt o;
+  o.dt = 1e-3;
+  o.window = 1.0;
+  o.block_steps = 50;  // K = 20, window ≤ 1000 samples
+  o.check_every = 100;
+  ExcitationMemory mem(n, N, o);
+  SampleRing ring(n, N, 1000);
+  std::mt19937 rng(8);
+  std::uniform_real_distribution<double> U(-1.0, 1.0);
+  MatrixX P(n, N);
+  VectorX t(n);
+  double worst_theta = 0.0, worst_n = 0.0;
+  for (long k = 1; k <= 100000; ++k) {
+    const double scale = std::pow(10.0, 2.0 * std::sin(2.0 * M_PI * static_cast<double>(k) / 15013.0));
+    for (int j = 0; j < N; ++j)
+      for (int i = 0; i < n; ++i) P(i, j) = scale * U(rng);
+    for (int i = 0; i < n; ++i) t[i] = scale * U(rng);
+    mem.push(P, t, true);
+    ring.add(P, t);
+    if (k % 50000 == 0) {
+      MatrixX Th;
+      VectorX Nv;
+      ring.window<double>(mem.windowSteps(), o.dt, Th, Nv);  // rounding ~1e-15 here, far below the bound
+      worst_theta = std::max(worst_theta, maxRel(mem.theta(), Th));
+      worst_n = std::max(worst_n, (mem.n() - Nv).cwiseAbs().maxCoeff() / Nv.cwiseAbs().maxCoeff());
+    }
+  }
+  EXPECT_LE(worst_theta, 1e-12);
+  EXPECT_LE(worst_n, 1e-12);
+  std::printf("N = 64: worst relative error Theta %.2e, N %.2e\n", worst_theta, worst_n);
+}
+
+TEST(MinEigenTracker, CertifiesAndRefinesKnownSpectrum) {
+  const int N = 30;
+  std::mt19937 rng(4);
+  const Eigen::HouseholderQR<MatrixX> qr(MatrixX::Random(N, N));
+  const MatrixX Q = qr.householderQ();
+  VectorX d = VectorX::LinSpaced(N, 0.0, 6.0).array().exp() * 1e-2;  // 1e-2 .. 4, cond 400
+  d[1] = d[0] * 1.5;
+  const MatrixX A = Q * d.asDiagonal() * Q.transpose();
+  MinEigenTracker tr(N);
+  EXPECT_FALSE(tr.certifyAbove(A, d[0] * 1.000001));
+  EXPECT_FALSE(tr.certifyAbove(A, 1.0));
+  // Cold start at shift 0 (ratio λ_1/λ_2 = 2/3): may need the fallback; the value is right either way. The
+  // later calls are warm-started from its eigenvector, as in the data selection.
+  for (const double frac : {0.0, 0.5, 0.99, 0.999999}) {
+    ASSERT_TRUE(tr.certifyAbove(A, frac * d[0])) << frac;
+    const double l = tr.refine(A, frac * d[0]);
+    EXPECT_NEAR(l, d[0], 1e-10 * d[0]) << frac;
+    if (frac == 0.0) continue;
+    EXPECT_FALSE(tr.lastFellBack()) << frac;
+    EXPECT_NEAR(std::abs(tr.eigenvector().dot(Q.col(0))), 1.0, 1e-8) << frac;
+    if (frac > 0.9) EXPECT_LE(tr.lastIterations(), 4) << frac;  // shift just below λ_min: fast
+  }
+  EXPECT_NEAR(tr.eigensolverMin(A), d[0], 1e-12);
+  // A cluster at the bottom with a 1-iteration cap: the result is still right, through the fallback.
+  d[1] = d[0] * (1.0 + 1e-9);
+  const MatrixX B = Q * d.asDiagonal() * Q.transpose();
+  MinEigenTracker capped(N, 1, 1e-14);
+  ASSERT_TRUE(capped.certifyAbove(B, 0.0));
+  EXPECT_NEAR(capped.refine(B, 0.0), d[0], 1e-12);
+  EXPECT_TRUE(capped.lastFellBack());
+  EXPECT_EQ(capped.fallbacks(), 1);
+}
+
+// Per checked, accepted step: brute-force λ_min(Θ_k). Θ_e must be Θ at the running argmax, σ_e its λ_min.
+TEST(ExcitationMemory, SelectionIsArgmaxOfExactLambdaMin) {
+  const int n = 3, N = 10;
+  Opt o;
+  o.dt = 1e-2;
+  o.window = 1.0;
+  o.block_steps = 5;  // K = 20, ~100 samples
+  o.check_every = 3;
+  ExcitationMemory mem(n, N, o);
+  std::mt19937 rng(12);
+  std::uniform_real_distribution<double> U(-1.0, 1.0);
+  std::bernoulli_distribution accept_dist(0.7);
+  VectorX colscale = VectorX::LinSpaced(N, 0.0, -2.0).array().exp();
+  double best = 0.0;
+  MatrixX best_theta = MatrixX::Zero(N, N);
+  long selections = 0;
+  double worst_sigma_rel = 0.0;
+  for (long k = 1; k <= 6000; ++k) {
+    const double s = 1.0 + 0.9 * std::sin(2.0 * M_PI * static_cast<double>(k) / 1700.0);
+    MatrixX P(n, N);
+    for (int i = 0; i < n; ++i)
+      for (int j = 0; j < N; ++j) P(i, j) = s * colscale[j] * U(rng);
+    const VectorX t = VectorX::Random(n);
+    const bool accept = accept_dist(rng);
+    const std::int64_t v0 = mem.selectionVersion();
+    const bool selected = mem.push(P, t, accept);
+    EXPECT_EQ(mem.selectionVersion(), v0 + (selected ? 1 : 0));
+    const bool checked = accept && k % o.check_every == 0;
+    if (!checked) {
+      EXPECT_FALSE(selected);
+      continue;
+    }
+    const double lk = lambdaMin(mem.theta());
+    if (selected) {
+      ++selections;
+      EXPECT_GT(lk, best * (1.0 - 1e-9)) << k;
+      EXPECT_EQ((mem.thetaE() - mem.theta()).cwiseAbs().maxCoeff(), 0.0);
+      EXPECT_EQ((mem.nE() - mem.n()).cwiseAbs().maxCoeff(), 0.0);
+      worst_sigma_rel = std::max(worst_sigma_rel, std::abs(mem.sigmaE() - lk) / lk);
+      best = lk;
+      best_theta = mem.theta();
+    } else if (lk > best * (1.0 + 1e-8) && lk > 1e-12) {
+      ADD_FAILURE() << "step " << k << ": lambda_min " << lk << " > best " << best << " not selected";
+    }
+  }
+  EXPECT_GT(selections, 20);
+  EXPECT_LE(worst_sigma_rel, 1e-8);
+  EXPECT_EQ((mem.thetaE() - best_theta).cwiseAbs().maxCoeff(), 0.0);
+  EXPECT_NEAR(mem.sigmaE(), lambdaMin(mem.thetaE()), 1e-8 * mem.sigmaE());
+  EXPECT_GT(mem.certified(), 0);
+  EXPECT_LT(mem.certified(), mem.checks());
+  std::printf("selections %ld, checks %ld, LLT passes %ld, fallbacks %ld, worst sigma rel err %.1e\n",
+              selections, static_cast<long>(mem.checks()), static_cast<long>(mem.certified()),
+              static_cast<long>(mem.tracker().fallbacks()), worst_sigma_rel);
+}
+
+TEST(ExcitationMemory, SigmaExactN64AndXiAndLeastSquares) {
+  const int n = 7, N = 64;
+  Opt o;
+  o.dt = 1e-3;
+  o.window = 2.0;
+  o.block_steps = 100;
+  o.check_every = 10;
+  o.sigma = 1e-3;
+  ExcitationMemory mem(n, N, o);
+  std::mt19937 rng(21);
+  std::uniform_real_distribution<double> U(-1.0, 1.0);
+  const VectorX W = test::randomVector(N, rng, 2.0);
+  const VectorX W_hat = test::randomVector(N, rng, 1.0);
+  VectorX xi(N);
+  double worst = 0.0;
+  bool was_excited = false;
+  for (long k = 1; k <= 4000; ++k) {
+    MatrixX P(n, N);
+    for (int j = 0; j < N; ++j)
+      for (int i = 0; i < n; ++i) P(i, j) = std::exp(-4.0 * j / N) * U(rng);  // cond(Θ) ~ 1e4
+    const VectorX t = P * W;  // exact linear parameterization: N = Θ W
+    if (mem.push(P, t))
+      worst = std::max(worst, std::abs(mem.sigmaE() - lambdaMin(mem.thetaE())) / mem.sigmaE());
+    mem.xi(W_hat, xi);
+    if (mem.excited()) {
+      was_excited = true;
+      EXPECT_GE(mem.sigmaE(), o.sigma);
+      EXPECT_LE((xi - (mem.nE() - mem.thetaE() * W_hat)).cwiseAbs().maxCoeff(), 1e-12 * mem.nE().norm());
+    } else {
+      EXPECT_LE((xi - (mem.n() - mem.theta() * W_hat)).cwiseAbs().maxCoeff(), 1e-12 * (1.0 + mem.n().norm()));
+    }
+  }
+  ASSERT_TRUE(was_excited);
+  EXPECT_LE(worst, 1e-8);
+  mem.xi(W, xi);
+  EXPECT_LE(xi.cwiseAbs().maxCoeff(), 1e-10 * mem.nE().cwiseAbs().maxCoeff());  // ξ = Θ_e (W - Ŵ)
+  VectorX W_ls(N);
+  mem.leastSquaresEstimate(W_ls);
+  EXPECT_LE(test::relErr(W_ls, W), 1e-8);
+  std::printf("N = 64: sigma_e %.4e, cond %.2e, worst sigma rel err %.1e, fallbacks %ld\n", mem.sigmaE(),
+              Eigen::SelfAdjointEigenSolver<MatrixX>(mem.thetaE()).eigenvalues().maxCoeff() / mem.sigmaE(),
+              worst, static_cast<long>(mem.tracker().fallbacks()));
+}
+
+TEST(ExcitationMemory, MemoryBoundPaperSize) {
+  Opt o;  // T = 1 ms, τ_d = 30 s, B = 100
+  const ExcitationMemory mem(7, 64, o);
+  const std::size_t ring_bytes = 299u * (64u * 65u / 2u + 64u) * sizeof(double);
+  EXPECT_GE(mem.memoryBytes(), ring_bytes);
+  EXPECT_LE(mem.memoryBytes(), std::size_t{16} << 20);
+  o.block_steps = 40;  // finer window, still within budget
+  EXPECT_LE(ExcitationMemory(7, 64, o).memoryBytes(), std::size_t{16} << 20);
+  std::printf("memory: B = 100: %.2f MB, B = 40: %.2f MB\n",
+              static_cast<double>(mem.memoryBytes()) / 1048576.0,
+              static_cast<double>(ExcitationMemory(7, 64, o).memoryBytes()) / 1048576.0);
+}
+
+TEST(ExcitationMemory, DeterministicSnapshotRestoreAndReset) {
+  Opt o;
+  o.dt = 1e-3;
+  o.window = 0.3;
+  o.block_steps = 20;
+  ExcitationMemory a(3, 8, o), b(3, 8, o);
+  std::mt19937 rng(3);
+  std::vector<MatrixX> Ps;
+  std::vector<VectorX> ts;
+  for (int k = 0; k < 900; ++k) {
+    Ps.push_back(MatrixX::Random(3, 8));
+    ts.push_back(VectorX::Random(3));
+  }
+  for (int k = 0; k < 400; ++k) {
+    a.push(Ps[k], ts[k]);
+    b.push(Ps[k], ts[k]);
+  }
+  EXPECT_EQ((a.thetaE() - b.thetaE()).cwiseAbs().maxCoeff(), 0.0);
+  EXPECT_EQ(a.sigmaE(), b.sigmaE());
+  ExcitationMemory snap = a;
+  for (int k = 400; k < 700; ++k) a.push(Ps[k], ts[k]);
+  {
+    test::AllocGuard guard;
+    a = snap;  // restore: equal sizes, no allocation
+    EXPECT_EQ(guard.count(), 0);
+  }
+  for (int k = 400; k < 900; ++k) {
+    a.push(Ps[k], ts[k]);
+    b.push(Ps[k], ts[k]);
+  }
+  EXPECT_EQ((a.theta() - b.theta()).cwiseAbs().maxCoeff(), 0.0);
+  EXPECT_EQ((a.thetaE() - b.thetaE()).cwiseAbs().maxCoeff(), 0.0);
+  EXPECT_EQ(a.selectionVersion(), b.selectionVersion());
+  a.reset();
+  ExcitationMemory fresh(3, 8, o);
+  for (int k = 0; k < 300; ++k) {
+    a.push(Ps[k], ts[k]);
+    fresh.push(Ps[k], ts[k]);
+  }
+  EXPECT_EQ((a.thetaE() - fresh.thetaE()).cwiseAbs().maxCoeff(), 0.0);
+  EXPECT_EQ(a.sigmaE(), fresh.sigmaE());
+  EXPECT_EQ(a.windowSteps(), fresh.windowSteps());
+}
+
+TEST(ExcitationMemory, NoAllocPushXiAndChecks) {
+  {  // the guard sees Eigen's malloc
+    test::AllocGuard guard;
+    VectorX v(100);
+    v.setZero();
+    EXPECT_GE(guard.count(), 1);
+  }
+  const int n = 7, N = 64;
+  Opt o;
+  o.dt = 1e-3;
+  o.window = 0.5;
+  o.block_steps = 25;
+  ExcitationMemory mem(n, N, o);
+  std::mt19937 rng(5);
+  std::vector<MatrixX> Ps;
+  std::vector<VectorX> ts;
+  for (int k = 0; k < 64; ++k) {
+    Ps.push_back(MatrixX::Random(n, N));
+    ts.push_back(VectorX::Random(n));
+  }
+  for (int k = 0; k < 100; ++k) mem.push(Ps[k % 64], ts[k % 64]);
+  MinEigenTracker capped(N, 1, 1e-15);
+  VectorX xi(N), W_hat = VectorX::Random(N);
+  const MatrixX A = mem.theta() + MatrixX::Identity(N, N);
+  const std::int64_t v0 = mem.selectionVersion(), c0 = mem.certified();
+  long allocations = 0;
+  {
+    test::AllocGuard guard;
+    for (int k = 0; k < 1500; ++k) {  // window fill: block boundaries, LLT passes and failures, selections
+      mem.push(Ps[k % 64], ts[k % 64], k % 5 != 0);
+      mem.xi(W_hat, xi);
+    }
+    capped.certifyAbove(A, 0.0);
+    capped.refine(A, 0.0);  // forced eigensolver fallback
+    allocations = guard.count();
+  }
+  EXPECT_EQ(allocations, 0);
+  EXPECT_GT(mem.selectionVersion(), v0);
+  EXPECT_GT(mem.certified(), c0);
+  EXPECT_LT(mem.certified() - c0, mem.checks());
+  EXPECT_EQ(capped.fallbacks(), 1);
+}
