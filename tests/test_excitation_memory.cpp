@@ -202,6 +202,9 @@ TEST(MinEigenTracker, CertifiesAndRefinesKnownSpectrum) {
     if (frac > 0.9) EXPECT_LE(tr.lastIterations(), 4) << frac;  // shift just below λ_min: fast
   }
   EXPECT_NEAR(tr.eigensolverMin(A), d[0], 1e-12);
+  // The Rayleigh bound with the converged eigenvector rejects shifts above λ_min, never below.
+  EXPECT_TRUE(tr.rejectByRayleigh(A, d[0] * (1.0 + 1e-9)));
+  EXPECT_FALSE(tr.rejectByRayleigh(A, d[0] * (1.0 - 1e-9)));
   // A cluster at the bottom with a 1-iteration cap: the result is still right, through the fallback.
   d[1] = d[0] * (1.0 + 1e-9);
   const MatrixX B = Q * d.asDiagonal() * Q.transpose();
@@ -263,6 +266,7 @@ TEST(ExcitationMemory, SelectionIsArgmaxOfExactLambdaMin) {
   EXPECT_NEAR(mem.sigmaE(), lambdaMin(mem.thetaE()), 1e-8 * mem.sigmaE());
   EXPECT_GT(mem.certified(), 0);
   EXPECT_LT(mem.certified(), mem.checks());
+  EXPECT_GT(mem.quickRejections(), 0);
   std::printf("selections %ld, checks %ld, LLT passes %ld, fallbacks %ld, worst sigma rel err %.1e\n",
               selections, static_cast<long>(mem.checks()), static_cast<long>(mem.certified()),
               static_cast<long>(mem.tracker().fallbacks()), worst_sigma_rel);

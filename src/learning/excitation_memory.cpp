@@ -39,6 +39,17 @@ void MinEigenTracker::reset() noexcept {
   fallbacks_ = 0;
 }
 
+void MinEigenTracker::setWarmStart(const Eigen::Ref<const VectorX>& x) noexcept {
+  assert(x.size() == x_.size());
+  x_ = x / x.norm();
+}
+
+bool MinEigenTracker::rejectByRayleigh(const MatrixX& A, double shift) noexcept {
+  assert(A.rows() == x_.size() && A.cols() == x_.size());
+  y_.noalias() = A.selfadjointView<Eigen::Lower>() * x_;
+  return x_.dot(y_) <= shift;  // λ_min(A) ≤ xᵀAx for unit x
+}
+
 bool MinEigenTracker::certifyAbove(const MatrixX& A, double shift) noexcept {
   assert(A.rows() == x_.size() && A.cols() == x_.size());
   llt_.compute(A - shift * MatrixX::Identity(A.rows(), A.cols()));
@@ -143,7 +154,7 @@ void ExcitationMemory::reset() noexcept {
   n_e_.setZero();
   sigma_e_ = 0.0;
   version_ = 0;
-  pushes_ = checks_ = certified_ = 0;
+  pushes_ = checks_ = certified_ = quick_rejections_ = 0;
   tracker_.reset();
 }
 
@@ -210,6 +221,10 @@ bool ExcitationMemory::push(const Eigen::Ref<const MatrixX>& Phi_f, const Eigen:
   if (!accept || pushes_ % opt_.check_every != 0) return false;
   // Data selection (eq. (9)): keep Θ_k if λ_min(Θ_k) > σ_e. Certify first (cheap on failure).
   ++checks_;
+  if (version_ > 0 && tracker_.rejectByRayleigh(theta_, sigma_e_)) {
+    ++quick_rejections_;
+    return false;
+  }
   if (!tracker_.certifyAbove(theta_, sigma_e_)) return false;
   ++certified_;
   const double sigma = tracker_.refine(theta_, sigma_e_);

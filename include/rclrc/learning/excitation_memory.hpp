@@ -15,7 +15,10 @@
 
 namespace rclrc {
 
-/// λ_min of a symmetric matrix A in the three steps used by the data selection, each usable on its own:
+/// λ_min of a symmetric matrix A in the steps used by the data selection, each usable on its own:
+///  0. rejectByRayleigh(A, s): true if xᵀA x ≤ s for the current unit eigenvector estimate x, which proves
+///     λ_min(A) ≤ s (the Rayleigh quotient bounds λ_min from above). One mat-vec; since Θ_k drifts slowly
+///     from Θ_e, whose weak direction x is, it rejects most "no new maximum" steps without factorizing.
 ///  1. certifyAbove(A, s): LLT of A - s I. It succeeds iff (to rounding) λ_min(A) > s, and fails at the first
 ///     non-positive pivot, so the common "no new maximum" case is cheap.
 ///  2. refine(A, s) after a successful certifyAbove: shifted inverse iteration with the factor just computed,
@@ -34,12 +37,15 @@ class MinEigenTracker {
  public:
   explicit MinEigenTracker(int N, int max_iterations = 20, double tolerance = 1e-10);
 
+  bool rejectByRayleigh(const MatrixX& A, double shift) noexcept;
   bool certifyAbove(const MatrixX& A, double shift) noexcept;
   double refine(const MatrixX& A, double shift) noexcept;
   double eigensolverMin(const MatrixX& A) noexcept;
 
   /// Unit eigenvector estimate for λ_min from the last refine (the warm start of the next one).
   const VectorX& eigenvector() const noexcept { return x_; }
+  /// Set the warm start of the next refine (unit-normalized here; size N, nonzero).
+  void setWarmStart(const Eigen::Ref<const VectorX>& x) noexcept;
   int lastIterations() const noexcept { return last_iterations_; }
   bool lastFellBack() const noexcept { return last_fell_back_; }
   std::int64_t fallbacks() const noexcept { return fallbacks_; }
@@ -78,7 +84,8 @@ class MinEigenTracker {
 /// boundary, plus the check; never O(K N²).
 ///
 /// Selection. At pushes whose count (since reset) is a multiple of check_every and whose accept flag is true,
-/// λ_min(Θ_k) > σ_e is certified by MinEigenTracker::certifyAbove and only then computed by refine; a new
+/// λ_min(Θ_k) > σ_e is ruled out cheaply by MinEigenTracker::rejectByRayleigh when possible (after the first
+/// selection), else certified by MinEigenTracker::certifyAbove and only then computed by refine; a new
 /// maximum replaces (Θ_e, N_e, σ_e) and increments selectionVersion(). So Θ_e is the argmax of λ_min over
 /// the checked, accepted steps (σ_e = 0, Θ_e = 0, N_e = 0 before the first selection).
 ///
@@ -131,8 +138,9 @@ class ExcitationMemory {
   int blocks() const noexcept { return K_; }  ///< K
   int windowSteps() const noexcept;           ///< L, samples in the current window
   std::int64_t pushes() const noexcept { return pushes_; }
-  std::int64_t checks() const noexcept { return checks_; }        ///< λ_min checks run
-  std::int64_t certified() const noexcept { return certified_; }  ///< checks whose LLT succeeded
+  std::int64_t checks() const noexcept { return checks_; }                     ///< λ_min checks run
+  std::int64_t certified() const noexcept { return certified_; }               ///< checks whose LLT succeeded
+  std::int64_t quickRejections() const noexcept { return quick_rejections_; }  ///< checks rejected by step 0
   const MinEigenTracker& tracker() const noexcept { return tracker_; }
   std::size_t memoryBytes() const noexcept;
 
@@ -158,7 +166,7 @@ class ExcitationMemory {
   VectorX n_e_;
   double sigma_e_ = 0.0;
   std::int64_t version_ = 0;
-  std::int64_t pushes_ = 0, checks_ = 0, certified_ = 0;
+  std::int64_t pushes_ = 0, checks_ = 0, certified_ = 0, quick_rejections_ = 0;
   MinEigenTracker tracker_;
 };
 
