@@ -39,7 +39,8 @@ add_library(rclrc::rclrc ALIAS rclrc)
 target_include_directories(rclrc PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
-target_link_libraries(rclrc PUBLIC Eigen3::Eigen PRIVATE yaml-cpp ${urdfdom_LIBRARIES})
+find_package(Threads REQUIRED)
+target_link_libraries(rclrc PUBLIC Eigen3::Eigen PRIVATE yaml-cpp ${urdfdom_LIBRARIES} Threads::Threads)
 target_include_directories(rclrc SYSTEM PRIVATE ${urdfdom_INCLUDE_DIRS} ${CMAKE_CURRENT_BINARY_DIR}/generated)
 target_compile_options(rclrc PRIVATE ${RCLRC_WARNINGS})
 target_compile_definitions(rclrc PRIVATE RCLRC_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
@@ -62,6 +63,7 @@ endif()
 # Install: headers, library, exported package (find_package(rclrc) -> rclrc::rclrc), models.
 install(DIRECTORY include/rclrc DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 install(FILES models/panda.yaml DESTINATION ${CMAKE_INSTALL_DATADIR}/rclrc/models)
+install(PROGRAMS scripts/plot_study.py DESTINATION ${CMAKE_INSTALL_DATADIR}/rclrc)
 install(TARGETS rclrc EXPORT rclrcTargets
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}

@@ -32,7 +32,8 @@ test: build
 	cd $(BUILD) && ctest --output-on-failure -j $(JOBS)
 
 reproduce: build
-	$(BUILD)/apps/rclrc info --robot panda
+	$(BUILD)/apps/rclrc reproduce --out results
+	@echo "Figures: results/fig2_trajectories.png results/fig3_comparison.png; numbers: results/summary.json"
 
 bench: build
 	$(BUILD)/bench/rclrc_bench --benchmark_repetitions=5 --benchmark_report_aggregates_only=true

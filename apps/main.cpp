@@ -5,6 +5,12 @@
 
 #include "rclrc/dynamics/dynamics.hpp"
 #include "rclrc/model/loaders.hpp"
+#include "rclrc/simulation/study.hpp"
+
+#include <cstdlib>
+#include <filesystem>
+#include <sstream>
+#include <unistd.h>
 
 namespace {
 
@@ -39,6 +45,43 @@ int runInfo(const std::string& robot_name) {
   return 0;
 }
 
+std::string plotScript() {
+  for (const std::string& p : {std::string(RCLRC_SOURCE_DIR) + "/scripts/plot_study.py",
+                              std::string(RCLRC_DATA_DIR) + "/plot_study.py"})
+    if (std::filesystem::exists(p)) return p;
+  return "";
+}
+
+int runReproduce(const std::string& robot_name, rclrc::StudyConfig cfg, const std::string& out, bool plots) {
+  const rclrc::Model model = loadRobot(robot_name);
+  cfg.progress = isatty(STDERR_FILENO) != 0;
+  std::printf("rclrc reproduce: %s, controllers", model.name.c_str());
+  for (const auto& c : cfg.controllers) std::printf(" %s", c.c_str());
+  std::printf(", %.0f s at 1 kHz, RK4 x%d, Coulomb tanh(qd/%g)%s\n", cfg.duration, cfg.substeps,
+              cfg.coulomb_smoothing, cfg.regressor_exact_sign ? ", regressor sign(qd)" : "");
+  const rclrc::StudyResult r = rclrc::runStudy(model, cfg, out);
+  std::printf("Task 1: lambda_min(Theta) = %.4g, cond = %.3g (ideal trajectory, 30 s); designed in %.2f s\n",
+              r.task1_lambda_min, r.task1_cond, r.design_s);
+  std::printf("%-11s %10s %10s %10s %10s %10s %10s %11s %9s %9s\n", "controller", "link@30", "link@100",
+              "link@150", "fric@100", "rms T1", "rms T2", "resid max", "step med", "step p99");
+  for (const auto& c : r.controllers)
+    std::printf("%-11s %10.3g %10.3g %10.3g %10.3g %10.3g %10.3g %11.3g %7.2fus %7.2fus\n", c.name.c_str(),
+                c.link_error_rel[0], c.link_error_rel[1], c.link_error_rel[2], c.fric_error_rel[1],
+                c.task1_rms_error, c.task2_rms_error, c.identity_residual_max, c.step_us_median, c.step_us_p99);
+  std::printf("wall %.1f s; wrote %s/summary.json and %s/<controller>.csv\n", r.wall_s, out.c_str(), out.c_str());
+  if (plots) {
+    const std::string script = plotScript();
+    if (script.empty()) {
+      std::printf("plot script not found: figures skipped\n");
+    } else {
+      const std::string cmd = "/usr/bin/python3 '" + script + "' '" + out + "'";
+      if (std::system(cmd.c_str()) != 0) std::printf("plotting failed (needs /usr/bin/python3 with matplotlib)\n");
+      else std::printf("figures: %s/fig2_trajectories.png, %s/fig3_comparison.png\n", out.c_str(), out.c_str());
+    }
+  }
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -47,9 +90,33 @@ int main(int argc, char** argv) {
   std::string robot = "panda";
   auto* info = app.add_subcommand("info", "Show a robot model: DoF, parameter counts, dynamics at home");
   info->add_option("--robot", robot, "panda or a modified-DH YAML file");
+  auto* rep = app.add_subcommand("reproduce", "Run the paper's simulation study (section VI) and write CSV, JSON, PNG");
+  rclrc::StudyConfig cfg;
+  std::string out = "results", controllers = "rclrc,clrc";
+  bool no_plots = false;
+  rep->add_option("--out", out, "output directory")->capture_default_str();
+  rep->add_option("--controllers", controllers, "comma-separated: rclrc, clrc, slotine_li, carc")->capture_default_str();
+  rep->add_option("--duration", cfg.duration, "simulated time [s]")->capture_default_str()->check(CLI::PositiveNumber);
+  rep->add_option("--robot", robot, "panda or a modified-DH YAML file")->capture_default_str();
+  rep->add_option("--config", cfg.config_path, "controller YAML (over the paper's defaults)");
+  rep->add_option("--seed", cfg.seed, "seed of the Task 1 design and of the noise")->capture_default_str();
+  rep->add_option("--substeps", cfg.substeps, "RK4 sub-steps per 1 ms")->capture_default_str()->check(CLI::PositiveNumber);
+  rep->add_option("--coulomb-smoothing", cfg.coulomb_smoothing, "plant Coulomb tanh width [rad/s] (0: sign)")->capture_default_str();
+  rep->add_flag("--regressor-exact-sign", cfg.regressor_exact_sign, "variant: controllers use sign(qd) in the regressor");
+  rep->add_option("--noise-qd", cfg.noise_qd, "std dev of velocity measurement noise [rad/s]");
+  rep->add_option("--noise-q", cfg.noise_q, "std dev of position measurement noise [rad]");
+  rep->add_option("--candidates", cfg.candidates, "Task 1 candidates")->capture_default_str();
+  rep->add_option("--csv-decimation", cfg.csv_decimation, "one CSV row every N steps")->capture_default_str();
+  rep->add_flag("--no-plots", no_plots, "skip the matplotlib figures");
   CLI11_PARSE(app, argc, argv);
   try {
     if (*info) return runInfo(robot);
+    if (*rep) {
+      cfg.controllers.clear();
+      std::stringstream ss(controllers);
+      for (std::string c; std::getline(ss, c, ',');) if (!c.empty()) cfg.controllers.push_back(c);
+      return runReproduce(robot, cfg, out, !no_plots);
+    }
   } catch (const std::exception& e) {
     std::cerr << "rclrc: " << e.what() << "\n";
     return 1;

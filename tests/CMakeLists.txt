@@ -36,3 +36,7 @@ endif()
 add_test(NAME install_and_example
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/install_test.sh ${CMAKE_COMMAND} ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
 set_tests_properties(install_and_example PROPERTIES TIMEOUT 600 LABELS install)
+
+# A short run of the main job: CSV/JSON schema, figures, identity residuals.
+add_test(NAME reproduce_short COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/reproduce_test.py $<TARGET_FILE:rclrc_cli>)
+set_tests_properties(reproduce_short PROPERTIES TIMEOUT 600)

@@ -1,0 +1,53 @@
+#pragma once
+// The paper's simulation study (section VI): the plant = the robot model with a smooth Coulomb term, Task 1
+// (exciting Fourier trajectory, designed for λ_min of Θ), hold, Task 2 (∞ loops by CLIK), each controller run
+// in closed loop at 1 kHz; CSV logs and a JSON summary.
+#include <string>
+#include <vector>
+
+#include "rclrc/control/config.hpp"
+#include "rclrc/model/model.hpp"
+
+namespace rclrc {
+
+struct StudyConfig {
+  std::vector<std::string> controllers{"rclrc", "clrc"};
+  double duration = 150.0;         ///< simulated time [s]
+  double coulomb_smoothing = 0.01;  ///< ε of tanh(q̇/ε) in the plant [rad/s] (NOTES §10)
+  bool regressor_exact_sign = false;  ///< variant: the controllers' regressor uses sign(q̇) instead
+  int substeps = 10;               ///< RK4 sub-steps per 1 ms period
+  double noise_q = 0.0, noise_qd = 0.0;
+  unsigned seed = 1;               ///< excitation design and noise seed
+  int candidates = 200;            ///< Task 1 candidates
+  int csv_decimation = 10;         ///< one CSV row every this many control steps
+  std::string config_path;         ///< optional controller YAML (over the paper's defaults)
+  bool progress = false;           ///< progress bar on stderr
+};
+
+struct ControllerResult {
+  std::string name;
+  double link_error_rel[3] = {0, 0, 0};  ///< at 30, 100, 150 s (or the end)
+  double fric_error_rel[3] = {0, 0, 0};
+  double task1_rms_error = 0, task2_rms_error = 0, task2_max_error = 0;
+  double identity_residual_max = 0;  ///< max_t ‖Φ_f W − τ_f‖∞ with the plant's W
+  double sigma_e = 0;
+  double ls_link_error_rel = 0;      ///< ‖P(Θ_e⁻¹N_e) − W‖/‖W‖, link part (the data floor, NOTES §10)
+  double step_us_median = 0, step_us_p99 = 0;
+  double wall_s = 0;
+  bool finite = true;
+};
+
+struct StudyResult {
+  std::string robot;
+  int N = 0, m = 0;
+  double dt = 1e-3;
+  double wall_s = 0;
+  double design_s = 0;
+  double task1_lambda_min = 0, task1_cond = 0;  ///< of Θ along the ideal Task 1 (unfiltered, 30 s)
+  std::vector<ControllerResult> controllers;
+};
+
+/// Runs the study and writes DIR/<controller>.csv and DIR/summary.json. Controllers run in parallel threads.
+StudyResult runStudy(const Model& robot, const StudyConfig& config, const std::string& out_dir);
+
+}  // namespace rclrc

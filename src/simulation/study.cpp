@@ -1,0 +1,255 @@
+#include "rclrc/simulation/study.hpp"
+
+#include <Eigen/Eigenvalues>
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <stdexcept>
+#include <thread>
+
+#include "rclrc/control/controller.hpp"
+#include "rclrc/dynamics/dynamics.hpp"
+#include "rclrc/regressors/regressors.hpp"
+#include "rclrc/simulation/simulator.hpp"
+#include "rclrc/trajectories/study.hpp"
+
+namespace rclrc {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double seconds(Clock::time_point a, Clock::time_point b) { return std::chrono::duration<double>(b - a).count(); }
+
+/// Θ = Σ T_s Φᵀ Φ of the ideal (unfiltered) regressor [Φ(q, q̇, q̇, q̈) P_m, Φ_fric] along Task 1.
+MatrixX idealExcitation(const Model& model, const BaseParameters& bp, const FourierTrajectory& traj, double ts) {
+  const int n = model.dof(), N = bp.m + 3 * n;
+  RegressorData rd(model);
+  MatrixX Y(n, N), Theta = MatrixX::Zero(N, N);
+  VectorX q(n), qd(n), qdd(n);
+  for (double t = 0.0; t <= traj.duration(); t += ts) {
+    traj.evaluate(t, q, qd, qdd);
+    selectColumns(bp, regressor(model, rd, q, qd, qd, qdd), Y);
+    Y.rightCols(3 * n) = frictionRegressor(model, rd, qd);
+    Theta.selfadjointView<Eigen::Lower>().rankUpdate(Y.transpose(), ts);
+  }
+  return Theta.selfadjointView<Eigen::Lower>();
+}
+
+struct Shared {
+  std::atomic<long> done{0};     // control steps completed (all controllers, in chunks of 1024)
+  std::atomic<int> finished{0};  // controller runs ended (normally or not)
+};
+
+void runOne(const Model& plant, const Model& ctrl_model, const StudyTrajectory& traj, const StudyConfig& cfg,
+            const ControllerConfig& ccfg, const std::string& csv_path, ControllerResult& res, Shared& shared) {
+  const auto wall0 = Clock::now();
+  const int n = plant.dof();
+  AdaptiveController ctrl(ctrl_model, ccfg);
+  const VectorX W = ctrl.trueParameters(plant);
+  const int m = ctrl.baseParameters().m, N = ctrl.numParameters();
+  const double nl0 = (W.head(m) - ccfg.W0.head(m)).norm(), nf0 = (W.tail(3 * n) - ccfg.W0.tail(3 * n)).norm();
+  SimulatorOptions so;
+  so.dt = ccfg.dt;
+  so.substeps = cfg.substeps;
+  so.noise_q = cfg.noise_q;
+  so.noise_qd = cfg.noise_qd;
+  so.seed = cfg.seed;
+  Simulator sim(plant, so);
+  VectorX qd_(n), qdd_(n), qddd_(n), qm(n), qdm(n), res_v(n);
+  traj.evaluate(0.0, qd_, qdd_, qddd_);
+  sim.reset(qd_, VectorX::Zero(n));
+  Command cmd(n);
+  const long steps = std::lround(cfg.duration / ccfg.dt);
+  std::vector<float> step_us(static_cast<std::size_t>(steps));
+  std::FILE* csv = std::fopen(csv_path.c_str(), "w");
+  if (!csv) throw std::runtime_error(csv_path + ": cannot write");
+  std::fprintf(csv, "t");
+  for (const char* p : {"q", "q_d", "e", "tau"})
+    for (int j = 1; j <= n; ++j) std::fprintf(csv, ",%s%d", p, j);
+  std::fprintf(csv, ",w_link_err,w_fric_err,sigma_e\n");
+  const long mark[3] = {std::lround(30.0 / ccfg.dt), std::lround(100.0 / ccfg.dt), steps - 1};
+  const double t1_end = traj.task1End(), t2_start = traj.task2Start();
+  double s1 = 0, s2 = 0, emax2 = 0;
+  long c1 = 0, c2 = 0;
+  for (long k = 0; k < steps; ++k) {
+    const double t = static_cast<double>(k) * ccfg.dt;
+    traj.evaluate(t, qd_, qdd_, qddd_);
+    sim.measure(qm, qdm);
+    const auto c0 = Clock::now();
+    const Status st = ctrl.step({qm, qdm}, {qd_, qdd_, qddd_}, cmd);
+    step_us[static_cast<std::size_t>(k)] = static_cast<float>(seconds(c0, Clock::now()) * 1e6);
+    if (st != Status::Ok) {
+      res.finite = false;
+      break;
+    }
+    const double e = (qd_ - sim.q()).norm();
+    if (t <= t1_end) s1 += e * e, ++c1;
+    if (t >= t2_start) s2 += e * e, ++c2, emax2 = std::max(emax2, e);
+    if (k > 0) {
+      res_v = ctrl.filteredTorque();
+      res_v.noalias() -= ctrl.filteredRegressor() * W;
+      res.identity_residual_max = std::max(res.identity_residual_max, res_v.cwiseAbs().maxCoeff());
+    }
+    const VectorX& Wh = ctrl.estimate();
+    const double el = (W.head(m) - Wh.head(m)).norm(), ef = (W.tail(3 * n) - Wh.tail(3 * n)).norm();
+    for (int i = 0; i < 3; ++i)
+      if (k == mark[i]) res.link_error_rel[i] = el / nl0, res.fric_error_rel[i] = ef / nf0;
+    if (k % cfg.csv_decimation == 0) {
+      std::fprintf(csv, "%.3f", t);
+      for (int j = 0; j < n; ++j) std::fprintf(csv, ",%.9g", sim.q()[j]);
+      for (int j = 0; j < n; ++j) std::fprintf(csv, ",%.9g", qd_[j]);
+      for (int j = 0; j < n; ++j) std::fprintf(csv, ",%.6g", qd_[j] - sim.q()[j]);
+      for (int j = 0; j < n; ++j) std::fprintf(csv, ",%.6g", cmd.tau[j]);
+      std::fprintf(csv, ",%.6g,%.6g,%.6g\n", el, ef, ctrl.memory().sigmaE());
+    }
+    if (!cmd.tau.allFinite() || !Wh.allFinite()) {
+      res.finite = false;
+      break;
+    }
+    sim.step(cmd.tau);
+    if ((k & 1023) == 0) shared.done.fetch_add(1024, std::memory_order_relaxed);
+  }
+  std::fclose(csv);
+  res.task1_rms_error = c1 ? std::sqrt(s1 / static_cast<double>(c1)) : 0.0;
+  res.task2_rms_error = c2 ? std::sqrt(s2 / static_cast<double>(c2)) : 0.0;
+  res.task2_max_error = emax2;
+  res.sigma_e = ctrl.memory().sigmaE();
+  if (ctrl.memory().selectionVersion() > 0) {
+    VectorX ls(N);
+    ctrl.memory().leastSquaresEstimate(ls, 1e-12);
+    res.ls_link_error_rel = (ls.head(m) - W.head(m)).norm() / W.head(m).norm();
+  }
+  std::vector<float> sorted(step_us.begin(), step_us.end());
+  std::sort(sorted.begin(), sorted.end());
+  if (!sorted.empty()) {
+    res.step_us_median = sorted[sorted.size() / 2];
+    res.step_us_p99 = sorted[static_cast<std::size_t>(0.99 * static_cast<double>(sorted.size() - 1))];
+  }
+  res.wall_s = seconds(wall0, Clock::now());
+}
+
+void writeSummary(const StudyResult& r, const std::string& path) {
+  std::FILE* f = std::fopen(path.c_str(), "w");
+  if (!f) throw std::runtime_error(path + ": cannot write");
+  std::fprintf(f, "{\"robot\": \"%s\", \"N\": %d, \"m\": %d, \"dt\": %g, \"wall_s\": %.3f,\n", r.robot.c_str(), r.N,
+               r.m, r.dt, r.wall_s);
+  std::fprintf(f, " \"task1\": {\"lambda_min\": %.6g, \"cond\": %.6g, \"design_s\": %.3f},\n", r.task1_lambda_min,
+               r.task1_cond, r.design_s);
+  std::fprintf(f, " \"controllers\": {");
+  for (std::size_t i = 0; i < r.controllers.size(); ++i) {
+    const ControllerResult& c = r.controllers[i];
+    std::fprintf(f, "%s\n  \"%s\": {", i ? "," : "", c.name.c_str());
+    std::fprintf(f, "\"link_error_rel\": {\"30\": %.6g, \"100\": %.6g, \"150\": %.6g}, ", c.link_error_rel[0],
+                 c.link_error_rel[1], c.link_error_rel[2]);
+    std::fprintf(f, "\"fric_error_rel\": {\"30\": %.6g, \"100\": %.6g, \"150\": %.6g},\n   ", c.fric_error_rel[0],
+                 c.fric_error_rel[1], c.fric_error_rel[2]);
+    std::fprintf(f, "\"task1_rms_error\": %.6g, \"task2_rms_error\": %.6g, \"task2_max_error\": %.6g, ",
+                 c.task1_rms_error, c.task2_rms_error, c.task2_max_error);
+    std::fprintf(f, "\"identity_residual_max\": %.6g, \"sigma_e\": %.6g, \"ls_link_error_rel\": %.6g,\n   ",
+                 c.identity_residual_max, c.sigma_e, c.ls_link_error_rel);
+    std::fprintf(f, "\"step_us_median\": %.3f, \"step_us_p99\": %.3f, \"wall_s\": %.3f, \"finite\": %s}",
+                 c.step_us_median, c.step_us_p99, c.wall_s, c.finite ? "true" : "false");
+  }
+  std::fprintf(f, "}}\n");
+  std::fclose(f);
+}
+
+}  // namespace
+
+StudyResult runStudy(const Model& robot, const StudyConfig& cfg, const std::string& out_dir) {
+  const auto wall0 = Clock::now();
+  std::filesystem::create_directories(out_dir);
+  Model plant = robot;
+  if (cfg.coulomb_smoothing > 0.0) plant.friction.smoothing.setConstant(cfg.coulomb_smoothing);
+  Model ctrl_model = plant;
+  if (cfg.regressor_exact_sign) ctrl_model.friction.smoothing.setZero();
+  const BaseParameters bp = computeBaseParameters(ctrl_model);
+  const int n = robot.dof(), N = bp.m + 3 * n;
+
+  // Task 1: best of `candidates` Fourier trajectories by λ_min of the ideal Θ (NOTES §8, §10).
+  ExcitationOptions eo;
+  eo.candidates = cfg.candidates;
+  eo.seed = cfg.seed;
+  const double ts = 0.05;
+  auto scorer = [&](const FourierTrajectory& tr) {
+    return Eigen::SelfAdjointEigenSolver<MatrixX>(idealExcitation(ctrl_model, bp, tr, ts), Eigen::EigenvaluesOnly)
+        .eigenvalues()[0];
+  };
+  const ExcitationDesign design = designExcitingTrajectory(plant, eo, scorer);
+  const auto ev = Eigen::SelfAdjointEigenSolver<MatrixX>(idealExcitation(ctrl_model, bp, design.trajectory, ts),
+                                                         Eigen::EigenvaluesOnly)
+                      .eigenvalues();
+  const StudyTrajectory traj(plant, design.trajectory);
+  {  // Task 2 flange path FK(q_d(t)) for Fig. 2.
+    std::FILE* f = std::fopen((out_dir + "/task2_path.csv").c_str(), "w");
+    if (!f) throw std::runtime_error(out_dir + "/task2_path.csv: cannot write");
+    std::fprintf(f, "t,x,y,z\n");
+    Data data(plant);
+    VectorX q(n), qd(n), qdd(n);
+    for (double t = traj.task2Start(); t <= traj.duration(); t += 0.01) {
+      traj.evaluate(t, q, qd, qdd);
+      forwardKinematics(plant, data, q);
+      const Vec3 p = data.X_0f.translation();
+      std::fprintf(f, "%.3f,%.9g,%.9g,%.9g\n", t, p.x(), p.y(), p.z());
+    }
+    std::fclose(f);
+  }
+
+  StudyResult result;
+  result.robot = robot.name;
+  result.N = N;
+  result.m = bp.m;
+  result.task1_lambda_min = ev[0];
+  result.task1_cond = ev[N - 1] / ev[0];
+  result.design_s = seconds(wall0, Clock::now());
+
+  std::vector<ControllerConfig> ccfgs;
+  for (const std::string& name : cfg.controllers) {
+    ControllerConfig c = cfg.config_path.empty() ? ControllerConfig::paperDefaults(ctrl_model, N)
+                                                 : loadControllerConfig(cfg.config_path, ctrl_model, N);
+    c.kind = controllerKindFromString(name);
+    if (c.kind == ControllerKind::ComputedTorque || c.kind == ControllerKind::Pd)
+      throw std::invalid_argument("reproduce: controller '" + name + "' is not adaptive (rclrc, clrc, slotine_li, carc)");
+    ccfgs.push_back(c);
+    result.dt = c.dt;
+  }
+  result.controllers.resize(ccfgs.size());
+  Shared shared;
+  std::vector<std::thread> threads;
+  std::vector<std::exception_ptr> errors(ccfgs.size());
+  for (std::size_t i = 0; i < ccfgs.size(); ++i) {
+    result.controllers[i].name = cfg.controllers[i];
+    threads.emplace_back([&, i] {
+      try {
+        runOne(plant, ctrl_model, traj, cfg, ccfgs[i], out_dir + "/" + cfg.controllers[i] + ".csv",
+               result.controllers[i], shared);
+      } catch (...) {
+        errors[i] = std::current_exception();
+      }
+      shared.finished.fetch_add(1);
+    });
+  }
+  if (cfg.progress) {
+    const double total = cfg.duration / result.dt * static_cast<double>(ccfgs.size());
+    while (shared.finished.load() < static_cast<int>(ccfgs.size())) {
+      const double f = std::min(1.0, static_cast<double>(shared.done.load()) / total);
+      const int w = 40, filled = static_cast<int>(f * w);
+      std::fprintf(stderr, "\r  [%s%s] %3d%%  %.1f s", std::string(static_cast<std::size_t>(filled), '#').c_str(),
+                   std::string(static_cast<std::size_t>(w - filled), '.').c_str(), static_cast<int>(100 * f),
+                   seconds(wall0, Clock::now()));
+      std::this_thread::sleep_for(std::chrono::milliseconds(200));
+    }
+    std::fprintf(stderr, "\r%60s\r", "");
+  }
+  for (auto& t : threads) t.join();
+  for (auto& e : errors)
+    if (e) std::rethrow_exception(e);
+  result.wall_s = seconds(wall0, Clock::now());
+  writeSummary(result, out_dir + "/summary.json");
+  return result;
+}
+
+}  // namespace rclrc
