@@ -9,12 +9,21 @@
 #include <string>
 
 #include "rclrc/dynamics/dynamics.hpp"
+#include "test_helpers.hpp"
 
 namespace rclrc::bench {
 namespace {
 
 Model makeModel(std::string_view robot) {
   if (robot == "panda") return Model::panda();
+  // "chainN": the random modified-DH chain of tests/test_helpers with N revolute joints (seed N).
+  if (robot.starts_with("chain")) {
+    const std::string digits(robot.substr(5));
+    char* end = nullptr;
+    const long n = std::strtol(digits.c_str(), &end, 10);
+    if (!digits.empty() && *end == '\0' && n > 0 && n <= 1000)
+      return test::randomChain(static_cast<int>(n), static_cast<unsigned>(n));
+  }
   std::fprintf(stderr, "rclrc_bench: unknown robot '%.*s'\n", static_cast<int>(robot.size()), robot.data());
   std::abort();
 }
@@ -38,6 +47,14 @@ States makeStates(const Model& model) {
     s.qd.push_back(uniform(VectorX::Constant(n, -2.0), VectorX::Constant(n, 2.0)));
     s.qdd.push_back(uniform(VectorX::Constant(n, -5.0), VectorX::Constant(n, 5.0)));
     s.tau.push_back(inverseDynamics(model, data, s.q.back(), s.qd.back(), s.qdd.back()));
+  }
+  // Reference velocities of a tracking law, drawn after the rest so the states above stay as they were.
+  std::mt19937_64 rng_r(20240612);
+  std::uniform_real_distribution<double> dev(-0.5, 0.5);
+  for (int k = 0; k < kNumStates; ++k) {
+    VectorX qd_r = s.qd[static_cast<std::size_t>(k)];
+    for (int j = 0; j < n; ++j) qd_r[j] += dev(rng_r);
+    s.qd_r.push_back(qd_r);
   }
   return s;
 }

@@ -15,12 +15,14 @@ namespace rclrc::bench {
 constexpr int kNumStates = 64;
 
 /// Joint-space states of one robot (kNumStates each): q inside the position limits, q̇, q̈ uniform in
-/// ±2 rad/s, ±5 rad/s², and tau = inverse dynamics of (q, q̇, q̈) with friction.
+/// ±2 rad/s, ±5 rad/s², tau = inverse dynamics of (q, q̇, q̈) with friction, and a reference velocity
+/// q̇_r = q̇ + uniform ±0.5 rad/s (the ζ ≠ q̇ of a tracking control law; q̈ serves as its ζ̇ = q̈_r).
 struct States {
-  std::vector<VectorX> q, qd, qdd, tau;
+  std::vector<VectorX> q, qd, qdd, tau, qd_r;
 };
 
-/// The model benchmarked under a name ("panda"); built once, aborts on an unknown name.
+/// The model benchmarked under a name ("panda", or "chainN" = tests' randomChain(N, seed N)); built once,
+/// aborts on an unknown name.
 const Model& benchModel(std::string_view robot);
 /// The fixed state set of that robot (seeded, identical in every run).
 const States& benchStates(std::string_view robot);

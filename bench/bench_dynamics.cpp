@@ -99,7 +99,7 @@ void BM_MuJoCo_Inverse(benchmark::State& state, const char* robot) {
   const Model& model = benchModel(robot);
   const States& s = benchStates(robot);
   std::string error;
-  const MjModelPtr m = loadMjcfString(benchMjcf(model), &error);
+  const MjModelPtr m = loadMjcfString(toMjcf(model), &error);
   if (!m) {
     state.SkipWithError(("MuJoCo could not load the MJCF: " + error).c_str());
     return;

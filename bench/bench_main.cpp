@@ -4,13 +4,10 @@
 #include <string>
 
 #include "bench_common.hpp"
-#include "mjcf_model.hpp"
 
 int main(int argc, char** argv) {
   benchmark::Initialize(&argc, argv);
   if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
-  benchmark::AddCustomContext("mjcf_source",
-                              rclrc::bench::haveRclrcToMjcf() ? "rclrc::toMjcf" : "bench-local");
   benchmark::AddCustomContext("states_cycled", std::to_string(rclrc::bench::kNumStates));
   benchmark::RunSpecifiedBenchmarks();
   benchmark::Shutdown();

@@ -13,15 +13,8 @@
 #include "arg_check.hpp"
 #include "rclrc/dynamics/dynamics.hpp"
 #include "rclrc/model/loaders.hpp"
-
-// Temporary guard: loadUrdf and toMjcf are declared in loaders.hpp but implemented on other branches. Weak
-// references let the module load without them (the methods then raise NotImplementedError) and bind to the
-// real functions as soon as librclrc defines them. Remove once both have landed on main.
-namespace rclrc {
-Model loadUrdf(const std::string& path, const std::string& root, const std::string& tip)
-    __attribute__((weak));
-std::string toMjcf(const Model& model) __attribute__((weak));
-}  // namespace rclrc
+#include "rclrc/regressors/base_parameters.hpp"
+#include "rclrc/regressors/regressors.hpp"
 
 namespace py = pybind11;
 using rclrc::py_util::ArrayD;
@@ -31,7 +24,7 @@ namespace {
 
 class Robot {
  public:
-  explicit Robot(rclrc::Model m) : model_(std::move(m)), data_(model_) {}
+  explicit Robot(rclrc::Model m) : model_(std::move(m)), data_(model_), rd_(model_) {}
 
   const rclrc::Model& model() const { return model_; }
   int dof() const { return model_.dof(); }
@@ -91,19 +84,54 @@ class Robot {
     return data_.J;
   }
 
+  // Regressors (n × 10n, docs/notation.md): results copied out of rd_.
+  rclrc::MatrixX regressor(const ArrayD& q, const ArrayD& qd, const ArrayD& zeta, const ArrayD& zetad) {
+    setQ(q);
+    setQd(qd);
+    copyVector(zeta, "zeta", dof(), zeta_);
+    copyVector(zetad, "zetad", dof(), zetad_);
+    return rclrc::regressor(model_, rd_, q_, qd_, zeta_, zetad_);
+  }
+  rclrc::MatrixX momentumRegressor(const ArrayD& q, const ArrayD& qd) {
+    setQ(q);
+    setQd(qd);
+    rclrc::momentumRegressors(model_, rd_, q_, qd_);
+    return rd_.Y1;
+  }
+  rclrc::MatrixX coriolisTransposeRegressor(const ArrayD& q, const ArrayD& qd) {
+    setQ(q);
+    setQd(qd);
+    rclrc::momentumRegressors(model_, rd_, q_, qd_);
+    return rd_.Y2;
+  }
+  rclrc::MatrixX gravityRegressor(const ArrayD& q) {
+    setQ(q);
+    return rclrc::gravityRegressor(model_, rd_, q_);
+  }
+  rclrc::MatrixX frictionRegressor(const ArrayD& qd) {
+    setQd(qd);
+    return rclrc::frictionRegressor(model_, rd_, qd_);
+  }
+  rclrc::BaseParameters baseParameters(const std::string& method) const {
+    rclrc::BaseParameterMethod m;
+    if (method == "rpna")
+      m = rclrc::BaseParameterMethod::Rpna;
+    else if (method == "qr")
+      m = rclrc::BaseParameterMethod::Qr;
+    else
+      throw py::value_error("method: expected 'rpna' or 'qr', got '" + method + "'");
+    return rclrc::computeBaseParameters(model_, m);
+  }
+
  private:
   void setQ(const ArrayD& q) { copyVector(q, "q", dof(), q_); }
   void setQd(const ArrayD& qd) { copyVector(qd, "qd", dof(), qd_); }
 
   rclrc::Model model_;
   rclrc::Data data_;  // sized from model_, so declared after it
+  rclrc::RegressorData rd_;
   rclrc::VectorX q_, qd_, zeta_, zetad_;
 };
-
-[[noreturn]] void notLinkedYet(const std::string& what) {
-  PyErr_SetString(PyExc_NotImplementedError, (what + " is not in this build of librclrc").c_str());
-  throw py::error_already_set();
-}
 
 py::object limitsDict(const rclrc::JointLimits& lim) {
   py::dict d;
@@ -135,6 +163,33 @@ PYBIND11_MODULE(rclrc, m) {
   m.attr("LoadError").attr("__doc__") =
       "Raised when a model file cannot be loaded; the message names the file, the field and the reason.";
 
+  py::class_<rclrc::BaseParameters>(
+      m, "BaseParameters",
+      "Base (identifiable) link parameters: W_base = P_p W, Phi_base = Phi P_m (docs/notation.md).")
+      .def_readonly("m", &rclrc::BaseParameters::m, "Number of base parameters.")
+      .def_readonly("selected", &rclrc::BaseParameters::selected,
+                    "The m standard-parameter columns kept, ascending (P_m = I[:, selected]).")
+      .def_readonly("P_m", &rclrc::BaseParameters::P_m, "Column selection (10n x m).")
+      .def_readonly("P_p", &rclrc::BaseParameters::P_p, "Projection (m x 10n): P_p P_m = I, P_p Z = 0.")
+      .def_readonly("Z", &rclrc::BaseParameters::Z, "Nullspace basis (10n x (10n - m)): Phi Z = 0.")
+      .def_readonly("names", &rclrc::BaseParameters::names,
+                    "The m base parameters as combinations of standard ones, e.g. 'J1zz + J2yy'.")
+      .def_property_readonly(
+          "method",
+          [](const rclrc::BaseParameters& bp) {
+            return bp.method == rclrc::BaseParameterMethod::Rpna ? "rpna" : "qr";
+          },
+          "'rpna' or 'qr'.")
+      .def(
+          "project",
+          [](const rclrc::BaseParameters& bp, const ArrayD& W) {
+            return bp.project(rclrc::py_util::toVector(W, "W", bp.P_p.cols()));
+          },
+          py::arg("W"), "W_base = P_p W for link parameters W (10n).")
+      .def("__repr__", [](const rclrc::BaseParameters& bp) {
+        return "<rclrc.BaseParameters m=" + std::to_string(bp.m) + ">";
+      });
+
   py::class_<Robot>(m, "Robot",
                     "A serial manipulator: one model (fixed after loading) and its preallocated workspace.\n"
                     "Methods are not thread-safe on one Robot (they share the workspace).")
@@ -148,7 +203,6 @@ PYBIND11_MODULE(rclrc, m) {
       .def_static(
           "from_urdf",
           [](const std::string& path, const std::string& root, const std::string& tip) {
-            if (&rclrc::loadUrdf == nullptr) notLinkedYet("rclrc.Robot.from_urdf (rclrc::loadUrdf)");
             return Robot(rclrc::loadUrdf(path, root, tip));
           },
           py::arg("path"), py::arg("root"), py::arg("tip"),
@@ -193,12 +247,23 @@ PYBIND11_MODULE(rclrc, m) {
       .def("jacobian", &Robot::jacobian, py::arg("q"),
            "Flange geometric Jacobian (6 x n) in frame 0, angular rows first; the linear rows give the\n"
            "velocity of the flange origin.")
+      .def("regressor", &Robot::regressor, py::arg("q"), py::arg("qd"), py::arg("zeta"), py::arg("zetad"),
+           "Slotine-Li regressor Phi(q, qd, zeta, zetad) (n x 10n): Phi W = M(q) zetad + C(q, qd) zeta + "
+           "G(q).")
+      .def("momentum_regressor", &Robot::momentumRegressor, py::arg("q"), py::arg("qd"),
+           "Momentum regressor Phi1(q, qd) (n x 10n): Phi1 W = M(q) qd.")
+      .def("coriolis_transpose_regressor", &Robot::coriolisTransposeRegressor, py::arg("q"), py::arg("qd"),
+           "Phi2(q, qd) (n x 10n): Phi2 W = C(q, qd)^T qd.")
+      .def("gravity_regressor", &Robot::gravityRegressor, py::arg("q"),
+           "Gravity regressor Phi_G(q) (n x 10n): Phi_G W = G(q).")
+      .def("friction_regressor", &Robot::frictionRegressor, py::arg("qd"),
+           "Friction regressor [diag(qd), diag(s(qd)), I] (n x 3n): times [f_v; f_c; f_o] = F(qd).")
+      .def("base_parameters", &Robot::baseParameters, py::arg("method") = "rpna",
+           "Base parameters of the model by 'rpna' (recursive parameter nullspace algorithm, default) or "
+           "'qr'\n"
+           "(Gautier's column-pivoted QR over random samples). Raises ValueError for an unknown method.")
       .def(
-          "to_mjcf",
-          [](const Robot& r) {
-            if (&rclrc::toMjcf == nullptr) notLinkedYet("rclrc.Robot.to_mjcf (rclrc::toMjcf)");
-            return rclrc::toMjcf(r.model());
-          },
+          "to_mjcf", [](const Robot& r) { return rclrc::toMjcf(r.model()); },
           "MJCF (MuJoCo XML) text of the model: bodies, joints and inertias; friction is not exported.")
       .def("__repr__", [](const Robot& r) {
         return "<rclrc.Robot '" + r.model().name + "' with " + std::to_string(r.dof()) + " joints>";

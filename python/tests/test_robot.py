@@ -12,6 +12,7 @@ import yaml
 import rclrc
 
 PANDA_YAML = pathlib.Path(__file__).resolve().parents[2] / "models" / "panda.yaml"
+PANDA_URDF = pathlib.Path(__file__).resolve().parents[2] / "tests" / "data" / "panda.urdf"
 N_STATES = 5
 
 
@@ -278,16 +279,47 @@ def test_load_error_on_missing_file(tmp_path):
 
 
 def test_from_urdf_missing_file(tmp_path):
-    try:
-        with pytest.raises(rclrc.LoadError, match="nope.urdf"):
-            rclrc.Robot.from_urdf(str(tmp_path / "nope.urdf"), "base", "tip")
-    except NotImplementedError:
-        pytest.skip("rclrc::loadUrdf not linked into this build yet")
+    with pytest.raises(rclrc.LoadError, match="nope.urdf"):
+        rclrc.Robot.from_urdf(str(tmp_path / "nope.urdf"), "base", "tip")
+
+
+def test_from_urdf_panda_matches_builtin(robot, tmp_path):
+    """tests/data/panda.urdf (panda_link0 -> panda_link8) is the built-in Panda plus the franka_ros hand, fixed
+    to link 8 and so merged into link 7, and gravity 9.81 (the Model default; URDF has none) instead of the
+    9.80665 of models/panda.yaml. Without the hand's inertial it has the dynamics of Robot.panda()."""
+    text = PANDA_URDF.read_text()
+    b = text.index('<link name="panda_hand">')
+    e = text.index("</link>", b) + len("</link>")
+    no_hand = tmp_path / "panda_no_hand.urdf"
+    no_hand.write_text(text[:b] + '<link name="panda_hand"/>' + text[e:])
+    urdf = rclrc.Robot.from_urdf(str(no_hand), "panda_link0", "panda_link8")
+    assert urdf.dof == 7
+    assert_close(urdf.parameters(), robot.parameters(), 1e-15)
+    assert_close(urdf.friction_parameters()[:14], robot.friction_parameters()[:14], 0)
+    g_ratio = 9.81 / 9.80665
+    for q, qd, qdd in random_states(robot, 12):
+        assert_close(urdf.mass_matrix(q), robot.mass_matrix(q), 1e-12)
+        assert_close(urdf.coriolis_matrix(q, qd), robot.coriolis_matrix(q, qd), 1e-12)
+        assert_close(urdf.gravity_torque(q), g_ratio * robot.gravity_torque(q), 1e-12)
+        assert_close(
+            urdf.rnea(q, qd, qd, qdd) - urdf.gravity_torque(q), robot.rnea(q, qd, qd, qdd) - robot.gravity_torque(q)
+        )
+        assert_close(urdf.forward_kinematics(q), robot.forward_kinematics(q), 1e-12)
+    # With the hand (0.73 kg) merged into link 7, links 1..6 are unchanged.
+    full = rclrc.Robot.from_urdf(str(PANDA_URDF), "panda_link0", "panda_link8")
+    assert_close(full.parameters()[:60], robot.parameters()[:60], 1e-15)
+    assert abs(full.parameters()[60] - (robot.parameters()[60] + 0.73)) < 1e-12
 
 
 def test_to_mjcf(robot):
-    try:
-        text = robot.to_mjcf()
-    except NotImplementedError:
-        pytest.skip("rclrc::toMjcf not linked into this build yet")
-    assert "<mujoco" in text
+    """One nested body with one hinge and one inertial per link, the masses of the model, parseable XML."""
+    import xml.etree.ElementTree as ET
+
+    root = ET.fromstring(robot.to_mjcf())
+    assert root.tag == "mujoco"
+    bodies = root.findall(".//body")
+    assert len(bodies) == robot.dof
+    assert all(b.find("joint").get("type") == "hinge" for b in bodies)
+    W = robot.parameters()
+    masses = [float(b.find("inertial").get("mass")) for b in bodies]
+    assert_close(masses, W[0::10], 1e-15)

@@ -84,18 +84,6 @@ Mat6 spatialInertia(const Vec10& W) {
   return I;
 }
 
-Vec6 inertiaTimes(const Vec10& W, const Vec6& x) {
-  const Vec3 w = x.head<3>(), v = x.tail<3>();
-  const Vec3 h = W.segment<3>(kMCx);
-  Vec6 out;
-  out[0] = W[kJxx] * w[0] + W[kJxy] * w[1] + W[kJxz] * w[2];
-  out[1] = W[kJxy] * w[0] + W[kJyy] * w[1] + W[kJyz] * w[2];
-  out[2] = W[kJxz] * w[0] + W[kJyz] * w[1] + W[kJzz] * w[2];
-  out.head<3>() += h.cross(v);
-  out.tail<3>() = W[kM] * v - h.cross(w);
-  return out;
-}
-
 Mat6x10 inertiaRegressor(const Vec6& x) {
   const double wx = x[0], wy = x[1], wz = x[2], vx = x[3], vy = x[4], vz = x[5];
   Mat6x10 K;

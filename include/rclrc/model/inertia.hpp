@@ -39,7 +39,18 @@ struct RigidBodyInertia {
 Mat6 spatialInertia(const Vec10& W);
 
 /// I(W) x for x = [w; v] without forming the 6x6 matrix: [J_o w + h x v; m v - h x w].
-Vec6 inertiaTimes(const Vec10& W, const Vec6& x);
+/// Inline: it sits in the innermost loop of RNEA (an out-of-line call cost ~20% of RNEA time).
+inline Vec6 inertiaTimes(const Vec10& W, const Vec6& x) {
+  const Vec3 w = x.head<3>(), v = x.tail<3>();
+  const Vec3 h = W.segment<3>(kMCx);
+  Vec6 out;
+  out[0] = W[kJxx] * w[0] + W[kJxy] * w[1] + W[kJxz] * w[2];
+  out[1] = W[kJxy] * w[0] + W[kJyy] * w[1] + W[kJyz] * w[2];
+  out[2] = W[kJxz] * w[0] + W[kJyz] * w[1] + W[kJzz] * w[2];
+  out.head<3>() += h.cross(v);
+  out.tail<3>() = W[kM] * v - h.cross(w);
+  return out;
+}
 
 /// The inertia X^T I(W) X seen from the parent frame A of a Transform X (A -> B), as a 10-vector. Linear in W
 /// (the transfer map A_X of NOTES §4).

@@ -1,0 +1,104 @@
+// Regressors: Slotine–Li Φ (control-law case ζ = q̇_r ≠ q̇), the momentum family Φ1, Φ2, Φ_G, the base form
+// [Φ P_m, Φ_fric] a composite adaptive law consumes, and the scaling of Φ with n on random chains.
+// Each benchmark checks once, before timing, that its regressor reproduces the dynamics (else it reports an
+// error), then times one call per iteration cycling through benchStates(robot).
+#include <benchmark/benchmark.h>
+
+#include "bench_common.hpp"
+#include "rclrc/dynamics/dynamics.hpp"
+#include "rclrc/regressors/base_parameters.hpp"
+#include "rclrc/regressors/regressors.hpp"
+
+namespace {
+
+using namespace rclrc;
+using namespace rclrc::bench;
+
+double scaledError(const VectorX& a, const VectorX& b) {
+  return ((a - b).array().abs() / (1.0 + b.array().abs())).maxCoeff();
+}
+constexpr double kAgreeTol = 1e-9;
+
+void BM_Regressor(benchmark::State& state, const char* robot) {
+  const Model& model = benchModel(robot);
+  const States& s = benchStates(robot);
+  RegressorData rd(model);
+  Data data(model);
+  const VectorX W = model.linkParameters();
+  const VectorX tau = rnea(model, data, s.q[0], s.qd[0], s.qd_r[0], s.qdd[0]);
+  if (scaledError(regressor(model, rd, s.q[0], s.qd[0], s.qd_r[0], s.qdd[0]) * W, tau) > kAgreeTol) {
+    state.SkipWithError("Phi W disagrees with rclrc::rnea");
+    return;
+  }
+  runCycled(state, [&](int k) {
+    benchmark::DoNotOptimize(regressor(model, rd, s.q[k], s.qd[k], s.qd_r[k], s.qdd[k]).data());
+    benchmark::ClobberMemory();
+  });
+}
+
+void BM_MomentumRegressors(benchmark::State& state, const char* robot) {
+  const Model& model = benchModel(robot);
+  const States& s = benchStates(robot);
+  RegressorData rd(model);
+  Data data(model);
+  const VectorX W = model.linkParameters();
+  momentumRegressors(model, rd, s.q[0], s.qd[0]);
+  const VectorX Mqd = crba(model, data, s.q[0]) * s.qd[0];
+  const VectorX CTqd = coriolisMatrix(model, data, s.q[0], s.qd[0]).transpose() * s.qd[0];
+  const VectorX G = gravityTorque(model, data, s.q[0]);
+  if (scaledError(rd.Y1 * W, Mqd) > kAgreeTol || scaledError(rd.Y2 * W, CTqd) > kAgreeTol ||
+      scaledError(rd.YG * W, G) > kAgreeTol) {
+    state.SkipWithError("Phi1/Phi2/Phi_G disagree with M qd / C^T qd / G");
+    return;
+  }
+  runCycled(state, [&](int k) {
+    momentumRegressors(model, rd, s.q[k], s.qd[k]);
+    benchmark::DoNotOptimize(rd.Y1.data());
+    benchmark::DoNotOptimize(rd.Y2.data());
+    benchmark::DoNotOptimize(rd.YG.data());
+    benchmark::ClobberMemory();
+  });
+}
+
+/// The n × (m + 3n) regressor [Φ P_m, Φ_fric] of the base-parameter and friction vector [P_p W; f].
+void BM_BaseRegressor(benchmark::State& state, const char* robot) {
+  const Model& model = benchModel(robot);
+  const States& s = benchStates(robot);
+  const BaseParameters bp = computeBaseParameters(model);
+  RegressorData rd(model);
+  Data data(model);
+  const int n = model.dof();
+  MatrixX Yb(n, bp.m + 3 * n);
+  MatrixX Yphi(n, bp.m);
+  auto build = [&](int k) {
+    regressor(model, rd, s.q[k], s.qd[k], s.qd_r[k], s.qdd[k]);
+    selectColumns(bp, rd.Y, Yphi);
+    Yb.leftCols(bp.m) = Yphi;
+    Yb.rightCols(3 * n) = frictionRegressor(model, rd, s.qd[k]);
+  };
+  build(0);
+  VectorX theta(bp.m + 3 * n);
+  theta << bp.project(model.linkParameters()), model.frictionParameters();
+  const VectorX tau =
+      rnea(model, data, s.q[0], s.qd[0], s.qd_r[0], s.qdd[0]) + frictionTorque(model, data, s.qd[0]);
+  if (scaledError(Yb * theta, tau) > kAgreeTol) {
+    state.SkipWithError("[Phi P_m, Phi_fric] [P_p W; f] disagrees with rnea + friction");
+    return;
+  }
+  runCycled(state, [&](int k) {
+    build(k);
+    benchmark::DoNotOptimize(Yb.data());
+    benchmark::ClobberMemory();
+  });
+}
+
+}  // namespace
+
+BENCHMARK_CAPTURE(BM_Regressor, panda, "panda");
+BENCHMARK_CAPTURE(BM_MomentumRegressors, panda, "panda");
+BENCHMARK_CAPTURE(BM_BaseRegressor, panda, "panda");
+// Scaling with n (bench/summarize.py fits the exponent of the median time vs n over these).
+BENCHMARK_CAPTURE(BM_Regressor, chain7, "chain7");
+BENCHMARK_CAPTURE(BM_Regressor, chain14, "chain14");
+BENCHMARK_CAPTURE(BM_Regressor, chain28, "chain28");
+BENCHMARK_CAPTURE(BM_Regressor, chain56, "chain56");
