@@ -27,7 +27,7 @@ find_package(yaml-cpp REQUIRED)
 find_package(urdfdom REQUIRED)
 
 set(RCLRC_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor -Wold-style-cast -Wcast-align
-    -Wunused -Woverloaded-virtual -Wconversion -Wno-sign-conversion -Wnull-dereference -Wdouble-promotion
+    -Wunused -Woverloaded-virtual -Wconversion -Wno-sign-conversion -Wdouble-promotion
     -Wformat=2 -Wimplicit-fallthrough)
 
 file(GLOB_RECURSE RCLRC_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)

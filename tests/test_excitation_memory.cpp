@@ -199,7 +199,9 @@ TEST(MinEigenTracker, CertifiesAndRefinesKnownSpectrum) {
     if (frac == 0.0) continue;
     EXPECT_FALSE(tr.lastFellBack()) << frac;
     EXPECT_NEAR(std::abs(tr.eigenvector().dot(Q.col(0))), 1.0, 1e-8) << frac;
-    if (frac > 0.9) EXPECT_LE(tr.lastIterations(), 4) << frac;  // shift just below λ_min: fast
+    if (frac > 0.9) {
+      EXPECT_LE(tr.lastIterations(), 4) << frac;  // shift just below λ_min: fast
+    }
   }
   EXPECT_NEAR(tr.eigensolverMin(A), d[0], 1e-12);
   // The Rayleigh bound with the converged eigenvector rejects shifts above λ_min, never below.
