@@ -1,0 +1,371 @@
+// Adaptive controllers: real-time properties (no allocation, determinism, bad input), convergence and the
+// Lyapunov function of NOTES §7, the explicit-vs-semi-implicit law, configuration parsing, data selection.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <limits>
+#include <string>
+#include <vector>
+
+#include "alloc_guard.hpp"
+#include "rclrc/control/controller.hpp"
+#include "rclrc/dynamics/dynamics.hpp"
+#include "rclrc/model/loaders.hpp"
+#include "rclrc/simulation/simulator.hpp"
+#include "test_helpers.hpp"
+
+namespace rclrc {
+namespace {
+
+bool bitEqual(const MatrixX& a, const MatrixX& b) {
+  return a.rows() == b.rows() && a.cols() == b.cols() &&
+         std::memcmp(a.data(), b.data(), sizeof(double) * static_cast<std::size_t>(a.size())) == 0;
+}
+bool bitEqual(const VectorX& a, const VectorX& b) {
+  return a.size() == b.size() &&
+         std::memcmp(a.data(), b.data(), sizeof(double) * static_cast<std::size_t>(a.size())) == 0;
+}
+
+Model pandaSmooth() {
+  Model m = Model::panda();
+  m.friction.smoothing = VectorX::Constant(m.dof(), 0.01);
+  m.finalize();
+  return m;
+}
+int numParams(const Model& m) {
+  return computeBaseParameters(m).m + 3 * m.dof();
+}
+
+// Smooth multi-sine reference q_d, q̇_d, q̈_d (no allocation).
+void reference(const Model& model, double t, VectorX& q, VectorX& qd, VectorX& qdd, double amp = 0.5) {
+  for (int j = 0; j < model.dof(); ++j) {
+    const double w1 = 0.9 + 0.31 * j, w2 = 2.3 + 0.17 * j, a1 = amp, a2 = 0.4 * amp;
+    const double p1 = w1 * t + 0.4 * j, p2 = w2 * t + 1.1 * j;
+    q[j] = model.home[j] + a1 * std::sin(p1) + a2 * std::sin(p2);
+    qd[j] = a1 * w1 * std::cos(p1) + a2 * w2 * std::cos(p2);
+    qdd[j] = -a1 * w1 * w1 * std::sin(p1) - a2 * w2 * w2 * std::sin(p2);
+  }
+}
+
+// Controller-input sequence without a plant: the reference plus a smooth lag (measured state ≈ reference).
+struct Replay {
+  explicit Replay(const Model& m)
+      : model(m), q(m.dof()), qd(m.dof()), q_d(m.dof()), qd_d(m.dof()), qdd_d(m.dof()) {}
+  void at(int k) {
+    const double t = 1e-3 * k;
+    reference(model, t, q_d, qd_d, qdd_d);
+    for (int j = 0; j < model.dof(); ++j) {
+      q[j] = q_d[j] - 0.01 * std::sin(1.3 * t + j);
+      qd[j] = qd_d[j] - 0.013 * std::cos(1.3 * t + j);
+    }
+  }
+  const Model& model;
+  VectorX q, qd, q_d, qd_d, qdd_d;
+};
+
+Status stepWith(AdaptiveController& c, const VectorX& q, const VectorX& qd, const VectorX& q_d,
+                const VectorX& qd_d, const VectorX& qdd_d, Command& cmd) {
+  return c.step(Measurement{q, qd}, Reference{q_d, qd_d, qdd_d}, cmd);
+}
+Status stepWith(AdaptiveController& c, const Replay& r, Command& cmd) {
+  return stepWith(c, r.q, r.qd, r.q_d, r.qd_d, r.qdd_d, cmd);
+}
+
+ControllerConfig configFor(const Model& m, ControllerKind kind) {
+  ControllerConfig c = ControllerConfig::paperDefaults(m, numParams(m), kind);
+  c.tau_d = 4.0;  // the window fills and slides within the test
+  return c;
+}
+
+class AdaptiveKinds : public ::testing::TestWithParam<ControllerKind> {};
+
+TEST_P(AdaptiveKinds, NoAllocAfterWarmUp) {
+  const Model m = pandaSmooth();
+  AdaptiveController ctrl(m, configFor(m, GetParam()));
+  Replay r(m);
+  Command cmd(m.dof());
+  int k = 0;
+  for (; k < 1000; ++k) {
+    r.at(k);
+    ASSERT_EQ(stepWith(ctrl, r, cmd), Status::Ok);
+  }
+  long allocations = 0;
+  bool ok = true;
+  {
+    test::AllocGuard guard;
+    for (; k < 13000; ++k) {
+      r.at(k);
+      ok = ok && stepWith(ctrl, r, cmd) == Status::Ok;
+    }
+    allocations = guard.count();
+  }
+  EXPECT_TRUE(ok);
+  EXPECT_EQ(allocations, 0) << toString(GetParam());
+  EXPECT_TRUE(ctrl.estimate().allFinite());
+  if (GetParam() == ControllerKind::Rclrc || GetParam() == ControllerKind::Clrc) {
+    EXPECT_GT(ctrl.memory().selectionVersion(), 0);
+    EXPECT_EQ(ctrl.memory().windowSteps() <= 4000, true);
+  }
+}
+
+TEST_P(AdaptiveKinds, DeterministicBitIdentical) {
+  const Model m = pandaSmooth();
+  AdaptiveController a(m, configFor(m, GetParam())), b(m, configFor(m, GetParam()));
+  Replay r(m);
+  Command ca(m.dof()), cb(m.dof());
+  for (int k = 0; k < 3000; ++k) {
+    r.at(k);
+    stepWith(a, r, ca);
+    stepWith(b, r, cb);
+    ASSERT_TRUE(bitEqual(ca.tau, cb.tau)) << "step " << k;
+    ASSERT_TRUE(bitEqual(a.estimate(), b.estimate())) << "step " << k;
+  }
+  // reset() returns to the initial behaviour.
+  a.reset();
+  AdaptiveController c(m, configFor(m, GetParam()));
+  Command cc(m.dof());
+  for (int k = 0; k < 500; ++k) {
+    r.at(k);
+    stepWith(a, r, ca);
+    stepWith(c, r, cc);
+  }
+  EXPECT_TRUE(bitEqual(ca.tau, cc.tau));
+  EXPECT_TRUE(bitEqual(a.estimate(), c.estimate()));
+}
+
+TEST_P(AdaptiveKinds, BadInputLeavesStateUnchanged) {
+  const Model m = pandaSmooth();
+  const int n = m.dof();
+  AdaptiveController a(m, configFor(m, GetParam())), ref(m, configFor(m, GetParam()));
+  Replay r(m);
+  Command ca(n), cr(n);
+  int k = 0;
+  auto valid = [&](int steps) {
+    for (int i = 0; i < steps; ++i, ++k) {
+      r.at(k);
+      ASSERT_EQ(stepWith(a, r, ca), Status::Ok);
+      ASSERT_EQ(stepWith(ref, r, cr), Status::Ok);
+      ASSERT_TRUE(bitEqual(ca.tau, cr.tau)) << "step " << k;
+      ASSERT_TRUE(bitEqual(a.estimate(), ref.estimate())) << "step " << k;
+    }
+  };
+  valid(1500);
+  const double nan = std::numeric_limits<double>::quiet_NaN(), inf = std::numeric_limits<double>::infinity();
+  int cases = 0;
+  for (int which = 0; which < 5; ++which) {
+    for (int bad = 0; bad < 3; ++bad) {  // NaN, -Inf, wrong size
+      r.at(k);
+      VectorX v[5] = {r.q, r.qd, r.q_d, r.qd_d, r.qdd_d};
+      if (bad == 0) v[which][which % n] = nan;
+      if (bad == 1) v[which][(which + 3) % n] = -inf;
+      if (bad == 2) v[which].resize(n - 1);
+      const VectorX W = a.estimate(), tf = a.filteredTorque(), last = ca.tau;
+      const MatrixX Pf = a.filteredRegressor(), Th = a.memory().theta(), The = a.memory().thetaE();
+      const double se = a.memory().sigmaE();
+      const auto pushes = a.memory().pushes();
+      const Status st = stepWith(a, v[0], v[1], v[2], v[3], v[4], ca);
+      EXPECT_EQ(st, bad == 2 ? Status::BadSize : Status::NonFinite) << which << "/" << bad;
+      EXPECT_TRUE(bitEqual(ca.tau, last));
+      EXPECT_TRUE(bitEqual(a.estimate(), W));
+      EXPECT_TRUE(bitEqual(a.filteredRegressor(), Pf));
+      EXPECT_TRUE(bitEqual(a.filteredTorque(), tf));
+      EXPECT_TRUE(bitEqual(a.memory().theta(), Th));
+      EXPECT_TRUE(bitEqual(a.memory().thetaE(), The));
+      const double se2 = a.memory().sigmaE();
+      EXPECT_EQ(std::memcmp(&se, &se2, sizeof(double)), 0);
+      EXPECT_EQ(a.memory().pushes(), pushes);
+      ++cases;
+      valid(37);  // the next valid steps equal those of a controller that never saw the bad input
+    }
+  }
+  // cmd.tau of the wrong size: error, and it is left untouched.
+  Command small(n - 2);
+  small.tau.setConstant(3.0);
+  r.at(k);
+  EXPECT_EQ(stepWith(a, r, small), Status::BadSize);
+  EXPECT_TRUE((small.tau.array() == 3.0).all());
+  valid(20);
+  EXPECT_EQ(cases, 15);
+}
+
+INSTANTIATE_TEST_SUITE_P(Kinds, AdaptiveKinds,
+                         ::testing::Values(ControllerKind::Rclrc, ControllerKind::Clrc,
+                                           ControllerKind::SlotineLi, ControllerKind::Carc),
+                         [](const auto& info) { return std::string(toString(info.param)); });
+
+// Closed loop on a plant with the controller's exact structure. Records ‖W̃‖ and V = ½e_sᵀMe_s + ½W̃ᵀΓ⁻¹W̃.
+struct ClosedLoop {
+  std::vector<double> t, Wt, V, track;
+  bool finite = true;
+  double max_W = 0.0;
+};
+ClosedLoop runClosedLoop(const Model& plant, const ControllerConfig& cfg, double duration, int substeps,
+                         double amp, double stop_norm = 1e300) {
+  const int n = plant.dof();
+  AdaptiveController ctrl(plant, cfg);
+  const VectorX W = ctrl.trueParameters(plant);
+  const MatrixX Ginv = cfg.Gamma.inverse();
+  Simulator sim(plant, SimulatorOptions{cfg.dt, substeps, 0.0, 0.0, 1});
+  VectorX q_d(n), qd_d(n), qdd_d(n);
+  reference(plant, 0.0, q_d, qd_d, qdd_d, amp);
+  sim.reset(q_d, qd_d);
+  Data data(plant);
+  Command cmd(n);
+  ClosedLoop out;
+  const int steps = static_cast<int>(std::lround(duration / cfg.dt));
+  for (int k = 0; k <= steps; ++k) {
+    const double t = k * cfg.dt;
+    reference(plant, t, q_d, qd_d, qdd_d, amp);
+    ctrl.step(Measurement{sim.q(), sim.qd()}, Reference{q_d, qd_d, qdd_d}, cmd);
+    const VectorX Wt = ctrl.estimate() - W;
+    const VectorX es = (qd_d - sim.qd()) + cfg.Lambda.cwiseProduct(q_d - sim.q());
+    const MatrixX& M = crba(plant, data, sim.q());
+    out.finite = out.finite && ctrl.estimate().allFinite() && cmd.tau.allFinite();
+    out.max_W = std::max(out.max_W, ctrl.estimate().norm());
+    if (k % 10 == 0) {
+      out.t.push_back(t);
+      out.Wt.push_back(Wt.norm());
+      out.V.push_back(0.5 * es.dot(M * es) + 0.5 * Wt.dot(Ginv * Wt));
+      out.track.push_back((q_d - sim.q()).norm());
+    }
+    if (!out.finite || out.max_W > stop_norm) break;
+    sim.step(cmd.tau);
+  }
+  return out;
+}
+
+TEST(AdaptiveController, ParameterConvergenceAndLyapunov) {
+  Model plant = test::randomChain(2, 3, false);
+  plant.friction.viscous = VectorX::Constant(2, 0.4);
+  plant.friction.coulomb = VectorX::Constant(2, 0.3);
+  plant.friction.offset = VectorX::Constant(2, 0.1);
+  plant.friction.smoothing = VectorX::Constant(2, 0.05);
+  plant.finalize();
+  const int N = numParams(plant);
+  ControllerConfig cfg = ControllerConfig::paperDefaults(plant, N, ControllerKind::Rclrc);
+  cfg.tau_d = 4.0;
+  cfg.Gamma = 20.0 * MatrixX::Identity(N, N);
+  cfg.kappa = 1.0;
+  const ClosedLoop r = runClosedLoop(plant, cfg, 15.0, 10, 1.0);
+  ASSERT_TRUE(r.finite);
+  const double first = r.Wt.front(), last = r.Wt.back();
+  std::printf("2-DoF chain, N = %d: |W~| %.3e -> %.3e, V %.3e -> %.3e\n", N, first, last, r.V.front(),
+              r.V.back());
+  EXPECT_LT(last, 1e-2 * first);
+  // V non-increasing over 0.1 s windows after the first second, while V is above the floor set by the
+  // O(T²) residual of the filtered identity (1e-4 V(0)); below it V only has to stay there.
+  double worst = 0.0, late_max = 0.0;
+  int windows = 0;
+  for (std::size_t i = 0; i + 10 < r.V.size(); ++i) {
+    if (r.t[i] < 1.0) continue;
+    if (r.V[i] > 1e-4 * r.V.front()) {
+      worst = std::max(worst, (r.V[i + 10] - r.V[i]) / r.V[i]);
+      ++windows;
+    } else {
+      late_max = std::max(late_max, r.V[i + 10]);
+    }
+  }
+  std::printf(
+      "largest relative increase of V over 0.1 s (%d windows above the floor): %.3e; max V below: %.3e\n",
+      windows, worst, late_max);
+  EXPECT_GT(windows, 100);
+  EXPECT_LE(late_max, 1e-4 * r.V.front());
+  EXPECT_LE(worst, 1e-3);
+}
+
+TEST(AdaptiveController, ExplicitEulerDivergesSemiImplicitStaysBounded) {
+  const Model plant = pandaSmooth();
+  ControllerConfig cfg = ControllerConfig::paperDefaults(plant, numParams(plant), ControllerKind::Rclrc);
+  cfg.check_every = 10;
+  ControllerConfig ex = cfg;
+  ex.explicit_update = true;
+  const double duration = 20.0;
+  const ClosedLoop e = runClosedLoop(plant, ex, duration, 5, 0.5, 1e6);
+  const ClosedLoop s = runClosedLoop(plant, cfg, duration, 5, 0.5, 1e6);
+  std::printf(
+      "explicit: max |W| %.3e (stopped at t = %.2f s); semi-implicit: max |W| %.3e, final tracking %.3e\n",
+      e.max_W, e.t.back(), s.max_W, s.track.back());
+  EXPECT_TRUE(!e.finite || e.max_W > 1e6);
+  EXPECT_TRUE(s.finite);
+  EXPECT_LT(s.max_W, 1e3);
+  EXPECT_LT(s.track.back(), 0.05);
+}
+
+TEST(ControllerConfig, BadGainsNameTheField) {
+  const Model m = Model::panda();
+  const int N = numParams(m);
+  auto expectError = [&](const std::string& yaml, const std::string& field) {
+    try {
+      parseControllerConfig(yaml, m, N, "cfg.yaml");
+      ADD_FAILURE() << "no error for: " << yaml;
+    } catch (const LoadError& e) {
+      EXPECT_NE(std::string(e.what()).find(field), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find("cfg.yaml"), std::string::npos) << e.what();
+    }
+  };
+  expectError("alpha: 0", "alpha");
+  expectError("alpha: -1", "alpha");
+  expectError("K_c: [1, 2, 3]", "K_c");
+  expectError("Gamma: -0.2", "Gamma");
+  std::string nonspd = "Gamma: [";
+  for (int i = 0; i < N; ++i) nonspd += (i ? ", " : "") + std::string(i == 5 ? "-1" : "1");
+  expectError(nonspd + "]", "Gamma");
+  expectError("gamma: 0.2", "gamma");
+  expectError("update: implicit", "update");
+  expectError("controller: foo", "controller");
+
+  ControllerConfig c = parseControllerConfig("Gamma: 0.5\nK_c: 7\nLambda: [1, 2, 3, 4, 5, 6, 7]", m, N);
+  EXPECT_TRUE(c.Gamma.isApprox(0.5 * MatrixX::Identity(N, N)));
+  EXPECT_TRUE((c.K_c.array() == 7.0).all());
+  EXPECT_EQ(c.Lambda[6], 7.0);
+  std::string diag = "Gamma: [", full = "Gamma:\n";
+  for (int i = 0; i < N; ++i) {
+    diag += (i ? ", " : "") + std::to_string(i + 1);
+    full += "  - [";
+    for (int j = 0; j < N; ++j)
+      full += (j ? ", " : "") + std::string(i == j ? "2" : (std::abs(i - j) == 1 ? "0.5" : "0"));
+    full += "]\n";
+  }
+  c = parseControllerConfig(diag + "]\nupdate: explicit", m, N);
+  EXPECT_EQ(c.Gamma(N - 1, N - 1), N);
+  EXPECT_EQ(c.Gamma(0, 1), 0.0);
+  EXPECT_TRUE(c.explicit_update);
+  c = parseControllerConfig(full, m, N);
+  EXPECT_EQ(c.Gamma(3, 4), 0.5);
+  EXPECT_EQ(c.Gamma(3, 3), 2.0);
+  AdaptiveController ok(m, c);
+  EXPECT_EQ(ok.numParameters(), N);
+}
+
+// At stand-still (‖q̇‖ < accept_min_speed) Θ_e is not replaced, although λ_min(Θ_k) keeps growing.
+TEST(AdaptiveController, NoSelectionAtStandStill) {
+  const Model m = pandaSmooth();
+  auto run = [&](double min_speed) {
+    ControllerConfig c = ControllerConfig::paperDefaults(m, numParams(m), ControllerKind::Rclrc);
+    c.accept_min_speed = min_speed;
+    AdaptiveController ctrl(m, c);
+    Replay r(m);
+    Command cmd(m.dof());
+    for (int k = 0; k < 3000; ++k) {
+      r.at(k);
+      stepWith(ctrl, r, cmd);
+    }
+    const auto version = ctrl.memory().selectionVersion();
+    const double sigma = ctrl.memory().sigmaE();
+    const VectorX q = r.q, zero = VectorX::Zero(m.dof());
+    for (int k = 0; k < 2000; ++k) stepWith(ctrl, q, zero, q, zero, zero, cmd);
+    return std::pair{ctrl.memory().selectionVersion() - version, ctrl.memory().sigmaE() - sigma};
+  };
+  const auto gated = run(0.05), ungated = run(0.0);
+  std::printf("selections at stand-still: gated %lld, ungated %lld (sigma_e +%.3e)\n",
+              static_cast<long long>(gated.first), static_cast<long long>(ungated.first), ungated.second);
+  EXPECT_EQ(gated.first, 0);
+  EXPECT_EQ(gated.second, 0.0);
+  EXPECT_GT(ungated.first, 0);
+}
+
+}  // namespace
+}  // namespace rclrc
