@@ -1,0 +1,93 @@
+"""Tests of rclrc.Controller: shapes, bad input leaves the state unchanged, gains and YAML errors."""
+import numpy as np
+import pytest
+
+import rclrc
+
+
+@pytest.fixture(scope="module")
+def robot():
+    return rclrc.Robot.panda()
+
+
+def ref(robot, t):
+    j = np.arange(robot.dof)
+    w = 0.9 + 0.31 * j
+    q_d = 0.5 * np.sin(w * t + 0.4 * j)
+    return q_d, 0.5 * w * np.cos(w * t + 0.4 * j), -0.5 * w * w * np.sin(w * t + 0.4 * j)
+
+
+def run(ctrl, robot, steps, t0=0.0):
+    tau = None
+    for k in range(steps):
+        q_d, qd_d, qdd_d = ref(robot, t0 + 1e-3 * k)
+        tau = ctrl.step(q_d - 0.01, qd_d - 0.01, q_d, qd_d, qdd_d)
+    return tau
+
+
+def test_step_shapes_and_properties(robot):
+    ctrl = rclrc.Controller(robot, "rclrc", dt=1e-3, tau_d=2.0)
+    n, N = robot.dof, ctrl.N
+    tau = run(ctrl, robot, 300)
+    assert tau.shape == (n,) and np.all(np.isfinite(tau))
+    assert ctrl.m + 3 * n == N
+    assert ctrl.estimate.shape == (N,)
+    assert ctrl.filtered_regressor.shape == (n, N)
+    assert ctrl.filtered_torque.shape == (n,)
+    assert ctrl.excitation_matrix.shape == (N, N)
+    assert ctrl.least_squares_estimate.shape == (N,)
+    assert ctrl.excitation_min_eig >= 0.0
+    assert len(ctrl.base_parameter_names) == ctrl.m
+    W = ctrl.true_parameters(robot)
+    assert W.shape == (N,) and np.linalg.norm(W) > 0
+
+
+@pytest.mark.parametrize("kind", ["rclrc", "clrc", "slotine_li", "carc"])
+def test_bad_input_leaves_state_unchanged(robot, kind):
+    a = rclrc.Controller(robot, kind)
+    b = rclrc.Controller(robot, kind)
+    run(a, robot, 200)
+    run(b, robot, 200)
+    W, Pf, tf = a.estimate, a.filtered_regressor, a.filtered_torque
+    q_d, qd_d, qdd_d = ref(robot, 0.2)
+    bad_nan = q_d.copy()
+    bad_nan[2] = np.nan
+    for args in ([bad_nan, qd_d, q_d, qd_d, qdd_d], [q_d, qd_d, q_d, qd_d[:-1], qdd_d],
+                 [q_d, qd_d, q_d, qd_d, np.full(robot.dof, np.inf)]):
+        with pytest.raises(ValueError):
+            a.step(*args)
+        assert np.array_equal(a.estimate, W)
+        assert np.array_equal(a.filtered_regressor, Pf)
+        assert np.array_equal(a.filtered_torque, tf)
+    # The next valid steps are those of a controller that never saw the bad input.
+    assert np.array_equal(run(a, robot, 20, 0.2), run(b, robot, 20, 0.2))
+    assert np.array_equal(a.estimate, b.estimate)
+
+
+def test_gains(robot):
+    N = rclrc.Controller(robot).N
+    c = rclrc.Controller(robot, "clrc", Gamma=np.full(N, 0.3), Lambda=[5] * robot.dof, K_c=10.0, alpha=4.0,
+                         lambda_d=40.0, kappa=2.0, sigma=0.0, accept_min_speed=0.1, check_every=5, block_steps=50)
+    assert c.kind == "clrc"
+    rclrc.Controller(robot, Gamma=0.5 * np.eye(N))
+    for kwargs in ({"alpha": 0.0}, {"K_c": [1, 2]}, {"Gamma": -np.eye(N)}, {"gamma": 1.0}, {"check_every": 0}):
+        with pytest.raises(ValueError):
+            rclrc.Controller(robot, **kwargs)
+    with pytest.raises(ValueError):
+        rclrc.Controller(robot, "nonsense")
+
+
+def test_from_yaml(robot, tmp_path):
+    good = tmp_path / "good.yaml"
+    good.write_text("controller: carc\nGamma: 0.1\nK_c: 15\n")
+    c = rclrc.Controller.from_yaml(robot, str(good))
+    assert c.kind == "carc"
+    assert run(c, robot, 5).shape == (robot.dof,)
+    for text, field in (("alpha: -1\n", "alpha"), ("K_c: [1, 2, 3]\n", "K_c"), ("foo: 1\n", "foo"),
+                        ("update: sideways\n", "update")):
+        bad = tmp_path / "bad.yaml"
+        bad.write_text(text)
+        with pytest.raises(rclrc.LoadError, match=field):
+            rclrc.Controller.from_yaml(robot, str(bad))
+    with pytest.raises(rclrc.LoadError):
+        rclrc.Controller.from_yaml(robot, str(tmp_path / "missing.yaml"))
