@@ -85,13 +85,19 @@ void BM_ControlStep(benchmark::State& state, ControllerKind kind) {
   };
   for (int k = 0; k < kWarmSteps; ++k) stepAt(k);
   int k = kWarmSteps;
+  const auto v0 = ctrl.memory().selectionVersion(), c0 = ctrl.memory().certified(),
+             q0 = ctrl.memory().checks();
   runCycled(state, [&](int) {
     stepAt(k);
     benchmark::DoNotOptimize(cmd.tau.data());
     if (++k == kRecordSteps) k = kWarmSteps;
   });
   state.counters["window_steps"] = ctrl.memory().windowSteps();
-  state.counters["selections"] = static_cast<double>(ctrl.memory().selectionVersion());
+  // Per 1000 timed steps: λ_min checks, checks that passed the LLT certificate, new Θ_e (each one refactors).
+  const double per_k = 1000.0 / static_cast<double>(state.iterations());
+  state.counters["checks_per_kstep"] = per_k * static_cast<double>(ctrl.memory().checks() - q0);
+  state.counters["certified_per_kstep"] = per_k * static_cast<double>(ctrl.memory().certified() - c0);
+  state.counters["selections_per_kstep"] = per_k * static_cast<double>(ctrl.memory().selectionVersion() - v0);
 }
 
 }  // namespace
