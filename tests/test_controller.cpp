@@ -194,7 +194,7 @@ TEST_P(AdaptiveKinds, BadInputLeavesStateUnchanged) {
 INSTANTIATE_TEST_SUITE_P(Kinds, AdaptiveKinds,
                          ::testing::Values(ControllerKind::Rclrc, ControllerKind::Clrc,
                                            ControllerKind::SlotineLi, ControllerKind::Carc),
-                         [](const auto& info) { return std::string(toString(info.param)); });
+                         [](const auto& param_info) { return std::string(toString(param_info.param)); });
 
 // Closed loop on a plant with the controller's exact structure. Records ‖W̃‖ and V = ½e_sᵀMe_s + ½W̃ᵀΓ⁻¹W̃.
 struct ClosedLoop {
