@@ -11,6 +11,7 @@
 #include <utility>
 
 #include "arg_check.hpp"
+#include "controller_bindings.hpp"
 #include "rclrc/dynamics/dynamics.hpp"
 #include "rclrc/model/loaders.hpp"
 #include "rclrc/regressors/base_parameters.hpp"
@@ -268,4 +269,5 @@ PYBIND11_MODULE(rclrc, m) {
       .def("__repr__", [](const Robot& r) {
         return "<rclrc.Robot '" + r.model().name + "' with " + std::to_string(r.dof()) + " joints>";
       });
+  bindController(m, [](py::handle h) -> const rclrc::Model& { return h.cast<const Robot&>().model(); });
 }

@@ -20,21 +20,10 @@ RegressorData::RegressorData(const Model& model)
       ud(n),
       ag(n),
       Sk(n),
-      Tk(n),
-      F(n) {
+      Tk(n) {
   for (int i = 0; i < n; ++i) S[i] = model.joints[i].motionAxis();
 }
 
-namespace {
-
-/// crf(m) K(x) column by column: m ×* (K(x) e_l).
-inline Mat6x10 crossForceK(const Vec6& m, const Mat6x10& K) {
-  Mat6x10 out;
-  for (int l = 0; l < 10; ++l) out.col(l) = crossForce(m, K.col(l));
-  return out;
-}
-
-}  // namespace
 
 const MatrixX& regressor(const Model& model, RegressorData& rd, const VecIn& q, const VecIn& qd,
                          const VecIn& zeta, const VecIn& zetad) {
@@ -50,21 +39,26 @@ const MatrixX& regressor(const Model& model, RegressorData& rd, const VecIn& q, 
     rd.v[i] = (i == 0 ? Vec6::Zero() : X.apply(rd.v[i - 1])) + qd[i] * s;
     rd.u[i] = same ? rd.v[i] : Vec6((i == 0 ? Vec6::Zero() : X.apply(rd.u[i - 1])) + zeta[i] * s);
     rd.ud[i] = X.apply(i == 0 ? a0 : rd.ud[i - 1]) + zetad[i] * s + crossMotion(rd.v[i], zeta[i] * s);
-    if (same) {
-      rd.F[i] = inertiaRegressor(rd.ud[i]) + crossForceK(rd.v[i], inertiaRegressor(rd.v[i]));
-    } else {
-      const Mat6x10 Ku = inertiaRegressor(rd.u[i]), Kv = inertiaRegressor(rd.v[i]);
-      rd.F[i] = inertiaRegressor(rd.ud[i]) +
-                0.5 * (crossForceK(rd.v[i], Ku) + crossForceK(rd.u[i], Kv) -
-                       inertiaRegressor(crossMotion(rd.v[i], rd.u[i])));
-    }
   }
-  // Φ[k, (i, l)] = s_kᵀ X*_{i→k} F_i(:, l) = (X_{k→i} s_k)ᵀ F_i(:, l): carry each axis s_k up to body i.
+  // Φ[k, (i, l)] = s_kᵀ X*_{i→k} F_i(:, l) with the body block
+  // F_i = K(u̇) + ½[crf(v) K(u) + crf(u) K(v) − K(v × u)]; as rows, with sᵀ crf(v) = −(v × s)ᵀ and
+  // z̃ = X_{k→i} s_k (each axis carried up to body i):
+  // Φ[k, (i, ·)] = Row(z̃, u̇ − ½ v × u) − ½ [Row(v × z̃, u) + Row(u × z̃, v)],  Row(z, x) = zᵀ K(x).
   rd.Y.setZero();
   for (int i = 0; i < n; ++i) {
     for (int k = 0; k < i; ++k) rd.Sk[k] = rd.X_up[i].apply(rd.Sk[k]);
     rd.Sk[i] = rd.S[i];
-    for (int k = 0; k <= i; ++k) rd.Y.block<1, 10>(k, 10 * i).noalias() = rd.Sk[k].transpose() * rd.F[i];
+    const Vec6& v = rd.v[i];
+    const Vec6& u = rd.u[i];
+    const Vec6 a = rd.ud[i] - 0.5 * crossMotion(v, u);
+    for (int k = 0; k <= i; ++k) {
+      const Vec6& z = rd.Sk[k];
+      if (same)  // u = v: the two cross terms are equal
+        rd.Y.block<1, 10>(k, 10 * i) = inertiaRegressorRow(z, rd.ud[i]) - inertiaRegressorRow(crossMotion(v, z), v);
+      else
+        rd.Y.block<1, 10>(k, 10 * i) = inertiaRegressorRow(z, a) - 0.5 * (inertiaRegressorRow(crossMotion(v, z), u) +
+                                                                         inertiaRegressorRow(crossMotion(u, z), v));
+    }
   }
   return rd.Y;
 }
@@ -81,7 +75,8 @@ void momentumRegressors(const Model& model, RegressorData& rd, const VecIn& q, c
     rd.ag[i] = X.apply(i == 0 ? ag0 : rd.ag[i - 1]);
   }
   // Φ1[k,(i,l)] = s_kᵀ X* K(v_i), Φ2[k,(i,l)] = (v_k × s_k)ᵀ X* K(v_i), Φ_G[k,(i,l)] = s_kᵀ X* K(a^g_i)
-  // (NOTES §3, E3): carry s_k and v_k × s_k up to body i.
+  // (NOTES §3, E3): carry s_k and v_k × s_k up to body i. Blocks k > i are zero from construction and never
+  // written.
   for (int i = 0; i < n; ++i) {
     for (int k = 0; k < i; ++k) {
       rd.Sk[k] = rd.X_up[i].apply(rd.Sk[k]);
@@ -93,11 +88,6 @@ void momentumRegressors(const Model& model, RegressorData& rd, const VecIn& q, c
       rd.Y1.block<1, 10>(k, 10 * i) = inertiaRegressorRow(rd.Sk[k], rd.v[i]);
       rd.Y2.block<1, 10>(k, 10 * i) = inertiaRegressorRow(rd.Tk[k], rd.v[i]);
       rd.YG.block<1, 10>(k, 10 * i) = inertiaRegressorRow(rd.Sk[k], rd.ag[i]);
-    }
-    for (int k = i + 1; k < n; ++k) {
-      rd.Y1.block<1, 10>(k, 10 * i).setZero();
-      rd.Y2.block<1, 10>(k, 10 * i).setZero();
-      rd.YG.block<1, 10>(k, 10 * i).setZero();
     }
   }
 }

@@ -20,7 +20,6 @@ struct RegressorData {
   // Workspace.
   std::vector<Transform> X_up;
   std::vector<Vec6> S, v, u, ud, ag, Sk, Tk;
-  std::vector<Mat6x10> F;
 };
 
 /// Φ(q, q̇, ζ, ζ̇) into rd.Y, with the Christoffel-consistent body block
