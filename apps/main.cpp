@@ -68,6 +68,9 @@ int runReproduce(const std::string& robot_name, rclrc::StudyConfig cfg, const st
     std::printf("%-11s %10.3g %10.3g %10.3g %10.3g %10.3g %10.3g %11.3g %7.2fus %7.2fus\n", c.name.c_str(),
                 c.link_error_rel[0], c.link_error_rel[1], c.link_error_rel[2], c.fric_error_rel[1],
                 c.task1_rms_error, c.task2_rms_error, c.identity_residual_max, c.step_us_median, c.step_us_p99);
+  for (const auto& c : r.controllers)
+    std::printf("%-11s simulated %.0f s in %.1f s wall: real-time factor %.1f\n", c.name.c_str(), cfg.duration,
+                c.wall_s, c.wall_s > 0 ? cfg.duration / c.wall_s : 0.0);
   std::printf("wall %.1f s; wrote %s/summary.json and %s/<controller>.csv\n", r.wall_s, out.c_str(), out.c_str());
   if (plots) {
     const std::string script = plotScript();
