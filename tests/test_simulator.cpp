@@ -10,26 +10,11 @@
 
 #include "rclrc/dynamics/dynamics.hpp"
 #include "rclrc/simulation/simulator.hpp"
+#include "alloc_guard.hpp"
 #include "test_helpers.hpp"
 
 using namespace rclrc;
 
-// Heap-allocation counter for the "step does not allocate" test.
-namespace {
-std::atomic<long> g_allocations{0};
-std::atomic<bool> g_counting{false};
-}  // namespace
-void* operator new(std::size_t size) {
-  if (g_counting.load()) ++g_allocations;
-  if (void* p = std::malloc(size == 0 ? 1 : size)) return p;
-  throw std::bad_alloc();
-}
-void operator delete(void* p) noexcept {
-  std::free(p);
-}
-void operator delete(void* p, std::size_t) noexcept {
-  std::free(p);
-}
 
 namespace {
 
@@ -130,15 +115,15 @@ TEST(Simulator, StepAndMeasureDoNotAllocateAndTimeAdvances) {
   Data d(m);
   const VectorX tau = gravityTorque(m, d, m.home);
   VectorX q(7), qd(7), qdd(7);
-  g_allocations = 0;
-  g_counting = true;
-  for (int k = 0; k < 50; ++k) {
-    sim.step(tau);
-    sim.measure(q, qd);
-    sim.acceleration(tau, qdd);
+  {
+    rclrc::test::AllocGuard guard;
+    for (int k = 0; k < 50; ++k) {
+      sim.step(tau);
+      sim.measure(q, qd);
+      sim.acceleration(tau, qdd);
+    }
+    EXPECT_EQ(guard.count(), 0);
   }
-  g_counting = false;
-  EXPECT_EQ(g_allocations.load(), 0);
   EXPECT_EQ(sim.steps(), 50);
   EXPECT_NEAR(sim.time(), 0.05, 1e-15);
   EXPECT_GT(sim.wallSeconds(), 0.0);

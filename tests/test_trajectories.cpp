@@ -13,25 +13,11 @@
 #include "rclrc/dynamics/dynamics.hpp"
 #include "rclrc/trajectories/common.hpp"
 #include "rclrc/trajectories/study.hpp"
+#include "alloc_guard.hpp"
 #include "test_helpers.hpp"
 
 using namespace rclrc;
 
-namespace {
-std::atomic<long> g_allocations{0};
-std::atomic<bool> g_counting{false};
-}  // namespace
-void* operator new(std::size_t size) {
-  if (g_counting.load()) ++g_allocations;
-  if (void* p = std::malloc(size == 0 ? 1 : size)) return p;
-  throw std::bad_alloc();
-}
-void operator delete(void* p) noexcept {
-  std::free(p);
-}
-void operator delete(void* p, std::size_t) noexcept {
-  std::free(p);
-}
 
 namespace {
 
@@ -314,11 +300,11 @@ TEST(StudyTrajectory, TransitionScheduleIsC2AndAllocationFree) {
     S.evaluate(tj + 1e-7, q, qd, qdd2);
     EXPECT_LT((qdd - qdd2).lpNorm<Eigen::Infinity>(), 1e-5) << "at t = " << tj;
   }
-  g_allocations = 0;
-  g_counting = true;
-  for (double t = -1.0; t < 60.0; t += 0.0137) S.evaluate(t, q, qd, qdd);
-  g_counting = false;
-  EXPECT_EQ(g_allocations.load(), 0);
+  {
+    rclrc::test::AllocGuard guard;
+    for (double t = -1.0; t < 60.0; t += 0.0137) S.evaluate(t, q, qd, qdd);
+    EXPECT_EQ(guard.count(), 0);
+  }
 }
 
 TEST(StudyTrajectory, FullScheduleWithDesignedTask1) {

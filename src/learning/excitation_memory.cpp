@@ -146,6 +146,7 @@ void ExcitationMemory::reset() noexcept {
   S_.setZero();
   E_.setZero();
   theta_.setZero();
+  theta_stale_ = false;
   theta_e_.setZero();
   c_.setZero();
   s_.setZero();
@@ -210,17 +211,13 @@ bool ExcitationMemory::push(const Eigen::Ref<const MatrixX>& Phi_f, const Eigen:
   c_.noalias() += opt_.dt * (Phi_f.transpose() * tau_f);
   ++fill_;
   ++pushes_;
-  // Θ_k = (S + E) + C, both triangles.
-  for (int j = 0; j < N_; ++j) {
-    const int m = N_ - j;
-    theta_.col(j).tail(m) = (S_.col(j).tail(m) + E_.col(j).tail(m)) + C_.col(j).tail(m);
-    theta_.row(j).tail(m - 1) = theta_.col(j).tail(m - 1).transpose();
-  }
   nvec_ = (s_ + e_) + c_;
+  theta_stale_ = true;  // Θ_k is assembled on demand (checks, accessors): most pushes never need it
 
   if (!accept || pushes_ % opt_.check_every != 0) return false;
   // Data selection (eq. (9)): keep Θ_k if λ_min(Θ_k) > σ_e. Certify first (cheap on failure).
   ++checks_;
+  assembleTheta();
   if (version_ > 0 && tracker_.rejectByRayleigh(theta_, sigma_e_)) {
     ++quick_rejections_;
     return false;
@@ -240,7 +237,18 @@ void ExcitationMemory::xi(const Eigen::Ref<const VectorX>& W_hat, Eigen::Ref<Vec
   assert(W_hat.size() == N_ && out.size() == N_);
   const bool e = excited();
   out = e ? n_e_ : nvec_;
-  out.noalias() -= (e ? theta_e_ : theta_) * W_hat;
+  out.noalias() -= (e ? theta_e_ : theta()) * W_hat;
+}
+
+void ExcitationMemory::assembleTheta() const noexcept {
+  if (!theta_stale_) return;
+  // Θ_k = (S + E) + C, both triangles.
+  for (int j = 0; j < N_; ++j) {
+    const int m = N_ - j;
+    theta_.col(j).tail(m) = (S_.col(j).tail(m) + E_.col(j).tail(m)) + C_.col(j).tail(m);
+    theta_.row(j).tail(m - 1) = theta_.col(j).tail(m - 1).transpose();
+  }
+  theta_stale_ = false;
 }
 
 void ExcitationMemory::leastSquaresEstimate(Eigen::Ref<VectorX> out, double reg) const {

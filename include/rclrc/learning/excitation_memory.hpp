@@ -118,7 +118,12 @@ class ExcitationMemory {
   void xi(const Eigen::Ref<const VectorX>& W_hat, Eigen::Ref<VectorX> out) const noexcept;
   bool excited() const noexcept { return version_ > 0 && sigma_e_ >= opt_.sigma; }
 
-  const MatrixX& theta() const noexcept { return theta_; }     ///< Θ_k (N×N, both triangles)
+  /// Θ_k (N×N, both triangles). Assembled from the block sums on first access after a push (a cache: the
+  /// memory, like the controller that owns it, is used from one thread).
+  const MatrixX& theta() const noexcept {
+    assembleTheta();
+    return theta_;
+  }
   const VectorX& n() const noexcept { return nvec_; }          ///< N_k (N)
   const MatrixX& thetaE() const noexcept { return theta_e_; }  ///< Θ_e (N×N, both triangles)
   const VectorX& nE() const noexcept { return n_e_; }          ///< N_e (N)
@@ -160,7 +165,9 @@ class ExcitationMemory {
   VectorX c_;            // current block N
   MatrixX S_, E_;        // complete blocks: sum and Neumaier compensation (lower triangle)
   VectorX s_, e_;
-  MatrixX theta_;
+  void assembleTheta() const noexcept;
+  mutable MatrixX theta_;  // cache of Θ_k, valid when !theta_stale_
+  mutable bool theta_stale_ = false;
   VectorX nvec_;
   MatrixX theta_e_;
   VectorX n_e_;
