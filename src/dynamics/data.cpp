@@ -20,7 +20,8 @@ Data::Data(const Model& model)
       C(MatrixX::Zero(n, n)),
       M_llt(n),
       J(6, n),
-      tmp_n(VectorX::Zero(n)) {
+      tmp_n(VectorX::Zero(n)),
+      unit_n(VectorX::Zero(n)) {
   for (int i = 0; i < n; ++i) S[i] = model.joints[i].motionAxis();
   J.setZero();
 }

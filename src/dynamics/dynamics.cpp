@@ -133,10 +133,9 @@ const MatrixX& crba(const Model& model, Data& data, const VecIn& q) {
 const MatrixX& coriolisMatrix(const Model& model, Data& data, const VecIn& q, const VecIn& qd) {
   assert(q.size() == data.n && qd.size() == data.n);
   updateJointTransforms(model, data, q);
-  // Column j of C is the generalized RNEA with ζ = e_j, ζ̇ = 0 and no gravity. data.g serves as ζ̇ = 0
-  // scratch only through tmp_n; zeta uses data.qdd as scratch (restored to zero afterwards).
+  // Column j of C is the generalized RNEA with ζ = e_j, ζ̇ = 0 and no gravity.
   data.tmp_n.setZero();
-  VectorX& e = data.qdd;
+  VectorX& e = data.unit_n;
   e.setZero();
   for (int j = 0; j < data.n; ++j) {
     e[j] = 1.0;

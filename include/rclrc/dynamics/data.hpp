@@ -29,6 +29,7 @@ struct Data {
   Eigen::Matrix<double, 6, Eigen::Dynamic> J;  ///< flange geometric Jacobian (6 x n), [angular; linear], frame 0
   Vec6 Jdot_qd = Vec6::Zero();    ///< flange J̇ q̇, [angular; linear], frame 0
   VectorX tmp_n;                  ///< scratch (n)
+  VectorX unit_n;                 ///< scratch for unit vectors e_j (n), used by coriolisMatrix
 };
 
 }  // namespace rclrc
