@@ -15,7 +15,10 @@
 #include <map>
 #include <string>
 
+#include <Eigen/SVD>
+
 #include "rclrc/dynamics/dynamics.hpp"
+#include "rclrc/regressors/base_parameters.hpp"
 #include "test_helpers.hpp"
 
 using namespace rclrc;
@@ -214,5 +217,58 @@ TEST(KdlOracle, DetectsPerturbedModelAndCoversPrismatic) {
     KDL::JntArray t(6);
     ASSERT_GE(rne.CartToJnt(toKdl(q), toKdl(qd), toKdl(qdd), KDL::Wrenches(chain.getNrOfSegments()), t), 0);
     EXPECT_GT(relErr(tau, t.data), 1e-7) << "variant " << variant;
+  }
+}
+
+// The number of base parameters equals the numerical rank of a regressor stacked from KDL alone: RNE is linear
+// in the standard parameters, so column c is τ_KDL(W_ref + e_c) − τ_KDL(W_ref) with W_ref = unit masses (every
+// body stays well defined for KDL).
+TEST(KdlOracle, BaseParameterCountEqualsRankOfStackedKdlRegressor) {
+  std::vector<Model> ms;
+  unsigned seed = 900;
+  for (int n : {2, 3, 5, 7}) {
+    ms.push_back(randomChain(n, seed++, false));
+    ms.push_back(randomChain(n, seed++, true));
+  }
+  Model planar = randomChain(4, 77);  // parallel vertical axes: gravity does not enter
+  for (auto& j : planar.joints) j.X_tree = Transform::fromPose(Mat3::Identity(), Vec3(0.3, 0.0, 0.05));
+  ms.push_back(planar);
+  Model horizontal = randomChain(5, 78);  // first axis not parallel to gravity
+  horizontal.joints[0].X_tree = Transform::fromPose(rotX(1.5707963267948966), Vec3(0, 0, 0.2));
+  ms.push_back(horizontal);
+  ms.push_back(Model::panda());
+  std::mt19937 rng(31);
+  for (const Model& m : ms) {
+    const int n = m.dof(), P = 10 * n, samples = std::max(60, 10 * n);
+    VectorX W_ref = VectorX::Zero(P);
+    for (int i = 0; i < n; ++i) W_ref[10 * i + kM] = 1.0;
+    std::vector<KDL::Chain> chains;  // chain with W_ref + e_c for c = 0..P-1, then W_ref
+    for (int c = 0; c <= P; ++c) {
+      Model mc = m;
+      VectorX W = W_ref;
+      if (c < P) W[c] += 1.0;
+      mc.setLinkParameters(W);
+      chains.push_back(toKdlChain(mc));
+    }
+    std::vector<KDL::ChainIdSolver_RNE> solvers;
+    for (const auto& ch : chains) solvers.emplace_back(ch, toKdl(m.gravity));
+    MatrixX A(samples * n, P);
+    const KDL::Wrenches f_ext(chains[0].getNrOfSegments(), KDL::Wrench::Zero());
+    KDL::JntArray tau(static_cast<unsigned>(n)), tau_ref(static_cast<unsigned>(n));
+    for (int k = 0; k < samples; ++k) {
+      const KDL::JntArray q = toKdl(randomVector(n, rng, 3.0)), qd = toKdl(randomVector(n, rng, 2.0)),
+                          qdd = toKdl(randomVector(n, rng, 5.0));
+      ASSERT_GE(solvers[P].CartToJnt(q, qd, qdd, f_ext, tau_ref), 0);
+      for (int c = 0; c < P; ++c) {
+        ASSERT_GE(solvers[c].CartToJnt(q, qd, qdd, f_ext, tau), 0);
+        A.block(k * n, c, n, 1) = tau.data - tau_ref.data;
+      }
+    }
+    Eigen::JacobiSVD<MatrixX> svd(A);
+    const auto& sv = svd.singularValues();
+    int rank = 0;
+    while (rank < sv.size() && sv[rank] > 1e-9 * sv[0]) ++rank;
+    EXPECT_EQ(computeBaseParameters(m, BaseParameterMethod::Rpna).m, rank) << m.name;
+    EXPECT_EQ(computeBaseParameters(m, BaseParameterMethod::Qr).m, rank) << m.name;
   }
 }
