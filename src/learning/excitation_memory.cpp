@@ -146,7 +146,7 @@ void ExcitationMemory::reset() noexcept {
   S_.setZero();
   E_.setZero();
   theta_.setZero();
-  theta_stale_ = false;
+  theta_stale_ = upper_stale_ = false;
   theta_e_.setZero();
   c_.setZero();
   s_.setZero();
@@ -165,9 +165,11 @@ int ExcitationMemory::windowSteps() const noexcept {
 
 void ExcitationMemory::compensatedAdd(const double* packed, double sign) noexcept {
   // Neumaier summation, element-wise: (S, E) += sign * block.
+  // Knuth's branch-free TwoSum gives the same exact rounding error as Neumaier's test and vectorizes.
   auto add = [](double& s, double& e, double x) {
     const double t = s + x;
-    e += std::abs(s) >= std::abs(x) ? (s - t) + x : (x - t) + s;
+    const double bp = t - s;
+    e += (s - (t - bp)) + (x - bp);
     s = t;
   };
   for (int j = 0; j < N_; ++j) {
@@ -212,12 +214,12 @@ bool ExcitationMemory::push(const Eigen::Ref<const MatrixX>& Phi_f, const Eigen:
   ++fill_;
   ++pushes_;
   nvec_ = (s_ + e_) + c_;
-  theta_stale_ = true;  // Θ_k is assembled on demand (checks, accessors): most pushes never need it
+  theta_stale_ = upper_stale_ = true;  // Θ_k is assembled on demand: most pushes never need it
 
   if (!accept || pushes_ % opt_.check_every != 0) return false;
   // Data selection (eq. (9)): keep Θ_k if λ_min(Θ_k) > σ_e. Certify first (cheap on failure).
   ++checks_;
-  assembleTheta();
+  assembleLower();  // the Rayleigh test, the LLT and the eigensolver read the lower triangle only
   if (version_ > 0 && tracker_.rejectByRayleigh(theta_, sigma_e_)) {
     ++quick_rejections_;
     return false;
@@ -226,6 +228,7 @@ bool ExcitationMemory::push(const Eigen::Ref<const MatrixX>& Phi_f, const Eigen:
   ++certified_;
   const double sigma = tracker_.refine(theta_, sigma_e_);
   if (!(sigma > sigma_e_)) return false;
+  assembleTheta();
   theta_e_ = theta_;
   n_e_ = nvec_;
   sigma_e_ = sigma;
@@ -240,15 +243,21 @@ void ExcitationMemory::xi(const Eigen::Ref<const VectorX>& W_hat, Eigen::Ref<Vec
   out.noalias() -= (e ? theta_e_ : theta()) * W_hat;
 }
 
-void ExcitationMemory::assembleTheta() const noexcept {
+void ExcitationMemory::assembleLower() const noexcept {
   if (!theta_stale_) return;
-  // Θ_k = (S + E) + C, both triangles.
+  // Θ_k = (S + E) + C, lower triangle, column by column (contiguous).
   for (int j = 0; j < N_; ++j) {
     const int m = N_ - j;
     theta_.col(j).tail(m) = (S_.col(j).tail(m) + E_.col(j).tail(m)) + C_.col(j).tail(m);
-    theta_.row(j).tail(m - 1) = theta_.col(j).tail(m - 1).transpose();
   }
   theta_stale_ = false;
+}
+
+void ExcitationMemory::assembleTheta() const noexcept {
+  assembleLower();
+  if (!upper_stale_) return;
+  theta_.triangularView<Eigen::StrictlyUpper>() = theta_.transpose();
+  upper_stale_ = false;
 }
 
 void ExcitationMemory::leastSquaresEstimate(Eigen::Ref<VectorX> out, double reg) const {

@@ -165,9 +165,10 @@ class ExcitationMemory {
   VectorX c_;            // current block N
   MatrixX S_, E_;        // complete blocks: sum and Neumaier compensation (lower triangle)
   VectorX s_, e_;
-  void assembleTheta() const noexcept;
-  mutable MatrixX theta_;  // cache of Θ_k, valid when !theta_stale_
-  mutable bool theta_stale_ = false;
+  void assembleLower() const noexcept;  // lower triangle of Θ_k
+  void assembleTheta() const noexcept;  // both triangles
+  mutable MatrixX theta_;  // cache of Θ_k: lower triangle valid when !theta_stale_, upper when !upper_stale_
+  mutable bool theta_stale_ = false, upper_stale_ = false;
   VectorX nvec_;
   MatrixX theta_e_;
   VectorX n_e_;
