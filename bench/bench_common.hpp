@@ -32,12 +32,14 @@ double clockOverheadNs();
 /// Sets counters p50_ns, p90_ns, p99_ns (per call) from the sampled durations; sorts `samples`.
 void setTailCounters(benchmark::State& state, std::vector<double>& samples);
 
-/// Runs call(k) once per benchmark iteration with k cycling through 0..kNumStates-1. Every kSamplePeriod-th
-/// call is timed on its own (prime period, so the sampled calls visit every state); the per-call quantiles
-/// become counters. The sampling costs about one clock read per 30 calls, so it barely moves the mean.
+/// Runs call(k) once per benchmark iteration with k cycling through 0..kNumStates-1. Every sample_period-th
+/// call is timed on its own (default: a prime period, so the sampled calls visit every state); the per-call
+/// quantiles become counters. With the default the sampling costs about one clock read per 30 calls, so it
+/// barely moves the mean; calls of several µs (the control step) are sampled every call (period 1) so that
+/// the p99 rests on enough samples.
 template <class Call>
-void runCycled(benchmark::State& state, Call&& call) {
-  constexpr int kSamplePeriod = 61;
+void runCycled(benchmark::State& state, Call&& call, int sample_period = 61) {
+  const int kSamplePeriod = sample_period;
   using Clock = std::chrono::steady_clock;
   std::vector<double> samples;
   samples.reserve(static_cast<std::size_t>(state.max_iterations / kSamplePeriod + 1));

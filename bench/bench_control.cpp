@@ -6,6 +6,7 @@
 #include <cmath>
 #include <map>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -78,26 +79,48 @@ const Record& record(ControllerKind kind) {
 void BM_ControlStep(benchmark::State& state, ControllerKind kind) {
   const Record& r = record(kind);
   const Model& m = smoothPanda();
-  AdaptiveController ctrl(m, benchConfig(kind));
+  std::optional<AdaptiveController> ctrl;
   Command cmd(m.dof());
   auto stepAt = [&](int k) {
-    ctrl.step(Measurement{r.q[k], r.qd[k]}, Reference{r.q_d[k], r.qd_d[k], r.qdd_d[k]}, cmd);
+    ctrl->step(Measurement{r.q[k], r.qd[k]}, Reference{r.q_d[k], r.qd_d[k], r.qdd_d[k]}, cmd);
   };
-  for (int k = 0; k < kWarmSteps; ++k) stepAt(k);
+  // A fresh controller replays the record up to kWarmSteps (window full); when the record runs out it starts
+  // over (timing paused), so every timed step sees a continuous state sequence, never a jump back in time.
+  auto warm = [&] {
+    ctrl.emplace(m, benchConfig(kind));
+    for (int k = 0; k < kWarmSteps; ++k) stepAt(k);
+  };
+  warm();
   int k = kWarmSteps;
-  const auto v0 = ctrl.memory().selectionVersion(), c0 = ctrl.memory().certified(),
-             q0 = ctrl.memory().checks();
-  runCycled(state, [&](int) {
-    stepAt(k);
-    benchmark::DoNotOptimize(cmd.tau.data());
-    if (++k == kRecordSteps) k = kWarmSteps;
-  });
-  state.counters["window_steps"] = ctrl.memory().windowSteps();
+  std::int64_t v0 = ctrl->memory().selectionVersion(), c0 = ctrl->memory().certified(),
+               q0 = ctrl->memory().checks();
+  std::int64_t dv = 0, dc = 0, dq = 0;
+  runCycled(
+      state,
+      [&](int) {
+        if (k == kRecordSteps) {
+          state.PauseTiming();
+          dv += ctrl->memory().selectionVersion() - v0;
+          dc += ctrl->memory().certified() - c0;
+          dq += ctrl->memory().checks() - q0;
+          warm();
+          v0 = ctrl->memory().selectionVersion(), c0 = ctrl->memory().certified(), q0 = ctrl->memory().checks();
+          k = kWarmSteps;
+          state.ResumeTiming();
+        }
+        stepAt(k++);
+        benchmark::DoNotOptimize(cmd.tau.data());
+      },
+      1);
+  dv += ctrl->memory().selectionVersion() - v0;
+  dc += ctrl->memory().certified() - c0;
+  dq += ctrl->memory().checks() - q0;
+  state.counters["window_steps"] = ctrl->memory().windowSteps();
   // Per 1000 timed steps: λ_min checks, checks that passed the LLT certificate, new Θ_e (each one refactors).
   const double per_k = 1000.0 / static_cast<double>(state.iterations());
-  state.counters["checks_per_kstep"] = per_k * static_cast<double>(ctrl.memory().checks() - q0);
-  state.counters["certified_per_kstep"] = per_k * static_cast<double>(ctrl.memory().certified() - c0);
-  state.counters["selections_per_kstep"] = per_k * static_cast<double>(ctrl.memory().selectionVersion() - v0);
+  state.counters["checks_per_kstep"] = per_k * static_cast<double>(dq);
+  state.counters["certified_per_kstep"] = per_k * static_cast<double>(dc);
+  state.counters["selections_per_kstep"] = per_k * static_cast<double>(dv);
 }
 
 }  // namespace
