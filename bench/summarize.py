@@ -9,9 +9,14 @@ Per benchmark: the median and the max over repetitions of the per-call time (CPU
 for wall clock), the per-call p90/p99 from the sampled single-call timings (counters p90_ns/p99_ns, median over
 repetitions), and the ratio of the median to the baseline's median measured in the same run
 (default BM_KDL_RNE/panda).
+
+Scaling: for every benchmark family with instances NAME/chainN (random chains of N joints), the exponent p of
+time ~ c n^p, by least squares of log(median) on log(n), and its per-doubling ratios.
 """
 import argparse
 import json
+import math
+import re
 import statistics
 import sys
 
@@ -44,6 +49,26 @@ def collect(report, time_key):
                 if q + "_ns" in b and not row[q]:
                     row[q].append(b[q + "_ns"])
     return rows
+
+
+def fit_exponent(points):
+    """Least-squares slope and intercept of log t on log n over [(n, t)]: t ~ exp(b) n^p, returns (p, b)."""
+    xs = [math.log(n) for n, _ in points]
+    ys = [math.log(t) for _, t in points]
+    mx, my = statistics.fmean(xs), statistics.fmean(ys)
+    sxx = sum((x - mx) ** 2 for x in xs)
+    p = sum((x - mx) * (y - my) for x, y in zip(xs, ys)) / sxx
+    return p, my - p * mx
+
+
+def scaling(summary):
+    """family -> sorted [(n, median ns)] over the NAME/chainN benchmarks with at least two sizes."""
+    fams = {}
+    for name, (med, _, _) in summary.items():
+        m = re.fullmatch(r"(.+)/chain(\d+)", name)
+        if m:
+            fams.setdefault(m.group(1), []).append((int(m.group(2)), med))
+    return {f: sorted(pts) for f, pts in fams.items() if len({n for n, _ in pts}) >= 2}
 
 
 def fmt(x):
@@ -86,6 +111,18 @@ def main():
         p99 = statistics.median(r["p99"]) if r["p99"] else None
         ratio = f"{med / base:.2f}" if base else "—"
         print(f"| {name} | {reps or '—'} | {fmt(med)} | {fmt(mx)} | {fmt(p90)} | {fmt(p99)} | {ratio} |")
+
+    fams = scaling(summary)
+    if fams:
+        print()
+        print("Scaling on random chains (least squares of log median time on log n):")
+        print()
+        print("| Family | n | exponent p | time ratio per doubling of n |")
+        print("|---|---|---:|---|")
+        for fam, pts in fams.items():
+            p, _ = fit_exponent(pts)
+            doubling = ", ".join(f"{t1 / t0:.2f}" for (_, t0), (_, t1) in zip(pts, pts[1:]))
+            print(f"| {fam} | {', '.join(str(n) for n, _ in pts)} | {p:.2f} | {doubling} |")
     return 0
 
 

@@ -9,7 +9,11 @@ foreach(src ${RCLRC_TEST_SOURCES})
   add_executable(${name} ${src})
   target_link_libraries(${name} PRIVATE rclrc_test_helpers GTest::gtest GTest::gtest_main)
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-  target_compile_options(${name} PRIVATE ${RCLRC_WARNINGS})
+  # -Wno-null-dereference: GCC 12 reports "potential null pointer dereference" inside Eigen's assignment and
+  # redux kernels on dynamic-size test expressions (maxCoeff of a VectorX difference, VectorX -> Vec3), e.g.
+  # test_dynamics.cpp:45, test_base_parameters.cpp:47, test_mujoco_oracle.cpp:62 (false positives: sizes are
+  # checked, the data pointers are never null). Which lines it picks shifts with inlining.
+  target_compile_options(${name} PRIVATE ${RCLRC_WARNINGS} -Wno-null-dereference)
   target_compile_definitions(${name} PRIVATE RCLRC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
 endforeach()

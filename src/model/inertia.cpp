@@ -19,7 +19,8 @@ Mat3 RigidBodyInertia::inertiaOrigin() const {
 Vec10 RigidBodyInertia::toParameters() const {
   const Mat3 J = inertiaOrigin();
   Vec10 W;
-  W << mass, mass * com.x(), mass * com.y(), mass * com.z(), J(0, 0), J(1, 1), J(2, 2), J(0, 1), J(0, 2), J(1, 2);
+  W << mass, mass * com.x(), mass * com.y(), mass * com.z(), J(0, 0), J(1, 1), J(2, 2), J(0, 1), J(0, 2),
+      J(1, 2);
   return W;
 }
 
@@ -46,7 +47,9 @@ RigidBodyInertia RigidBodyInertia::operator+(const RigidBodyInertia& o) const {
   s.mass = mass + o.mass;
   if (s.mass <= 0.0) return s;
   s.com = (mass * com + o.mass * o.com) / s.mass;
-  auto shift = [](double m, const Vec3& d) { return m * (d.squaredNorm() * Mat3::Identity() - d * d.transpose()); };
+  auto shift = [](double m, const Vec3& d) {
+    return m * (d.squaredNorm() * Mat3::Identity() - d * d.transpose());
+  };
   s.inertia_com = inertia_com + shift(mass, com - s.com) + o.inertia_com + shift(o.mass, o.com - s.com);
   return s;
 }
@@ -58,7 +61,8 @@ bool RigidBodyInertia::isPhysicallyValid(std::string* why, double tol) const {
   };
   if (!std::isfinite(mass) || !com.allFinite() || !inertia_com.allFinite()) return fail("non-finite value");
   if (!(mass > 0.0)) return fail("mass must be > 0 (got " + std::to_string(mass) + ")");
-  if ((inertia_com - inertia_com.transpose()).cwiseAbs().maxCoeff() > 1e-12) return fail("inertia not symmetric");
+  if ((inertia_com - inertia_com.transpose()).cwiseAbs().maxCoeff() > 1e-12)
+    return fail("inertia not symmetric");
   Eigen::SelfAdjointEigenSolver<Mat3> es(inertia_com, Eigen::EigenvaluesOnly);
   const Vec3 d = es.eigenvalues();
   if (!(d.minCoeff() > 0.0)) {

@@ -15,8 +15,8 @@ enum ParamIndex : int { kM = 0, kMCx, kMCy, kMCz, kJxx, kJyy, kJzz, kJxy, kJxz, 
 /// Mass, centre of mass and inertia about the CoM of one rigid body, all in the body frame.
 struct RigidBodyInertia {
   double mass = 0.0;
-  Vec3 com = Vec3::Zero();            ///< c [m], from frame origin to CoM
-  Mat3 inertia_com = Mat3::Zero();    ///< J_c, about the CoM, frame axes [kg m^2]
+  Vec3 com = Vec3::Zero();          ///< c [m], from frame origin to CoM
+  Mat3 inertia_com = Mat3::Zero();  ///< J_c, about the CoM, frame axes [kg m^2]
 
   /// J_c from the six matrix entries [Ixx, Iyy, Izz, Ixy, Ixz, Iyz] (URDF order).
   static Mat3 inertiaFromEntries(const Eigen::Matrix<double, 6, 1>& e);
