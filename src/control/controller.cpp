@@ -34,16 +34,13 @@ ExcitationMemory::Options memoryOptions(const ControllerConfig& c) {
   o.check_every = c.check_every;
   return o;
 }
-BaseParameters checkedBaseParameters(const Model& model, const ControllerConfig& c) {
-  return computeBaseParameters(model, c.base_method);
-}
 }  // namespace
 
 AdaptiveController::AdaptiveController(const Model& model, const ControllerConfig& config)
     : model_(model),
       cfg_(config),
       n_(model.dof()),
-      bp_(checkedBaseParameters(model, config)),
+      bp_(computeBaseParameters(model, config.base_method)),
       rd_(model),
       memory_(model.dof(), bp_.m + 3 * model.dof(), memoryOptions(config)) {
   m_ = bp_.m;
@@ -56,12 +53,11 @@ AdaptiveController::AdaptiveController(const Model& model, const ControllerConfi
   else
     filt_ = std::make_unique<AccelerationFreeFilteredRegressor>(model_, bp_, cfg_.alpha, cfg_.dt);
   W_ = cfg_.W0;
-  W_next_ = rhs_ = xi_ = tmpN_ = VectorX::Zero(N_);
+  rhs_ = xi_ = tmpN_ = VectorX::Zero(N_);
   Y_ = MatrixX::Zero(n_, N_);
   Ginv_ = cfg_.Gamma.llt().solve(MatrixX::Identity(N_, N_));
   Ginv_ = 0.5 * (Ginv_ + Ginv_.transpose()).eval();
   A_ = Ginv_;
-  ThetaInst_ = MatrixX::Zero(N_, N_);
   A_llt_ = Eigen::LLT<MatrixX>(N_);
   A_llt_.compute(A_);
   e_ = ed_ = es_ = qr_d_ = qr_dd_ = tau_ = tau_prev_ = eps_ = VectorX::Zero(n_);
@@ -140,11 +136,11 @@ Status AdaptiveController::step(const Measurement& meas, const Reference& ref, C
         factored_version_ = memory_.selectionVersion();
       }
     } else if (cfg_.kind == ControllerKind::Carc) {
-      ThetaInst_.noalias() = filt_->phiF().transpose() * filt_->phiF();
+      // Q = Φ_fᵀ Φ_f as a rank-n update of the lower triangle (all the LLT reads).
       xi_.noalias() = filt_->phiF().transpose() * filt_->tauF();
       b = &xi_;
       A_ = Ginv_;
-      A_.noalias() += (T * kappa) * ThetaInst_;
+      A_.selfadjointView<Eigen::Lower>().rankUpdate(filt_->phiF().transpose(), T * kappa);
       refactor = true;
     }
     if (refactor) A_llt_.compute(A_);

@@ -73,8 +73,8 @@ class AdaptiveController final : public Controller {
   RegressorData rd_;
   std::unique_ptr<FilteredRegressorBase> filt_;
   ExcitationMemory memory_;
-  VectorX W_, W_next_, rhs_, xi_, tmpN_;
-  MatrixX Y_, Ginv_, A_, ThetaInst_;
+  VectorX W_, rhs_, xi_, tmpN_;
+  MatrixX Y_, Ginv_, A_;
   Eigen::LLT<MatrixX> A_llt_;
   std::int64_t factored_version_ = -1;
   bool factored_excited_ = false;

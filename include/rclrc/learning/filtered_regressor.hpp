@@ -60,7 +60,6 @@ class DdfFilteredRegressor final : public FilteredRegressorBase {
   DdfFilteredRegressor(const Model& model, const BaseParameters& bp, double alpha, double lambda_d, double dt);
   void update(const Eigen::Ref<const VectorX>& q, const Eigen::Ref<const VectorX>& qd,
               const Eigen::Ref<const VectorX>& tau_prev) noexcept override;
-  void reset() noexcept override { initialized_ = false; }
   const VectorX& accelerationEstimate() const noexcept { return qdd_hat_; }
 
  private:
