@@ -27,6 +27,12 @@ const Model& benchModel(std::string_view robot);
 /// The fixed state set of that robot (seeded, identical in every run).
 const States& benchStates(std::string_view robot);
 
+/// Max |a - b| / (1 + |b|): the agreement with rclrc checked before timing (peers and regressors).
+inline double scaledError(const VectorX& a, const VectorX& b) {
+  return ((a - b).array().abs() / (1.0 + b.array().abs())).maxCoeff();
+}
+constexpr double kAgreeTol = 1e-9;
+
 /// Median cost of a steady_clock::now() pair, subtracted from sampled call durations.
 double clockOverheadNs();
 /// Sets counters p50_ns, p90_ns, p99_ns (per call) from the sampled durations; sorts `samples`.

@@ -14,11 +14,6 @@ namespace {
 using namespace rclrc;
 using namespace rclrc::bench;
 
-double scaledError(const VectorX& a, const VectorX& b) {
-  return ((a - b).array().abs() / (1.0 + b.array().abs())).maxCoeff();
-}
-constexpr double kAgreeTol = 1e-9;
-
 void BM_Regressor(benchmark::State& state, const char* robot) {
   const Model& model = benchModel(robot);
   const States& s = benchStates(robot);
