@@ -25,7 +25,7 @@ int runInfo(const std::string& robot_name) {
   const rclrc::Model model = loadRobot(robot_name);
   rclrc::Data data(model);
   const int n = model.dof();
-  const rclrc::VectorX q = model.home, zero = rclrc::VectorX::Zero(n);
+  const rclrc::VectorX q = model.home;
   std::printf("robot        %s\n", model.name.c_str());
   std::printf("DoF          %d\n", n);
   std::printf("parameters   %d link (10 per link) + %d friction\n", model.numLinkParameters(), 3 * n);
@@ -41,7 +41,6 @@ int runInfo(const std::string& robot_name) {
   std::printf(" N m\ndiag M(home) ");
   for (int i = 0; i < n; ++i) std::printf("% .5f ", data.M(i, i));
   std::printf("\n");
-  (void)zero;
   return 0;
 }
 
