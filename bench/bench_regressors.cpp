@@ -64,13 +64,7 @@ void BM_BaseRegressor(benchmark::State& state, const char* robot) {
   Data data(model);
   const int n = model.dof();
   MatrixX Yb(n, bp.m + 3 * n);
-  MatrixX Yphi(n, bp.m);
-  auto build = [&](int k) {
-    regressor(model, rd, s.q[k], s.qd[k], s.qd_r[k], s.qdd[k]);
-    selectColumns(bp, rd.Y, Yphi);
-    Yb.leftCols(bp.m) = Yphi;
-    Yb.rightCols(3 * n) = frictionRegressor(model, rd, s.qd[k]);
-  };
+  auto build = [&](int k) { controlRegressor(model, rd, bp, s.q[k], s.qd[k], s.qd_r[k], s.qdd[k], Yb); };
   build(0);
   VectorX theta(bp.m + 3 * n);
   theta << bp.project(model.linkParameters()), model.frictionParameters();

@@ -118,3 +118,25 @@ TEST(BaseParameters, SpecialGeometry) {
   EXPECT_EQ(c.m, numericalRank(stackedRegressor(h, 80, 5)));
   checkAnnihilation(h, c, 9);
 }
+
+TEST(BaseParameters, ControlRegressorIsBaseAndFrictionBlocks) {
+  // [Φ P_m, Φ_fric] [P_p W; f_v; f_c; f_o] = M ζ̇ + C ζ + G + F(q̇), with the Coulomb shape of the model.
+  for (Model m : {Model::panda(), randomChain(6, 55, true)}) {
+    m.friction.smoothing.setConstant(0.02);
+    const BaseParameters bp = computeBaseParameters(m);
+    const int n = m.dof(), N = bp.m + 3 * n;
+    RegressorData rd(m);
+    Data d(m);
+    VectorX W(N);
+    W << bp.project(m.linkParameters()), m.frictionParameters();
+    MatrixX Y(n, N);
+    std::mt19937 rng(4);
+    for (int k = 0; k < 4; ++k) {
+      const VectorX q = randomVector(n, rng, 3.0), qd = randomVector(n, rng, 2.0);
+      const VectorX z = randomVector(n, rng, 2.0), zd = randomVector(n, rng, 4.0);
+      controlRegressor(m, rd, bp, q, qd, z, zd, Y);
+      const VectorX expect = rnea(m, d, q, qd, z, zd) + frictionTorque(m, d, qd);
+      EXPECT_LT(rclrc::test::relErr(VectorX(Y * W), expect), 1e-12) << m.name;
+    }
+  }
+}

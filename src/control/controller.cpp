@@ -96,9 +96,7 @@ Status AdaptiveController::step(const Measurement& meas, const Reference& ref, C
   qr_d_ = ref.qd_d + L.cwiseProduct(e_);
   qr_dd_ = ref.qdd_d + L.cwiseProduct(ed_);
   // Control law (10) with [Φ(q, q̇, q̇_r, q̈_r) P_m, Φ_fric(q̇)].
-  const MatrixX& Yfull = regressor(model_, rd_, meas.q, meas.qd, qr_d_, qr_dd_);
-  selectColumns(bp_, Yfull, Y_);
-  Y_.rightCols(3 * n_) = frictionRegressor(model_, rd_, meas.qd);
+  controlRegressor(model_, rd_, bp_, meas.q, meas.qd, qr_d_, qr_dd_, Y_);
   tau_ = cfg_.K_c.cwiseProduct(es_);
   tau_.noalias() += Y_ * W_;
 

@@ -5,6 +5,7 @@
 #include <Eigen/QR>
 #include <Eigen/SVD>
 #include <algorithm>
+#include <cassert>
 #include <cmath>
 #include <random>
 #include <sstream>
@@ -229,6 +230,13 @@ BaseParameters computeBaseParameters(const Model& model, BaseParameterMethod met
 
 void selectColumns(const BaseParameters& bp, const MatrixX& Y, MatrixX& out) {
   for (int k = 0; k < bp.m; ++k) out.col(k) = Y.col(bp.selected[k]);
+}
+
+void controlRegressor(const Model& model, RegressorData& rd, const BaseParameters& bp, const VecIn& q,
+                      const VecIn& qd, const VecIn& zeta, const VecIn& zetad, MatrixX& out) {
+  assert(out.rows() == model.dof() && out.cols() == bp.m + 3 * model.dof());
+  selectColumns(bp, regressor(model, rd, q, qd, zeta, zetad), out);
+  out.rightCols(3 * model.dof()) = frictionRegressor(model, rd, qd);
 }
 
 }  // namespace rclrc

@@ -31,8 +31,7 @@ MatrixX idealExcitation(const Model& model, const BaseParameters& bp, const Four
   VectorX q(n), qd(n), qdd(n);
   for (double t = 0.0; t <= traj.duration(); t += ts) {
     traj.evaluate(t, q, qd, qdd);
-    selectColumns(bp, regressor(model, rd, q, qd, qd, qdd), Y);
-    Y.rightCols(3 * n) = frictionRegressor(model, rd, qd);
+    controlRegressor(model, rd, bp, q, qd, qd, qdd, Y);
     Theta.selfadjointView<Eigen::Lower>().rankUpdate(Y.transpose(), ts);
   }
   return Theta.selfadjointView<Eigen::Lower>();

@@ -33,7 +33,14 @@ std::string standardParameterName(int column);
 BaseParameters computeBaseParameters(const Model& model, BaseParameterMethod method = BaseParameterMethod::Rpna,
                                      int samples = 0, unsigned seed = 1, double tol = 1e-9);
 
-/// Apply P_m without a matrix product: out (rows × m) = Y(:, selected).
+/// Apply P_m without a matrix product: out(:, 0..m-1) = Y(:, selected) (out has ≥ m columns).
 void selectColumns(const BaseParameters& bp, const MatrixX& Y, MatrixX& out);
+
+struct RegressorData;
+
+/// The controllers' regressor [Φ(q, q̇, ζ, ζ̇) P_m, Φ_fric(q̇)] into out (n × N, N = m + 3n), the columns in the
+/// order of the estimate [W_base; f_v; f_c; f_o]. Uses rd.Y and rd.Yfric; no allocation.
+void controlRegressor(const Model& model, RegressorData& rd, const BaseParameters& bp, const VecIn& q,
+                      const VecIn& qd, const VecIn& zeta, const VecIn& zetad, MatrixX& out);
 
 }  // namespace rclrc
