@@ -30,6 +30,19 @@ set(RCLRC_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor -Wold-st
     -Wunused -Woverloaded-virtual -Wconversion -Wno-sign-conversion -Wdouble-promotion
     -Wformat=2 -Wimplicit-fallthrough)
 
+# MuJoCo: the second plant (simulation/mujoco_plant), the oracle tests and the benchmarks. Debian's
+# libmujoco-dev 2.2.2 exports /usr/include/libqhull_r/ in mujoco::mujoco although it does not ship it (the public
+# headers do not need it): drop missing directories so the imported target can be linked.
+find_package(mujoco REQUIRED)
+get_target_property(_mujoco_inc mujoco::mujoco INTERFACE_INCLUDE_DIRECTORIES)
+set(_mujoco_inc_ok "")
+foreach(dir ${_mujoco_inc})
+  if(EXISTS "${dir}")
+    list(APPEND _mujoco_inc_ok "${dir}")
+  endif()
+endforeach()
+set_target_properties(mujoco::mujoco PROPERTIES INTERFACE_INCLUDE_DIRECTORIES "${_mujoco_inc_ok}")
+
 file(GLOB_RECURSE RCLRC_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
 file(READ ${CMAKE_CURRENT_SOURCE_DIR}/models/panda.yaml PANDA_YAML)
 set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/models/panda.yaml)
@@ -40,7 +53,7 @@ target_include_directories(rclrc PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 find_package(Threads REQUIRED)
-target_link_libraries(rclrc PUBLIC Eigen3::Eigen PRIVATE yaml-cpp ${urdfdom_LIBRARIES} Threads::Threads)
+target_link_libraries(rclrc PUBLIC Eigen3::Eigen PRIVATE yaml-cpp ${urdfdom_LIBRARIES} Threads::Threads mujoco::mujoco)
 target_include_directories(rclrc SYSTEM PRIVATE ${urdfdom_INCLUDE_DIRS} ${CMAKE_CURRENT_BINARY_DIR}/generated)
 target_compile_features(rclrc PUBLIC cxx_std_20)
 target_compile_options(rclrc PRIVATE ${RCLRC_WARNINGS})
@@ -49,20 +62,6 @@ set_target_properties(rclrc PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION 0)
 
 if(RCLRC_BUILD_APPS)
   add_subdirectory(apps)
-endif()
-# MuJoCo (oracle tests and benchmarks only). Debian's libmujoco-dev 2.2.2 exports /usr/include/libqhull_r/ in
-# mujoco::mujoco although it does not ship it (the public headers do not need it): drop missing directories so
-# the imported target can be linked.
-if(RCLRC_BUILD_TESTS OR RCLRC_BUILD_BENCH)
-  find_package(mujoco REQUIRED)
-  get_target_property(_mujoco_inc mujoco::mujoco INTERFACE_INCLUDE_DIRECTORIES)
-  set(_mujoco_inc_ok "")
-  foreach(dir ${_mujoco_inc})
-    if(EXISTS "${dir}")
-      list(APPEND _mujoco_inc_ok "${dir}")
-    endif()
-  endforeach()
-  set_target_properties(mujoco::mujoco PROPERTIES INTERFACE_INCLUDE_DIRECTORIES "${_mujoco_inc_ok}")
 endif()
 
 if(RCLRC_BUILD_TESTS)

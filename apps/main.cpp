@@ -56,7 +56,7 @@ int runReproduce(const std::string& robot_name, rclrc::StudyConfig cfg, const st
   cfg.progress = isatty(STDERR_FILENO) != 0;
   std::printf("rclrc reproduce: %s, controllers", model.name.c_str());
   for (const auto& c : cfg.controllers) std::printf(" %s", c.c_str());
-  std::printf(", %.0f s at 1 kHz, RK4 x%d, Coulomb tanh(qd/%g)%s\n", cfg.duration, cfg.substeps,
+  std::printf(", %.0f s at 1 kHz, plant %s, RK4 x%d, Coulomb tanh(qd/%g)%s\n", cfg.duration, cfg.plant.c_str(), cfg.substeps,
               cfg.coulomb_smoothing, cfg.regressor_exact_sign ? ", regressor sign(qd)" : "");
   const rclrc::StudyResult r = rclrc::runStudy(model, cfg, out);
   std::printf("Task 1: lambda_min(Theta) = %.4g, cond = %.3g (ideal trajectory, 30 s); designed in %.2f s\n",
@@ -102,6 +102,7 @@ int main(int argc, char** argv) {
   rep->add_option("--robot", robot, "panda or a modified-DH YAML file")->capture_default_str();
   rep->add_option("--config", cfg.config_path, "controller YAML (over the paper's defaults)");
   rep->add_option("--seed", cfg.seed, "seed of the Task 1 design and of the noise")->capture_default_str();
+  rep->add_option("--plant", cfg.plant, "rk4 (rclrc's RK4 plant) or mujoco (MuJoCo 2.2)")->capture_default_str();
   rep->add_option("--substeps", cfg.substeps, "RK4 sub-steps per 1 ms")->capture_default_str()->check(CLI::PositiveNumber);
   rep->add_option("--coulomb-smoothing", cfg.coulomb_smoothing, "plant Coulomb tanh width [rad/s] (0: sign)")->capture_default_str();
   rep->add_flag("--regressor-exact-sign", cfg.regressor_exact_sign, "variant: controllers use sign(qd) in the regressor");

@@ -50,4 +50,14 @@ for fig in ["fig2_trajectories.png", "fig3_comparison.png"]:
     p = os.path.join(out, fig)
     assert os.path.getsize(p) > 10000, p
     assert open(p, "rb").read(8) == b"\x89PNG\r\n\x1a\n"
+# The same study on MuJoCo as the plant: same schema, the acceleration-free identity holds there too.
+out2 = tempfile.mkdtemp(prefix="rclrc_reproduce_mujoco_")
+proc = subprocess.run([rclrc, "reproduce", "--out", out2, "--duration", "2", "--candidates", "4", "--plant", "mujoco",
+                       "--controllers", "rclrc", "--no-plots"], capture_output=True, text=True, timeout=600)
+print(proc.stdout, proc.stderr)
+assert proc.returncode == 0, proc.returncode
+s2 = json.load(open(os.path.join(out2, "summary.json")))
+assert s2["plant"] == "mujoco" and summary["plant"] == "rk4"
+r2 = s2["controllers"]["rclrc"]
+assert r2["finite"] is True and r2["identity_residual_max"] < 2e-3, r2
 print("reproduce test: OK")

@@ -7,13 +7,14 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <memory>
 #include <stdexcept>
 #include <thread>
 
 #include "rclrc/control/controller.hpp"
 #include "rclrc/dynamics/dynamics.hpp"
 #include "rclrc/regressors/regressors.hpp"
-#include "rclrc/simulation/simulator.hpp"
+#include "rclrc/simulation/mujoco_plant.hpp"
 #include "rclrc/trajectories/study.hpp"
 
 namespace rclrc {
@@ -56,7 +57,10 @@ void runOne(const Model& plant, const Model& ctrl_model, const StudyTrajectory& 
   so.noise_q = cfg.noise_q;
   so.noise_qd = cfg.noise_qd;
   so.seed = cfg.seed;
-  Simulator sim(plant, so);
+  std::unique_ptr<Plant> sim_ptr;
+  if (cfg.plant == "mujoco") sim_ptr = std::make_unique<MujocoPlant>(plant, so);
+  else sim_ptr = std::make_unique<Simulator>(plant, so);
+  Plant& sim = *sim_ptr;
   VectorX qd_(n), qdd_(n), qddd_(n), qm(n), qdm(n), res_v(n);
   traj.evaluate(0.0, qd_, qdd_, qddd_);
   sim.reset(qd_, VectorX::Zero(n));
@@ -133,8 +137,8 @@ void runOne(const Model& plant, const Model& ctrl_model, const StudyTrajectory& 
 void writeSummary(const StudyResult& r, const std::string& path) {
   std::FILE* f = std::fopen(path.c_str(), "w");
   if (!f) throw std::runtime_error(path + ": cannot write");
-  std::fprintf(f, "{\"robot\": \"%s\", \"N\": %d, \"m\": %d, \"dt\": %g, \"wall_s\": %.3f,\n", r.robot.c_str(), r.N,
-               r.m, r.dt, r.wall_s);
+  std::fprintf(f, "{\"robot\": \"%s\", \"N\": %d, \"m\": %d, \"dt\": %g, \"wall_s\": %.3f, \"plant\": \"%s\",\n",
+               r.robot.c_str(), r.N, r.m, r.dt, r.wall_s, r.plant.c_str());
   std::fprintf(f, " \"task1\": {\"lambda_min\": %.6g, \"cond\": %.6g, \"design_s\": %.3f},\n", r.task1_lambda_min,
                r.task1_cond, r.design_s);
   std::fprintf(f, " \"controllers\": {");
@@ -160,6 +164,8 @@ void writeSummary(const StudyResult& r, const std::string& path) {
 
 StudyResult runStudy(const Model& robot, const StudyConfig& cfg, const std::string& out_dir) {
   const auto wall0 = Clock::now();
+  if (cfg.plant != "rk4" && cfg.plant != "mujoco")
+    throw std::invalid_argument("reproduce: plant '" + cfg.plant + "' (expected rk4 or mujoco)");
   std::filesystem::create_directories(out_dir);
   Model plant = robot;
   if (cfg.coulomb_smoothing > 0.0) plant.friction.smoothing.setConstant(cfg.coulomb_smoothing);
@@ -199,6 +205,7 @@ StudyResult runStudy(const Model& robot, const StudyConfig& cfg, const std::stri
 
   StudyResult result;
   result.robot = robot.name;
+  result.plant = cfg.plant;
   result.N = N;
   result.m = bp.m;
   result.task1_lambda_min = ev[0];

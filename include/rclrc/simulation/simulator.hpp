@@ -29,11 +29,14 @@ struct SimulatorOptions {
   std::uint64_t seed = 1;               ///< seed of the measurement-noise generator (std::mt19937_64)
 };
 
-class Simulator {
+/// A simulated robot: state (q, q̇), one control period per step(τ) with τ held (zero-order hold), measurements
+/// with optional Gaussian noise, the wall time spent stepping. Implementations: Simulator (rclrc's own forward
+/// dynamics and RK4) and MujocoPlant (MuJoCo's, simulation/mujoco_plant.hpp).
+class Plant {
  public:
-  /// Copies the plant model (it may differ from the controller's). State starts at (model.home, 0), t = 0.
-  /// Throws std::invalid_argument on dt <= 0, substeps < 1 or negative noise.
-  explicit Simulator(Model model, const SimulatorOptions& options = {});
+  virtual ~Plant() = default;
+  Plant(const Plant&) = delete;
+  Plant& operator=(const Plant&) = delete;
 
   /// Sets the state and the time; resets the wall-time counter. Throws std::invalid_argument on size
   /// mismatch.
@@ -44,9 +47,6 @@ class Simulator {
 
   /// Measured state: the true state plus Gaussian noise (n each, pre-sized). No allocation.
   void measure(VectorX& q_out, VectorX& qd_out) noexcept;
-
-  /// True acceleration FD(q, q̇, τ) at the current state for torque τ (qdd_out pre-sized, n).
-  void acceleration(const VectorX& tau, VectorX& qdd_out) noexcept;
 
   const VectorX& q() const { return q_; }    ///< true joint positions (n)
   const VectorX& qd() const { return qd_; }  ///< true joint velocities (n)
@@ -60,23 +60,45 @@ class Simulator {
   /// Simulated time per wall time spent in step() since reset (> 1: faster than real time).
   double realTimeFactor() const;
 
-  static int recommendedSubsteps() { return kRecommendedSubsteps; }
-
- private:
-  // dqd = FD(q, qd, tau) (dq is qd itself).
-  void derivative(const VectorX& q, const VectorX& qd, const VectorX& tau, VectorX& dqd) noexcept;
+ protected:
+  /// Copies the plant model. State starts at (model.home, 0), t = 0. Throws std::invalid_argument on
+  /// dt <= 0, substeps < 1 or negative noise.
+  Plant(Model model, const SimulatorOptions& options);
+  /// One control period from (q_, qd_) with τ held: updates q_ and qd_.
+  virtual void advance(const VectorX& tau) noexcept = 0;
+  /// Called after reset() has set q_ and qd_ (an implementation with its own state copies them in).
+  virtual void onReset() {}
 
   Model model_;
-  Data data_;
   SimulatorOptions options_;
   VectorX q_, qd_;
-  VectorX q_tmp_, qd_tmp_, k1q_, k2q_, k3q_, k4q_, k1v_, k2v_, k3v_, k4v_;
+
+ private:
   double t_ = 0.0;
   double t0_ = 0.0;
   long steps_ = 0;
   double wall_seconds_ = 0.0;
   std::mt19937_64 rng_;
   std::normal_distribution<double> normal_{0.0, 1.0};
+};
+
+/// The model's forward dynamics (rclrc::forwardDynamics) integrated by classical RK4 with `substeps` sub-steps.
+class Simulator final : public Plant {
+ public:
+  explicit Simulator(Model model, const SimulatorOptions& options = {});
+
+  /// True acceleration FD(q, q̇, τ) at the current state for torque τ (qdd_out pre-sized, n).
+  void acceleration(const VectorX& tau, VectorX& qdd_out) noexcept;
+
+  static int recommendedSubsteps() { return kRecommendedSubsteps; }
+
+ private:
+  void advance(const VectorX& tau) noexcept override;
+  // dqd = FD(q, qd, tau) (dq is qd itself).
+  void derivative(const VectorX& q, const VectorX& qd, const VectorX& tau, VectorX& dqd) noexcept;
+
+  Data data_;
+  VectorX q_tmp_, qd_tmp_, k1q_, k2q_, k3q_, k4q_, k1v_, k2v_, k3v_, k4v_;
 };
 
 }  // namespace rclrc

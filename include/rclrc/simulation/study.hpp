@@ -15,6 +15,7 @@ struct StudyConfig {
   double duration = 150.0;         ///< simulated time [s]
   double coulomb_smoothing = 0.01;  ///< ε of tanh(q̇/ε) in the plant [rad/s] (NOTES §10)
   bool regressor_exact_sign = false;  ///< variant: the controllers' regressor uses sign(q̇) instead
+  std::string plant = "rk4";       ///< "rk4": rclrc's Simulator; "mujoco": MuJoCo 2.2's dynamics and RK4
   int substeps = 10;               ///< RK4 sub-steps per 1 ms period
   double noise_q = 0.0, noise_qd = 0.0;
   unsigned seed = 1;               ///< excitation design and noise seed
@@ -38,7 +39,7 @@ struct ControllerResult {
 };
 
 struct StudyResult {
-  std::string robot;
+  std::string robot, plant;
   int N = 0, m = 0;
   double dt = 1e-3;
   double wall_s = 0;

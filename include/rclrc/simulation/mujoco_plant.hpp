@@ -1,0 +1,33 @@
+#pragma once
+// MuJoCo 2.2 as a second, independent plant: the model exported by toMjcf (diaginertia + quat, no contacts,
+// armature or damping), MuJoCo's own forward dynamics and its RK4 integrator with dt/substeps, the torque held
+// as qfrc_applied. Friction F(q̇) = f_v q̇ + f_c s(q̇) + f_o (the model's Coulomb shape) enters as a passive
+// force through mjcb_passive, evaluated at every RK4 stage like rclrc's Simulator does.
+#include <memory>
+
+#include "rclrc/simulation/simulator.hpp"
+
+struct mjModel_;
+struct mjData_;
+
+namespace rclrc {
+
+class MujocoPlant final : public Plant {
+ public:
+  /// Throws std::runtime_error when MuJoCo cannot compile the exported model (its message included).
+  explicit MujocoPlant(Model model, const SimulatorOptions& options = {});
+  ~MujocoPlant() override;
+
+ private:
+  void advance(const VectorX& tau) noexcept override;
+  void onReset() override;
+  struct Deleter {
+    void operator()(mjModel_* m) const;
+    void operator()(mjData_* d) const;
+  };
+  std::unique_ptr<mjModel_, Deleter> m_;
+  std::unique_ptr<mjData_, Deleter> d_;
+  friend void addFriction(const mjModel_*, mjData_*);
+};
+
+}  // namespace rclrc
