@@ -76,7 +76,7 @@ const Record& record(ControllerKind kind) {
   return cache.emplace(kind, std::move(r)).first->second;
 }
 
-void BM_ControlStep(benchmark::State& state, ControllerKind kind) {
+void BM_ControlStep(benchmark::State& state, ControllerKind kind, int warm_steps) {
   const Record& r = record(kind);
   const Model& m = smoothPanda();
   std::optional<AdaptiveController> ctrl;
@@ -84,14 +84,15 @@ void BM_ControlStep(benchmark::State& state, ControllerKind kind) {
   auto stepAt = [&](int k) {
     ctrl->step(Measurement{r.q[k], r.qd[k]}, Reference{r.q_d[k], r.qd_d[k], r.qdd_d[k]}, cmd);
   };
-  // A fresh controller replays the record up to kWarmSteps (window full); when the record runs out it starts
-  // over (timing paused), so every timed step sees a continuous state sequence, never a jump back in time.
+  // A fresh controller replays the record up to warm_steps (kWarmSteps: the 30 s window is full; 2 s: the timed
+  // steps also cover the window filling, when new Θ_e are selected at most checks); when the record runs out
+  // it starts over (timing paused), so every timed step sees a continuous state sequence.
   auto warm = [&] {
     ctrl.emplace(m, benchConfig(kind));
-    for (int k = 0; k < kWarmSteps; ++k) stepAt(k);
+    for (int k = 0; k < warm_steps; ++k) stepAt(k);
   };
   warm();
-  int k = kWarmSteps;
+  int k = warm_steps;
   std::int64_t v0 = ctrl->memory().selectionVersion(), c0 = ctrl->memory().certified(),
                q0 = ctrl->memory().checks();
   std::int64_t dv = 0, dc = 0, dq = 0;
@@ -105,7 +106,7 @@ void BM_ControlStep(benchmark::State& state, ControllerKind kind) {
           dq += ctrl->memory().checks() - q0;
           warm();
           v0 = ctrl->memory().selectionVersion(), c0 = ctrl->memory().certified(), q0 = ctrl->memory().checks();
-          k = kWarmSteps;
+          k = warm_steps;
           state.ResumeTiming();
         }
         stepAt(k++);
@@ -125,8 +126,10 @@ void BM_ControlStep(benchmark::State& state, ControllerKind kind) {
 
 }  // namespace
 
-BENCHMARK_CAPTURE(BM_ControlStep, rclrc, ControllerKind::Rclrc)->Unit(benchmark::kMicrosecond);
-BENCHMARK_CAPTURE(BM_ControlStep, clrc, ControllerKind::Clrc)->Unit(benchmark::kMicrosecond);
-BENCHMARK_CAPTURE(BM_ControlStep, slotine_li, ControllerKind::SlotineLi)->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(BM_ControlStep, rclrc, ControllerKind::Rclrc, kWarmSteps)->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(BM_ControlStep, clrc, ControllerKind::Clrc, kWarmSteps)->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(BM_ControlStep, slotine_li, ControllerKind::SlotineLi, kWarmSteps)->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(BM_ControlStep, rclrc_filling, ControllerKind::Rclrc, 2000)->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(BM_ControlStep, clrc_filling, ControllerKind::Clrc, 2000)->Unit(benchmark::kMicrosecond);
 
 }  // namespace rclrc::bench

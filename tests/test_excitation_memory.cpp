@@ -417,3 +417,41 @@ TEST(ExcitationMemory, NoAllocPushXiAndChecks) {
   EXPECT_LT(mem.certified() - c0, mem.checks());
   EXPECT_EQ(capped.fallbacks(), 1);
 }
+
+TEST(ExcitationMemory, SelectionMarginKeepsOnlyClearImprovements) {
+  // With a relative margin, each new Θ_e beats the previous σ_e by more than the margin; fewer selections.
+  const int n = 3, N = 8;
+  Opt o;
+  o.dt = 1e-2;
+  o.window = 2.0;
+  o.block_steps = 5;
+  o.check_every = 2;
+  ExcitationMemory plain(n, N, o);
+  o.selection_margin = 0.05;
+  ExcitationMemory margin(n, N, o);
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> U(-1.0, 1.0);
+  double prev = 0.0;
+  long sel_plain = 0, sel_margin = 0;
+  for (long k = 1; k <= 3000; ++k) {
+    const double s = 1.0 + 0.5 * std::sin(static_cast<double>(k) / 300.0) + 1e-4 * static_cast<double>(k);
+    MatrixX P(n, N);
+    for (int i = 0; i < n; ++i)
+      for (int j = 0; j < N; ++j) P(i, j) = s * U(rng);
+    const VectorX t = VectorX::Random(n);
+    sel_plain += plain.push(P, t) ? 1 : 0;
+    if (margin.push(P, t)) {
+      ++sel_margin;
+      EXPECT_GT(margin.sigmaE(), 1.05 * prev);
+      EXPECT_NEAR(margin.sigmaE(), lambdaMin(margin.thetaE()), 1e-8 * margin.sigmaE());
+      prev = margin.sigmaE();
+    }
+  }
+  EXPECT_GT(sel_margin, 0);
+  EXPECT_LT(sel_margin, sel_plain);
+  EXPECT_GE(plain.sigmaE(), margin.sigmaE());
+  EXPECT_GE(margin.sigmaE() * 1.05, plain.sigmaE());  // within the margin of the argmax
+  Opt bad;
+  bad.selection_margin = -0.1;
+  EXPECT_THROW(ExcitationMemory(n, N, bad), std::invalid_argument);
+}

@@ -60,6 +60,7 @@ void ControllerConfig::validate(int n, int N) const {
   if (!std::isfinite(sigma) || sigma < 0.0) bad("sigma", "must be a finite number >= 0");
   if (!std::isfinite(accept_min_speed) || accept_min_speed < 0.0) bad("accept_min_speed", "must be >= 0");
   if (block_steps < 1) bad("block_steps", "must be >= 1");
+  if (!std::isfinite(selection_margin) || selection_margin < 0.0) bad("selection_margin", "must be a finite number >= 0");
   if (check_every < 1) bad("check_every", "must be >= 1");
   if (tau_d < dt * block_steps) bad("tau_d", "must cover at least one block (block_steps * dt)");
   auto vec = [&](const VectorX& v, const char* field, int size) {
@@ -120,7 +121,7 @@ ControllerConfig parseControllerConfig(const std::string& text, const Model& mod
   if (!root.IsMap()) throw LoadError(src + ": document: expected a mapping");
   const std::set<std::string> keys{"controller", "dt", "alpha", "tau_d", "Lambda", "Gamma", "kappa", "K_c",
                                    "lambda_d", "sigma", "accept_min_speed", "block_steps", "check_every",
-                                   "update", "W0", "base_parameters"};
+                                   "update", "W0", "base_parameters", "selection_margin"};
   for (const auto& kv : root) {
     const std::string key = kv.first.as<std::string>();
     if (!keys.count(key)) throw LoadError(src + ": " + key + ": unknown key");
@@ -132,7 +133,8 @@ ControllerConfig parseControllerConfig(const std::string& text, const Model& mod
     throw LoadError(src + ": controller: " + e.what());
   }
   for (auto [key, dst] : {std::pair{"dt", &c.dt}, {"alpha", &c.alpha}, {"tau_d", &c.tau_d}, {"kappa", &c.kappa},
-                          {"lambda_d", &c.lambda_d}, {"sigma", &c.sigma}, {"accept_min_speed", &c.accept_min_speed}})
+                          {"lambda_d", &c.lambda_d}, {"sigma", &c.sigma}, {"accept_min_speed", &c.accept_min_speed},
+                          {"selection_margin", &c.selection_margin}})
     if (root[key]) *dst = number(root[key], src, key);
   for (auto [key, dst] : {std::pair{"block_steps", &c.block_steps}, {"check_every", &c.check_every}})
     if (root[key]) {

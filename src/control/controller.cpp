@@ -32,6 +32,7 @@ ExcitationMemory::Options memoryOptions(const ControllerConfig& c) {
   o.block_steps = c.block_steps;
   o.sigma = c.sigma;
   o.check_every = c.check_every;
+  o.selection_margin = c.selection_margin;
   return o;
 }
 }  // namespace
@@ -53,7 +54,7 @@ AdaptiveController::AdaptiveController(const Model& model, const ControllerConfi
   else
     filt_ = std::make_unique<AccelerationFreeFilteredRegressor>(model_, bp_, cfg_.alpha, cfg_.dt);
   W_ = cfg_.W0;
-  rhs_ = xi_ = tmpN_ = VectorX::Zero(N_);
+  rhs_ = xi_ = tmpN_ = b_e_ = VectorX::Zero(N_);
   Y_ = MatrixX::Zero(n_, N_);
   Ginv_ = cfg_.Gamma.llt().solve(MatrixX::Identity(N_, N_));
   Ginv_ = 0.5 * (Ginv_ + Ginv_.transpose()).eval();
@@ -72,6 +73,7 @@ void AdaptiveController::reset() noexcept {
   A_llt_.compute(A_);
   factored_version_ = -1;
   factored_excited_ = false;
+  deferred_ = false;
 }
 
 const MatrixX& AdaptiveController::filteredRegressor() const noexcept { return filt_->phiF(); }
@@ -102,7 +104,8 @@ Status AdaptiveController::step(const Measurement& meas, const Reference& ref, C
 
   // Filtered regressor of the period just measured, with the torque applied over it.
   if (cfg_.kind != ControllerKind::SlotineLi) filt_->update(meas.q, meas.qd, tau_prev_);
-  if (usesMemory()) memory_.push(filt_->phiF(), filt_->tauF(), meas.qd.norm() >= cfg_.accept_min_speed);
+  const bool selected =
+      usesMemory() && memory_.push(filt_->phiF(), filt_->tauF(), meas.qd.norm() >= cfg_.accept_min_speed);
 
   const double T = cfg_.dt, kappa = cfg_.kappa;
   tmpN_.noalias() = Y_.transpose() * es_;  // Φᵀ e_s
@@ -124,14 +127,29 @@ Status AdaptiveController::step(const Measurement& meas, const Reference& ref, C
     bool refactor = false;
     if (usesMemory()) {
       const bool ex = memory_.excited();
-      const MatrixX& Q = ex ? memory_.thetaE() : memory_.theta();
-      b = ex ? &memory_.nE() : &memory_.n();
-      refactor = !ex || !factored_excited_ || factored_version_ != memory_.selectionVersion();
-      if (refactor) {
+      if (!ex) {  // before IE: ξ = N_k − Θ_k Ŵ, a new matrix every step
         A_ = Ginv_;
-        A_.noalias() += (T * kappa) * Q;
-        factored_excited_ = ex;
-        factored_version_ = memory_.selectionVersion();
+        A_.noalias() += (T * kappa) * memory_.theta();
+        b = &memory_.n();
+        refactor = true;
+        factored_excited_ = false;
+      } else {
+        // A new (Θ_e, N_e) is adopted one step after the step that selected it, so that the selection (λ_min)
+        // and the refactorization never fall in the same control period (bounded worst-case step); the pair
+        // in use stays consistent (b_e_ is the N_e of the factored Θ_e).
+        const bool changed = !factored_excited_ || factored_version_ != memory_.selectionVersion();
+        if (changed && selected && factored_excited_ && !deferred_) {
+          deferred_ = true;
+        } else if (changed) {
+          A_ = Ginv_;
+          A_.noalias() += (T * kappa) * memory_.thetaE();
+          b_e_ = memory_.nE();
+          refactor = true;
+          deferred_ = false;
+          factored_excited_ = true;
+          factored_version_ = memory_.selectionVersion();
+        }
+        b = &b_e_;
       }
     } else if (cfg_.kind == ControllerKind::Carc) {
       // Q = Φ_fᵀ Φ_f as a rank-n update of the lower triangle (all the LLT reads).

@@ -114,6 +114,8 @@ ExcitationMemory::ExcitationMemory(int n, int N, const Options& options)
     badOption("window must be positive, got " + std::to_string(opt_.window));
   if (opt_.block_steps < 1) badOption("block_steps must be >= 1, got " + std::to_string(opt_.block_steps));
   if (opt_.check_every < 1) badOption("check_every must be >= 1, got " + std::to_string(opt_.check_every));
+  if (!(opt_.selection_margin >= 0.0) || !std::isfinite(opt_.selection_margin))
+    badOption("selection_margin must be a finite number >= 0, got " + std::to_string(opt_.selection_margin));
   if (!(opt_.sigma >= 0.0) || !std::isfinite(opt_.sigma))
     badOption("sigma must be >= 0, got " + std::to_string(opt_.sigma));
   const double blocks = opt_.window / (opt_.block_steps * opt_.dt);
@@ -220,14 +222,16 @@ bool ExcitationMemory::push(const Eigen::Ref<const MatrixX>& Phi_f, const Eigen:
   // Data selection (eq. (9)): keep Θ_k if λ_min(Θ_k) > σ_e. Certify first (cheap on failure).
   ++checks_;
   assembleLower();  // the Rayleigh test, the LLT and the eigensolver read the lower triangle only
-  if (version_ > 0 && tracker_.rejectByRayleigh(theta_, sigma_e_)) {
+  // The bar a new Θ_k must beat: σ_e, raised by the optional relative margin (fewer, larger selections).
+  const double bar = sigma_e_ * (1.0 + opt_.selection_margin);
+  if (version_ > 0 && tracker_.rejectByRayleigh(theta_, bar)) {
     ++quick_rejections_;
     return false;
   }
-  if (!tracker_.certifyAbove(theta_, sigma_e_)) return false;
+  if (!tracker_.certifyAbove(theta_, bar)) return false;
   ++certified_;
-  const double sigma = tracker_.refine(theta_, sigma_e_);
-  if (!(sigma > sigma_e_)) return false;
+  const double sigma = tracker_.refine(theta_, bar);
+  if (!(sigma > bar)) return false;
   assembleTheta();
   theta_e_ = theta_;
   n_e_ = nvec_;

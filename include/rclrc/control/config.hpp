@@ -30,6 +30,7 @@ struct ControllerConfig {
   double accept_min_speed = 0.05;  ///< a new Θ_e is accepted only while ‖q̇‖ ≥ this [rad/s] (NOTES §10)
   int block_steps = 100;       ///< excitation-window granularity [steps]
   int check_every = 10;        ///< λ_min(Θ) check decimation [steps]
+  double selection_margin = 0.0;  ///< keep a new Θ_e only if λ_min grows by more than this factor (0: eq. (9))
   bool explicit_update = false;  ///< explicit Euler law (diverges with the paper's gains; for comparison only)
   VectorX W0;                  ///< initial estimate Ŵ(0) (N), zeros by default
   BaseParameterMethod base_method = BaseParameterMethod::Rpna;

@@ -5,6 +5,8 @@
 // Learning (eq. (11)) in the unconditionally stable semi-implicit form of NOTES §7:
 //   (Γ⁻¹ + Tκ Q) Ŵ_{k+1} = Γ⁻¹ Ŵ_k + T (Φᵀ e_s + κ b)
 // with (Q, b) = (Θ_e, N_e) for rclrc/clrc (before IE: Θ_k, N_k), (Φ_fᵀΦ_f, Φ_fᵀτ_f) for carc, 0 for slotine_li.
+// A newly selected (Θ_e, N_e) is used from the next period on (its factorization is not done in the same step
+// as the selection).
 //
 // Bad input (wrong sizes, NaN or Inf anywhere) returns an error Status and leaves Ŵ, every filter state and
 // the excitation memory exactly as they were. The safe command is then the last valid command (zeros before
@@ -73,11 +75,12 @@ class AdaptiveController final : public Controller {
   RegressorData rd_;
   std::unique_ptr<FilteredRegressorBase> filt_;
   ExcitationMemory memory_;
-  VectorX W_, rhs_, xi_, tmpN_;
+  VectorX W_, rhs_, xi_, tmpN_, b_e_;  // b_e_: N_e of the factored Θ_e
   MatrixX Y_, Ginv_, A_;
   Eigen::LLT<MatrixX> A_llt_;
   std::int64_t factored_version_ = -1;
   bool factored_excited_ = false;
+  bool deferred_ = false;  // a selection made last step is adopted this step
   VectorX e_, ed_, es_, qr_d_, qr_dd_, tau_, tau_prev_, eps_;
 };
 

@@ -86,8 +86,9 @@ class MinEigenTracker {
 /// Selection. At pushes whose count (since reset) is a multiple of check_every and whose accept flag is true,
 /// λ_min(Θ_k) > σ_e is ruled out cheaply by MinEigenTracker::rejectByRayleigh when possible (after the first
 /// selection), else certified by MinEigenTracker::certifyAbove and only then computed by refine; a new
-/// maximum replaces (Θ_e, N_e, σ_e) and increments selectionVersion(). So Θ_e is the argmax of λ_min over
-/// the checked, accepted steps (σ_e = 0, Θ_e = 0, N_e = 0 before the first selection).
+/// maximum (above (1 + selection_margin) σ_e) replaces (Θ_e, N_e, σ_e) and increments selectionVersion(). So
+/// with margin 0 Θ_e is the argmax of λ_min over the checked, accepted steps, and with a margin it is within
+/// that factor of it (σ_e = 0, Θ_e = 0, N_e = 0 before the first selection).
 ///
 /// State. push changes: the current block (C, c, fill), at block boundaries S, E, the ring slot and its
 /// cursor, Θ_k, N_k, the counters, and on selection Θ_e, N_e, σ_e, the version and the tracker's warm start.
@@ -101,6 +102,7 @@ class ExcitationMemory {
     int block_steps = 100;     ///< B: window granularity in pushes
     double sigma = 0.0;        ///< IE threshold σ ≥ 0: excited() once σ_e ≥ σ (and a selection exists)
     int check_every = 1;       ///< λ_min check decimation (1 = every push)
+    double selection_margin = 0.0;  ///< a new Θ_k is kept only if λ_min(Θ_k) > (1 + margin) σ_e (0: eq. (9))
     int max_iterations = 20;   ///< inverse-iteration cap (then eigensolver fallback)
     double tolerance = 1e-10;  ///< inverse-iteration relative residual tolerance
   };
