@@ -84,28 +84,41 @@ void BM_ControlStep(benchmark::State& state, ControllerKind kind, int warm_steps
   auto stepAt = [&](int k) {
     ctrl->step(Measurement{r.q[k], r.qd[k]}, Reference{r.q_d[k], r.qd_d[k], r.qdd_d[k]}, cmd);
   };
-  // A fresh controller replays the record up to warm_steps (kWarmSteps: the 30 s window is full; 2 s: the timed
-  // steps also cover the window filling, when new Θ_e are selected at most checks); when the record runs out
-  // it starts over (timing paused), so every timed step sees a continuous state sequence.
+  // A fresh controller replays the record up to warm_steps (kWarmSteps: the 30 s window is full; 2 s: the
+  // timed steps also cover the window filling, when new Θ_e are selected at most checks); when the record
+  // runs out it starts over (timing paused), so every timed step sees a continuous state sequence.
   auto warm = [&] {
     ctrl.emplace(m, benchConfig(kind));
     for (int k = 0; k < warm_steps; ++k) stepAt(k);
   };
   warm();
   int k = warm_steps;
-  std::int64_t v0 = ctrl->memory().selectionVersion(), c0 = ctrl->memory().certified(),
-               q0 = ctrl->memory().checks();
-  std::int64_t dv = 0, dc = 0, dq = 0;
+  // Memory counters over the timed steps only (the warm-up replays are excluded).
+  struct Counts {
+    std::int64_t version, certified, checks, fallbacks, skipped;
+  };
+  auto counts = [&] {
+    const ExcitationMemory& mem = ctrl->memory();
+    return Counts{mem.selectionVersion(), mem.certified(), mem.checks(), mem.tracker().fallbacks(),
+                  mem.checksSkipped()};
+  };
+  Counts c0 = counts(), sum{0, 0, 0, 0, 0};
+  auto accumulate = [&] {
+    const Counts c = counts();
+    sum.version += c.version - c0.version;
+    sum.certified += c.certified - c0.certified;
+    sum.checks += c.checks - c0.checks;
+    sum.fallbacks += c.fallbacks - c0.fallbacks;
+    sum.skipped += c.skipped - c0.skipped;
+  };
   runCycled(
       state,
       [&](int) {
         if (k == kRecordSteps) {
           state.PauseTiming();
-          dv += ctrl->memory().selectionVersion() - v0;
-          dc += ctrl->memory().certified() - c0;
-          dq += ctrl->memory().checks() - q0;
+          accumulate();
           warm();
-          v0 = ctrl->memory().selectionVersion(), c0 = ctrl->memory().certified(), q0 = ctrl->memory().checks();
+          c0 = counts();
           k = warm_steps;
           state.ResumeTiming();
         }
@@ -113,22 +126,24 @@ void BM_ControlStep(benchmark::State& state, ControllerKind kind, int warm_steps
         benchmark::DoNotOptimize(cmd.tau.data());
       },
       1);
-  dv += ctrl->memory().selectionVersion() - v0;
-  dc += ctrl->memory().certified() - c0;
-  dq += ctrl->memory().checks() - q0;
+  accumulate();
   state.counters["window_steps"] = ctrl->memory().windowSteps();
-  // Per 1000 timed steps: λ_min checks, checks that passed the LLT certificate, new Θ_e (each one refactors).
+  // Per 1000 timed steps: λ_min checks, checks that passed the Cholesky certificate, new Θ_e (each one
+  // refactors), checks skipped while a spread check was running; eigensolver fallbacks in all timed steps.
   const double per_k = 1000.0 / static_cast<double>(state.iterations());
-  state.counters["checks_per_kstep"] = per_k * static_cast<double>(dq);
-  state.counters["certified_per_kstep"] = per_k * static_cast<double>(dc);
-  state.counters["selections_per_kstep"] = per_k * static_cast<double>(dv);
+  state.counters["checks_per_kstep"] = per_k * static_cast<double>(sum.checks);
+  state.counters["certified_per_kstep"] = per_k * static_cast<double>(sum.certified);
+  state.counters["selections_per_kstep"] = per_k * static_cast<double>(sum.version);
+  state.counters["skipped_per_kstep"] = per_k * static_cast<double>(sum.skipped);
+  state.counters["fallbacks"] = static_cast<double>(sum.fallbacks);
 }
 
 }  // namespace
 
 BENCHMARK_CAPTURE(BM_ControlStep, rclrc, ControllerKind::Rclrc, kWarmSteps)->Unit(benchmark::kMicrosecond);
 BENCHMARK_CAPTURE(BM_ControlStep, clrc, ControllerKind::Clrc, kWarmSteps)->Unit(benchmark::kMicrosecond);
-BENCHMARK_CAPTURE(BM_ControlStep, slotine_li, ControllerKind::SlotineLi, kWarmSteps)->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(BM_ControlStep, slotine_li, ControllerKind::SlotineLi, kWarmSteps)
+    ->Unit(benchmark::kMicrosecond);
 BENCHMARK_CAPTURE(BM_ControlStep, rclrc_filling, ControllerKind::Rclrc, 2000)->Unit(benchmark::kMicrosecond);
 BENCHMARK_CAPTURE(BM_ControlStep, clrc_filling, ControllerKind::Clrc, 2000)->Unit(benchmark::kMicrosecond);
 

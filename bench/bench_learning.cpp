@@ -2,6 +2,7 @@
 // λ_min, for the paper's size n = 7, N = 64, τ_d = 30 s, T = 1 ms (NOTES §6).
 #include <benchmark/benchmark.h>
 
+#include <Eigen/Cholesky>
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -141,6 +142,46 @@ void BM_ExcitationCheck_llt(benchmark::State& state) {
   state.counters["passes"] = tr.certifyAbove(theta, shift) ? 1.0 : 0.0;
 }
 BENCHMARK(BM_ExcitationCheck_llt)->Name("BM_ExcitationCheck/llt")->Unit(benchmark::kMicrosecond);
+
+// The same factorization by Eigen's LLT (the peer of the staged, left-looking one above, same run).
+void BM_ExcitationCheck_llt_eigen(benchmark::State& state) {
+  const MatrixX& theta = filledMemory().theta();
+  const double shift = 0.999 * lambdaMinOf(theta);
+  Eigen::LLT<MatrixX> llt(kParams);
+  MatrixX A(kParams, kParams);
+  for (auto _ : state) {
+    A = theta;
+    A.diagonal().array() -= shift;
+    llt.compute(A);
+    benchmark::DoNotOptimize(llt.info());
+  }
+  state.counters["passes"] = llt.info() == Eigen::Success ? 1.0 : 0.0;
+}
+BENCHMARK(BM_ExcitationCheck_llt_eigen)->Name("BM_ExcitationCheck/llt_eigen")->Unit(benchmark::kMicrosecond);
+
+// One stage of the Cholesky spread over 4 control periods (the controller's default spread_steps): stage
+// Arg of 0..3, timed alone (manual time), after the earlier stages.
+void BM_ExcitationCheck_llt_stage(benchmark::State& state) {
+  const MatrixX& theta = filledMemory().theta();
+  const double shift = 0.999 * lambdaMinOf(theta);
+  const int stage = static_cast<int>(state.range(0));
+  rclrc::StagedCholesky chol(kParams, 4);
+  for (auto _ : state) {
+    chol.start(theta, shift);
+    for (int s = 0; s < stage; ++s) chol.advance();
+    const auto t0 = std::chrono::steady_clock::now();
+    benchmark::DoNotOptimize(chol.advance());
+    const auto t1 = std::chrono::steady_clock::now();
+    state.SetIterationTime(std::chrono::duration<double>(t1 - t0).count());
+  }
+  const int begin = stage == 0 ? 0 : chol.stageEnds()[static_cast<std::size_t>(stage - 1)];
+  state.counters["columns"] = chol.stageEnds()[static_cast<std::size_t>(stage)] - begin;
+}
+BENCHMARK(BM_ExcitationCheck_llt_stage)
+    ->Name("BM_ExcitationCheck/llt_stage_of_4")
+    ->DenseRange(0, 3)
+    ->UseManualTime()
+    ->Unit(benchmark::kMicrosecond);
 
 // LLT that fails (s = σ_e above λ_min(Θ_k), the common case once the window is full).
 void BM_ExcitationCheck_llt_fail(benchmark::State& state) {

@@ -92,6 +92,7 @@ TEST_P(AdaptiveKinds, NoAllocAfterWarmUp) {
     r.at(k);
     ASSERT_EQ(stepWith(ctrl, r, cmd), Status::Ok);
   }
+  const std::int64_t adopted0 = ctrl.adoptedSelection(), certified0 = ctrl.memory().certified();
   long allocations = 0;
   bool ok = true;
   {
@@ -108,6 +109,54 @@ TEST_P(AdaptiveKinds, NoAllocAfterWarmUp) {
   if (GetParam() == ControllerKind::Rclrc || GetParam() == ControllerKind::Clrc) {
     EXPECT_GT(ctrl.memory().selectionVersion(), 0);
     EXPECT_EQ(ctrl.memory().windowSteps() <= 4000, true);
+    // Inside the guard: checks passed the Cholesky certificate, and new Θ_e were refactored (in stages) and
+    // adopted by the law.
+    EXPECT_GT(ctrl.memory().certified(), certified0);
+    EXPECT_GT(ctrl.adoptedSelection(), adopted0);
+  }
+}
+
+// A new Θ_e is used by the law exactly spread_steps periods after the period that selected it (its
+// factorization runs in the periods in between); with spread_steps = 1 in the next period.
+TEST(AdaptiveController, NewThetaEAdoptedAfterSpreadSteps) {
+  const Model m = pandaSmooth();
+  for (const int spread : {1, 4}) {
+    ControllerConfig c = configFor(m, ControllerKind::Rclrc);
+    c.spread_steps = spread;
+    AdaptiveController ctrl(m, c);
+    Replay r(m);
+    Command cmd(m.dof());
+    std::int64_t waiting = -1;  // a selection not adopted yet
+    int since = 0, adoptions = 0;
+    for (int k = 0; k < 8000; ++k) {
+      r.at(k);
+      const std::int64_t v0 = ctrl.memory().selectionVersion();
+      const bool was_adopted = ctrl.adoptedSelection() >= 0;
+      ASSERT_EQ(stepWith(ctrl, r, cmd), Status::Ok);
+      const std::int64_t v = ctrl.memory().selectionVersion();
+      if (!was_adopted) {  // before IE and the first step after it (factored in full at once)
+        if (ctrl.adoptedSelection() >= 0) {
+          EXPECT_EQ(ctrl.adoptedSelection(), v);
+        }
+        continue;
+      }
+      if (waiting >= 0) {
+        ++since;
+        if (since < spread) {
+          EXPECT_LT(ctrl.adoptedSelection(), waiting) << "step " << k;
+        } else {
+          EXPECT_EQ(ctrl.adoptedSelection(), waiting) << "step " << k;
+          waiting = -1;
+          ++adoptions;
+        }
+      }
+      if (v != v0) {
+        ASSERT_EQ(waiting, -1) << "a selection while another is being factored (step " << k << ")";
+        waiting = v;
+        since = 0;
+      }
+    }
+    EXPECT_GT(adoptions, 50) << spread;
   }
 }
 
@@ -219,11 +268,13 @@ ClosedLoop runClosedLoop(const Model& plant, const ControllerConfig& cfg, double
   for (int k = 0; k <= steps; ++k) {
     const double t = k * cfg.dt;
     reference(plant, t, q_d, qd_d, qdd_d, amp);
-    ctrl.step(Measurement{sim.q(), sim.qd()}, Reference{q_d, qd_d, qdd_d}, cmd);
+    // A diverging law can drive the plant to Inf/NaN; the controller then rejects the measurement (status)
+    // and holds Ŵ, so the status is part of "finite".
+    const Status st = ctrl.step(Measurement{sim.q(), sim.qd()}, Reference{q_d, qd_d, qdd_d}, cmd);
     const VectorX Wt = ctrl.estimate() - W;
     const VectorX es = (qd_d - sim.qd()) + cfg.Lambda.cwiseProduct(q_d - sim.q());
     const MatrixX& M = crba(plant, data, sim.q());
-    out.finite = out.finite && ctrl.estimate().allFinite() && cmd.tau.allFinite();
+    out.finite = out.finite && st == Status::Ok && ctrl.estimate().allFinite() && cmd.tau.allFinite();
     out.max_W = std::max(out.max_W, ctrl.estimate().norm());
     if (k % 10 == 0) {
       out.t.push_back(t);
@@ -316,6 +367,11 @@ TEST(ControllerConfig, BadGainsNameTheField) {
   expectError("gamma: 0.2", "gamma");
   expectError("update: implicit", "update");
   expectError("controller: foo", "controller");
+  expectError("spread_steps: 0", "spread_steps");
+  expectError("spread_steps: 2.5", "spread_steps");
+  expectError("iterations_per_step: -1", "iterations_per_step");
+  EXPECT_EQ(parseControllerConfig("spread_steps: 6\niterations_per_step: 0", m, N).spread_steps, 6);
+  EXPECT_EQ(parseControllerConfig("iterations_per_step: 0", m, N).iterations_per_step, 0);
 
   ControllerConfig c = parseControllerConfig("Gamma: 0.5\nK_c: 7\nLambda: [1, 2, 3, 4, 5, 6, 7]", m, N);
   EXPECT_TRUE(c.Gamma.isApprox(0.5 * MatrixX::Identity(N, N)));
@@ -353,10 +409,18 @@ TEST(AdaptiveController, NoSelectionAtStandStill) {
       r.at(k);
       stepWith(ctrl, r, cmd);
     }
+    // A check started while moving may complete a few steps later (spread_steps): let it, so that only
+    // checks that start at stand-still are counted below.
+    int k = 3000;
+    for (; ctrl.memory().evaluating() && k < 3100; ++k) {
+      r.at(k);
+      stepWith(ctrl, r, cmd);
+    }
+    EXPECT_FALSE(ctrl.memory().evaluating());
     const auto version = ctrl.memory().selectionVersion();
     const double sigma = ctrl.memory().sigmaE();
     const VectorX q = r.q, zero = VectorX::Zero(m.dof());
-    for (int k = 0; k < 2000; ++k) stepWith(ctrl, q, zero, q, zero, zero, cmd);
+    for (int i = 0; i < 2000; ++i) stepWith(ctrl, q, zero, q, zero, zero, cmd);
     return std::pair{ctrl.memory().selectionVersion() - version, ctrl.memory().sigmaE() - sigma};
   };
   const auto gated = run(0.05), ungated = run(0.0);

@@ -55,6 +55,17 @@ struct SampleRing {
   }
 };
 
+/// A Φ_f-like sample whose excitation swells and fades with period `period` pushes: entries uniform in ±1,
+/// column j scaled by colscale[j] (a spread spectrum), all scaled by 1 + 0.9 sin(2πk/period).
+MatrixX swellingSample(std::mt19937& rng, long k, double period, const VectorX& colscale, int n) {
+  std::uniform_real_distribution<double> U(-1.0, 1.0);
+  const double s = 1.0 + 0.9 * std::sin(2.0 * M_PI * static_cast<double>(k) / period);
+  MatrixX P(n, colscale.size());
+  for (int i = 0; i < n; ++i)
+    for (Eigen::Index j = 0; j < colscale.size(); ++j) P(i, j) = s * colscale[j] * U(rng);
+  return P;
+}
+
 }  // namespace
 
 TEST(ExcitationMemory, OptionsAreValidatedWithMessages) {
@@ -76,6 +87,18 @@ TEST(ExcitationMemory, OptionsAreValidatedWithMessages) {
   o = Opt{};
   o.sigma = -1.0;
   EXPECT_THROW(ExcitationMemory(2, 3, o), std::invalid_argument);
+  for (const auto& [field, set] :
+       {std::pair<const char*, void (*)(Opt&)>{"stages", [](Opt& x) { x.stages = 0; }},
+        {"iterations_per_push", [](Opt& x) { x.iterations_per_push = -1; }}}) {
+    o = Opt{};
+    set(o);
+    try {
+      ExcitationMemory m(2, 3, o);
+      ADD_FAILURE() << field << ": no throw";
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find(field), std::string::npos) << e.what();
+    }
+  }
   EXPECT_THROW(ExcitationMemory(0, 3, Opt{}), std::invalid_argument);
 }
 
@@ -227,7 +250,6 @@ TEST(ExcitationMemory, SelectionIsArgmaxOfExactLambdaMin) {
   o.check_every = 3;
   ExcitationMemory mem(n, N, o);
   std::mt19937 rng(12);
-  std::uniform_real_distribution<double> U(-1.0, 1.0);
   std::bernoulli_distribution accept_dist(0.7);
   VectorX colscale = VectorX::LinSpaced(N, 0.0, -2.0).array().exp();
   double best = 0.0;
@@ -235,10 +257,7 @@ TEST(ExcitationMemory, SelectionIsArgmaxOfExactLambdaMin) {
   long selections = 0;
   double worst_sigma_rel = 0.0;
   for (long k = 1; k <= 6000; ++k) {
-    const double s = 1.0 + 0.9 * std::sin(2.0 * M_PI * static_cast<double>(k) / 1700.0);
-    MatrixX P(n, N);
-    for (int i = 0; i < n; ++i)
-      for (int j = 0; j < N; ++j) P(i, j) = s * colscale[j] * U(rng);
+    const MatrixX P = swellingSample(rng, k, 1700.0, colscale, n);
     const VectorX t = VectorX::Random(n);
     const bool accept = accept_dist(rng);
     const std::int64_t v0 = mem.selectionVersion();
@@ -272,6 +291,74 @@ TEST(ExcitationMemory, SelectionIsArgmaxOfExactLambdaMin) {
   std::printf("selections %ld, checks %ld, LLT passes %ld, fallbacks %ld, worst sigma rel err %.1e\n",
               selections, static_cast<long>(mem.checks()), static_cast<long>(mem.certified()),
               static_cast<long>(mem.tracker().fallbacks()), worst_sigma_rel);
+}
+
+// A check spread over pushes (stages, iterations_per_push) selects exactly what the same check does in one
+// push: the same Θ_e, N_e, σ_e bit for bit, in the same order, adopted a few pushes later. With checks due
+// while an evaluation runs, those are skipped and every selection is still exact.
+TEST(ExcitationMemory, SpreadCheckSelectsTheSameAsOnePush) {
+  const int n = 4, N = 24;
+  Opt o;
+  o.dt = 1e-2;
+  o.window = 2.0;
+  o.block_steps = 10;
+  o.check_every = 25;  // > 3 stages + 20/2 refine pushes: no check is ever skipped
+  Opt spread = o;
+  spread.stages = 3;
+  spread.iterations_per_push = 2;
+  ExcitationMemory one(n, N, o), many(n, N, spread);
+  ASSERT_EQ(many.tracker().stages(), 3);
+  struct Sel {
+    long push;
+    double sigma;
+    MatrixX theta;
+    VectorX nv;
+  };
+  std::vector<Sel> a, b;
+  std::mt19937 rng(21);
+  const VectorX colscale = VectorX::LinSpaced(N, 0.0, -2.5).array().exp();
+  long max_delay = 0;
+  for (long k = 1; k <= 8000; ++k) {
+    const MatrixX P = swellingSample(rng, k, 2300.0, colscale, n);
+    const VectorX t = VectorX::Random(n);
+    const bool accept = k % 7 != 0;
+    if (one.push(P, t, accept)) a.push_back({k, one.sigmaE(), one.thetaE(), one.nE()});
+    if (many.push(P, t, accept)) b.push_back({k, many.sigmaE(), many.thetaE(), many.nE()});
+    EXPECT_EQ(many.windowSteps(), one.windowSteps());  // the window itself is the same
+    if (!a.empty() && a.size() == b.size()) max_delay = std::max(max_delay, b.back().push - a.back().push);
+  }
+  ASSERT_GT(a.size(), 20u);
+  ASSERT_EQ(a.size(), b.size());
+  EXPECT_EQ(many.checksSkipped(), 0);
+  EXPECT_EQ(many.checks(), one.checks());
+  EXPECT_EQ(many.certified(), one.certified());
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    EXPECT_EQ(a[i].sigma, b[i].sigma) << i;
+    EXPECT_EQ((a[i].theta - b[i].theta).cwiseAbs().maxCoeff(), 0.0) << i;
+    EXPECT_EQ((a[i].nv - b[i].nv).cwiseAbs().maxCoeff(), 0.0) << i;
+    EXPECT_GE(b[i].push - a[i].push, 3) << i;  // 3 stages, then at least one refine push
+    EXPECT_LT(b[i].push - a[i].push, o.check_every) << i;
+    EXPECT_EQ(b[i].theta, b[i].theta.transpose()) << i;  // both triangles
+  }
+  std::printf("%zu identical selections, adoption delay <= %ld pushes\n", a.size(), max_delay);
+
+  // Checks every 2 pushes: most fall inside a running evaluation and are skipped; the selections that are
+  // made still carry the exact λ_min of their Θ_e.
+  spread.check_every = 2;
+  ExcitationMemory busy(n, N, spread);
+  std::mt19937 rng2(22);
+  double worst = 0.0;
+  long selections = 0;
+  for (long k = 1; k <= 3000; ++k) {
+    const MatrixX P = swellingSample(rng2, k, 1100.0, colscale, n);
+    if (busy.push(P, VectorX::Random(n))) {
+      ++selections;
+      worst = std::max(worst, std::abs(busy.sigmaE() - lambdaMin(busy.thetaE())) / busy.sigmaE());
+    }
+  }
+  EXPECT_GT(selections, 10);
+  EXPECT_GT(busy.checksSkipped(), 0);
+  EXPECT_LE(worst, 1e-8);
 }
 
 TEST(ExcitationMemory, SigmaExactN64AndXiAndLeastSquares) {
@@ -395,17 +482,26 @@ TEST(ExcitationMemory, NoAllocPushXiAndChecks) {
     Ps.push_back(MatrixX::Random(n, N));
     ts.push_back(VectorX::Random(n));
   }
-  for (int k = 0; k < 100; ++k) mem.push(Ps[k % 64], ts[k % 64]);
+  Opt so = mem.options();
+  so.stages = 4;
+  so.iterations_per_push = 1;
+  ExcitationMemory spread(n, N, so);
+  for (int k = 0; k < 100; ++k) {
+    mem.push(Ps[k % 64], ts[k % 64]);
+    spread.push(Ps[k % 64], ts[k % 64]);
+  }
   MinEigenTracker capped(N, 1, 1e-15);
   VectorX xi(N), W_hat = VectorX::Random(N);
   const MatrixX A = mem.theta() + MatrixX::Identity(N, N);
   const std::int64_t v0 = mem.selectionVersion(), c0 = mem.certified();
+  const std::int64_t sv0 = spread.selectionVersion(), sc0 = spread.certified();
   long allocations = 0;
   {
     test::AllocGuard guard;
     for (int k = 0; k < 1500; ++k) {  // window fill: block boundaries, LLT passes and failures, selections
       mem.push(Ps[k % 64], ts[k % 64], k % 5 != 0);
       mem.xi(W_hat, xi);
+      spread.push(Ps[k % 64], ts[k % 64], k % 5 != 0);  // checks spread over pushes
     }
     capped.certifyAbove(A, 0.0);
     capped.refine(A, 0.0);  // forced eigensolver fallback
@@ -416,6 +512,8 @@ TEST(ExcitationMemory, NoAllocPushXiAndChecks) {
   EXPECT_GT(mem.certified(), c0);
   EXPECT_LT(mem.certified() - c0, mem.checks());
   EXPECT_EQ(capped.fallbacks(), 1);
+  EXPECT_GT(spread.selectionVersion(), sv0);
+  EXPECT_GT(spread.certified(), sc0);
 }
 
 TEST(ExcitationMemory, SelectionMarginKeepsOnlyClearImprovements) {

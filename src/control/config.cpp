@@ -8,6 +8,7 @@
 #include <set>
 #include <sstream>
 #include <stdexcept>
+#include <tuple>
 
 #include "rclrc/model/loaders.hpp"
 
@@ -15,19 +16,25 @@ namespace rclrc {
 
 const char* toString(ControllerKind kind) {
   switch (kind) {
-    case ControllerKind::Rclrc: return "rclrc";
-    case ControllerKind::Clrc: return "clrc";
-    case ControllerKind::SlotineLi: return "slotine_li";
-    case ControllerKind::Carc: return "carc";
-    case ControllerKind::ComputedTorque: return "computed_torque";
-    case ControllerKind::Pd: return "pd";
+    case ControllerKind::Rclrc:
+      return "rclrc";
+    case ControllerKind::Clrc:
+      return "clrc";
+    case ControllerKind::SlotineLi:
+      return "slotine_li";
+    case ControllerKind::Carc:
+      return "carc";
+    case ControllerKind::ComputedTorque:
+      return "computed_torque";
+    case ControllerKind::Pd:
+      return "pd";
   }
   return "?";
 }
 
 ControllerKind controllerKindFromString(const std::string& name) {
-  for (ControllerKind k : {ControllerKind::Rclrc, ControllerKind::Clrc, ControllerKind::SlotineLi, ControllerKind::Carc,
-                           ControllerKind::ComputedTorque, ControllerKind::Pd})
+  for (ControllerKind k : {ControllerKind::Rclrc, ControllerKind::Clrc, ControllerKind::SlotineLi,
+                           ControllerKind::Carc, ControllerKind::ComputedTorque, ControllerKind::Pd})
     if (name == toString(k)) return k;
   throw std::invalid_argument("unknown controller '" + name +
                               "' (expected one of: rclrc, clrc, slotine_li, carc, computed_torque, pd)");
@@ -60,8 +67,11 @@ void ControllerConfig::validate(int n, int N) const {
   if (!std::isfinite(sigma) || sigma < 0.0) bad("sigma", "must be a finite number >= 0");
   if (!std::isfinite(accept_min_speed) || accept_min_speed < 0.0) bad("accept_min_speed", "must be >= 0");
   if (block_steps < 1) bad("block_steps", "must be >= 1");
-  if (!std::isfinite(selection_margin) || selection_margin < 0.0) bad("selection_margin", "must be a finite number >= 0");
+  if (!std::isfinite(selection_margin) || selection_margin < 0.0)
+    bad("selection_margin", "must be a finite number >= 0");
   if (check_every < 1) bad("check_every", "must be >= 1");
+  if (spread_steps < 1) bad("spread_steps", "must be >= 1");
+  if (iterations_per_step < 0) bad("iterations_per_step", "must be >= 0");
   if (tau_d < dt * block_steps) bad("tau_d", "must cover at least one block (block_steps * dt)");
   auto vec = [&](const VectorX& v, const char* field, int size) {
     if (v.size() != size)
@@ -80,7 +90,8 @@ void ControllerConfig::validate(int n, int N) const {
     bad("Gamma", "must be symmetric");
   Eigen::LLT<MatrixX> llt(Gamma);
   if (llt.info() != Eigen::Success) bad("Gamma", "must be positive definite");
-  if (W0.size() != N) bad("W0", "expected " + std::to_string(N) + " entries, got " + std::to_string(W0.size()));
+  if (W0.size() != N)
+    bad("W0", "expected " + std::to_string(N) + " entries, got " + std::to_string(W0.size()));
   if (!W0.allFinite()) bad("W0", "non-finite entry");
 }
 
@@ -101,7 +112,8 @@ double number(const YAML::Node& node, const std::string& src, const std::string&
 VectorX perJoint(const YAML::Node& node, int size, const std::string& src, const std::string& field) {
   if (node.IsScalar()) return VectorX::Constant(size, number(node, src, field));
   if (!node.IsSequence() || static_cast<int>(node.size()) != size)
-    throw LoadError(src + ": " + field + ": expected a number or a list of " + std::to_string(size) + " numbers");
+    throw LoadError(src + ": " + field + ": expected a number or a list of " + std::to_string(size) +
+                    " numbers");
   VectorX v(size);
   for (int i = 0; i < size; ++i) v[i] = number(node[i], src, field + "[" + std::to_string(i) + "]");
   return v;
@@ -109,7 +121,8 @@ VectorX perJoint(const YAML::Node& node, int size, const std::string& src, const
 
 }  // namespace
 
-ControllerConfig parseControllerConfig(const std::string& text, const Model& model, int N, const std::string& src) {
+ControllerConfig parseControllerConfig(const std::string& text, const Model& model, int N,
+                                       const std::string& src) {
   YAML::Node root;
   try {
     root = YAML::Load(text);
@@ -119,9 +132,25 @@ ControllerConfig parseControllerConfig(const std::string& text, const Model& mod
   ControllerConfig c = ControllerConfig::paperDefaults(model, N);
   if (!root || root.IsNull()) return c;
   if (!root.IsMap()) throw LoadError(src + ": document: expected a mapping");
-  const std::set<std::string> keys{"controller", "dt", "alpha", "tau_d", "Lambda", "Gamma", "kappa", "K_c",
-                                   "lambda_d", "sigma", "accept_min_speed", "block_steps", "check_every",
-                                   "update", "W0", "base_parameters", "selection_margin"};
+  const std::set<std::string> keys{"controller",
+                                   "dt",
+                                   "alpha",
+                                   "tau_d",
+                                   "Lambda",
+                                   "Gamma",
+                                   "kappa",
+                                   "K_c",
+                                   "lambda_d",
+                                   "sigma",
+                                   "accept_min_speed",
+                                   "block_steps",
+                                   "check_every",
+                                   "update",
+                                   "W0",
+                                   "base_parameters",
+                                   "selection_margin",
+                                   "spread_steps",
+                                   "iterations_per_step"};
   for (const auto& kv : root) {
     const std::string key = kv.first.as<std::string>();
     if (!keys.count(key)) throw LoadError(src + ": " + key + ": unknown key");
@@ -132,14 +161,23 @@ ControllerConfig parseControllerConfig(const std::string& text, const Model& mod
   } catch (const std::invalid_argument& e) {
     throw LoadError(src + ": controller: " + e.what());
   }
-  for (auto [key, dst] : {std::pair{"dt", &c.dt}, {"alpha", &c.alpha}, {"tau_d", &c.tau_d}, {"kappa", &c.kappa},
-                          {"lambda_d", &c.lambda_d}, {"sigma", &c.sigma}, {"accept_min_speed", &c.accept_min_speed},
+  for (auto [key, dst] : {std::pair{"dt", &c.dt},
+                          {"alpha", &c.alpha},
+                          {"tau_d", &c.tau_d},
+                          {"kappa", &c.kappa},
+                          {"lambda_d", &c.lambda_d},
+                          {"sigma", &c.sigma},
+                          {"accept_min_speed", &c.accept_min_speed},
                           {"selection_margin", &c.selection_margin}})
     if (root[key]) *dst = number(root[key], src, key);
-  for (auto [key, dst] : {std::pair{"block_steps", &c.block_steps}, {"check_every", &c.check_every}})
+  for (auto [key, dst, lo] : {std::tuple{"block_steps", &c.block_steps, 1},
+                              {"check_every", &c.check_every, 1},
+                              {"spread_steps", &c.spread_steps, 1},
+                              {"iterations_per_step", &c.iterations_per_step, 0}})
     if (root[key]) {
       const double x = number(root[key], src, key);
-      if (x != std::floor(x) || x < 1 || x > 1e9) throw LoadError(src + ": " + key + ": expected an integer >= 1");
+      if (x != std::floor(x) || x < lo || x > 1e9)
+        throw LoadError(src + ": " + key + ": expected an integer >= " + std::to_string(lo));
       *dst = static_cast<int>(x);
     }
   if (root["Lambda"]) c.Lambda = perJoint(root["Lambda"], n, src, "Lambda");
@@ -166,7 +204,8 @@ ControllerConfig parseControllerConfig(const std::string& text, const Model& mod
   }
   if (root["base_parameters"]) {
     const std::string b = root["base_parameters"].as<std::string>();
-    if (b != "rpna" && b != "qr") throw LoadError(src + ": base_parameters: expected rpna or qr, got '" + b + "'");
+    if (b != "rpna" && b != "qr")
+      throw LoadError(src + ": base_parameters: expected rpna or qr, got '" + b + "'");
     c.base_method = b == "qr" ? BaseParameterMethod::Qr : BaseParameterMethod::Rpna;
   }
   try {

@@ -8,9 +8,12 @@ namespace rclrc {
 
 const char* toString(Status s) {
   switch (s) {
-    case Status::Ok: return "ok";
-    case Status::BadSize: return "bad size: an input does not have n entries (or cmd.tau is not sized n)";
-    case Status::NonFinite: return "non-finite input (NaN or Inf)";
+    case Status::Ok:
+      return "ok";
+    case Status::BadSize:
+      return "bad size: an input does not have n entries (or cmd.tau is not sized n)";
+    case Status::NonFinite:
+      return "non-finite input (NaN or Inf)";
   }
   return "?";
 }
@@ -33,6 +36,8 @@ ExcitationMemory::Options memoryOptions(const ControllerConfig& c) {
   o.sigma = c.sigma;
   o.check_every = c.check_every;
   o.selection_margin = c.selection_margin;
+  o.stages = c.spread_steps;
+  o.iterations_per_push = c.iterations_per_step;
   return o;
 }
 }  // namespace
@@ -43,7 +48,10 @@ AdaptiveController::AdaptiveController(const Model& model, const ControllerConfi
       n_(model.dof()),
       bp_(computeBaseParameters(model, config.base_method)),
       rd_(model),
-      memory_(model.dof(), bp_.m + 3 * model.dof(), memoryOptions(config)) {
+      memory_(model.dof(), bp_.m + 3 * model.dof(), memoryOptions(config)),
+      // Same stage plan for both: they trade places on adoption (finish() runs every stage of active_).
+      active_(bp_.m + 3 * model.dof(), config.spread_steps >= 1 ? config.spread_steps : 1),
+      pending_(bp_.m + 3 * model.dof(), config.spread_steps >= 1 ? config.spread_steps : 1) {
   m_ = bp_.m;
   N_ = m_ + 3 * n_;
   if (cfg_.kind == ControllerKind::ComputedTorque || cfg_.kind == ControllerKind::Pd)
@@ -54,13 +62,12 @@ AdaptiveController::AdaptiveController(const Model& model, const ControllerConfi
   else
     filt_ = std::make_unique<AccelerationFreeFilteredRegressor>(model_, bp_, cfg_.alpha, cfg_.dt);
   W_ = cfg_.W0;
-  rhs_ = xi_ = tmpN_ = b_e_ = VectorX::Zero(N_);
+  rhs_ = xi_ = tmpN_ = b_e_ = pending_b_ = VectorX::Zero(N_);
   Y_ = MatrixX::Zero(n_, N_);
   Ginv_ = cfg_.Gamma.llt().solve(MatrixX::Identity(N_, N_));
   Ginv_ = 0.5 * (Ginv_ + Ginv_.transpose()).eval();
   A_ = Ginv_;
-  A_llt_ = Eigen::LLT<MatrixX>(N_);
-  A_llt_.compute(A_);
+  factorNow();
   e_ = ed_ = es_ = qr_d_ = qr_dd_ = tau_ = tau_prev_ = eps_ = VectorX::Zero(n_);
 }
 
@@ -70,14 +77,22 @@ void AdaptiveController::reset() noexcept {
   W_ = cfg_.W0;
   tau_prev_.setZero();
   A_ = Ginv_;
-  A_llt_.compute(A_);
-  factored_version_ = -1;
+  factorNow();
+  factored_version_ = pending_version_ = failed_version_ = -1;
   factored_excited_ = false;
-  deferred_ = false;
 }
 
-const MatrixX& AdaptiveController::filteredRegressor() const noexcept { return filt_->phiF(); }
-const VectorX& AdaptiveController::filteredTorque() const noexcept { return filt_->tauF(); }
+void AdaptiveController::factorNow() noexcept {
+  active_.start(A_);
+  active_.finish();  // Γ⁻¹ + TκQ is SPD (Γ⁻¹ > 0, Q ⪰ 0), so this succeeds
+}
+
+const MatrixX& AdaptiveController::filteredRegressor() const noexcept {
+  return filt_->phiF();
+}
+const VectorX& AdaptiveController::filteredTorque() const noexcept {
+  return filt_->tauF();
+}
 
 VectorX AdaptiveController::trueParameters(const Model& plant) const {
   VectorX W(N_);
@@ -133,21 +148,37 @@ Status AdaptiveController::step(const Measurement& meas, const Reference& ref, C
         b = &memory_.n();
         refactor = true;
         factored_excited_ = false;
+      } else if (!factored_excited_) {  // first step after IE: factor in full, as every step before IE did
+        A_ = Ginv_;
+        A_.noalias() += (T * kappa) * memory_.thetaE();
+        b_e_ = memory_.nE();
+        refactor = true;
+        factored_excited_ = true;
+        factored_version_ = memory_.selectionVersion();
+        b = &b_e_;
       } else {
-        // A new (Θ_e, N_e) is adopted one step after the step that selected it, so that the selection (λ_min)
-        // and the refactorization never fall in the same control period (bounded worst-case step); the pair
-        // in use stays consistent (b_e_ is the N_e of the factored Θ_e).
-        const bool changed = !factored_excited_ || factored_version_ != memory_.selectionVersion();
-        if (changed && selected && factored_excited_ && !deferred_) {
-          deferred_ = true;
-        } else if (changed) {
+        // A newer (Θ_e, N_e): factor Γ⁻¹ + TκΘ_e in stages from the step after its selection on (never in
+        // the selecting step, whose check already did a stage), then switch; the pair in use stays
+        // consistent (b_e_ is the N_e of the factored Θ_e).
+        const std::int64_t v = memory_.selectionVersion();
+        if (pending_version_ < 0 && !selected && factored_version_ != v && failed_version_ != v) {
           A_ = Ginv_;
           A_.noalias() += (T * kappa) * memory_.thetaE();
-          b_e_ = memory_.nE();
-          refactor = true;
-          deferred_ = false;
-          factored_excited_ = true;
-          factored_version_ = memory_.selectionVersion();
+          pending_.start(A_);
+          pending_b_ = memory_.nE();
+          pending_version_ = v;
+        }
+        if (pending_version_ >= 0) {
+          const StagedCholesky::State ps = pending_.advance();
+          if (ps == StagedCholesky::State::Ready) {
+            std::swap(active_, pending_);  // moves of the buffers: no allocation
+            b_e_.swap(pending_b_);
+            factored_version_ = pending_version_;
+            pending_version_ = -1;
+          } else if (ps == StagedCholesky::State::Failed) {  // not reachable: Γ⁻¹ + TκΘ_e is SPD
+            failed_version_ = pending_version_;              // keep the current pair; do not retry this Θ_e
+            pending_version_ = -1;
+          }
         }
         b = &b_e_;
       }
@@ -159,12 +190,12 @@ Status AdaptiveController::step(const Measurement& meas, const Reference& ref, C
       A_.selfadjointView<Eigen::Lower>().rankUpdate(filt_->phiF().transpose(), T * kappa);
       refactor = true;
     }
-    if (refactor) A_llt_.compute(A_);
+    if (refactor) factorNow();
     rhs_.noalias() = Ginv_ * W_;
     rhs_ += T * tmpN_;
     if (b) rhs_ += (T * kappa) * *b;
     W_ = rhs_;
-    A_llt_.solveInPlace(W_);
+    active_.solveInPlace(W_);
   }
   tau_prev_ = tau_;
   cmd.tau = tau_;
@@ -177,7 +208,8 @@ ModelBasedController::ModelBasedController(const Model& model, const ControllerC
   if (cfg_.kind != ControllerKind::ComputedTorque && cfg_.kind != ControllerKind::Pd)
     throw std::invalid_argument("ModelBasedController: kind must be computed_torque or pd");
   if (cfg_.Lambda.size() != n || cfg_.K_c.size() != n)
-    throw std::invalid_argument("ModelBasedController: Lambda and K_c need " + std::to_string(n) + " entries");
+    throw std::invalid_argument("ModelBasedController: Lambda and K_c need " + std::to_string(n) +
+                                " entries");
   e_ = ed_ = es_ = a_ = tau_prev_ = VectorX::Zero(n);
 }
 

@@ -19,9 +19,8 @@ namespace {
 // ---------------------------------------------------------------------------------------------------------
 // MinEigenTracker
 
-MinEigenTracker::MinEigenTracker(int N, int max_iterations, double tolerance)
-    : max_iterations_(max_iterations), tolerance_(tolerance), llt_(N), eig_(N), x_(N), y_(N) {
-  if (N < 1) throw std::invalid_argument("MinEigenTracker: N must be >= 1, got " + std::to_string(N));
+MinEigenTracker::MinEigenTracker(int N, int max_iterations, double tolerance, int stages)
+    : max_iterations_(max_iterations), tolerance_(tolerance), chol_(N, stages), eig_(N), x_(N), y_(N) {
   if (max_iterations < 1)
     throw std::invalid_argument("MinEigenTracker: max_iterations must be >= 1, got " +
                                 std::to_string(max_iterations));
@@ -34,6 +33,7 @@ MinEigenTracker::MinEigenTracker(int N, int max_iterations, double tolerance)
 void MinEigenTracker::reset() noexcept {
   x_.setConstant(1.0 / std::sqrt(static_cast<double>(x_.size())));
   y_.setZero();
+  delta_prev_ = 0.0;
   last_iterations_ = 0;
   last_fell_back_ = false;
   fallbacks_ = 0;
@@ -50,43 +50,64 @@ bool MinEigenTracker::rejectByRayleigh(const MatrixX& A, double shift) noexcept 
   return x_.dot(y_) <= shift;  // λ_min(A) ≤ xᵀAx for unit x
 }
 
-bool MinEigenTracker::certifyAbove(const MatrixX& A, double shift) noexcept {
+void MinEigenTracker::beginCertify(const MatrixX& A, double shift) noexcept {
   assert(A.rows() == x_.size() && A.cols() == x_.size());
-  llt_.compute(A - shift * MatrixX::Identity(A.rows(), A.cols()));
-  return llt_.info() == Eigen::Success;
+  chol_.start(A, shift);
+}
+
+bool MinEigenTracker::certifyAbove(const MatrixX& A, double shift) noexcept {
+  beginCertify(A, shift);
+  return chol_.finish() == StagedCholesky::State::Ready;
+}
+
+void MinEigenTracker::beginRefine() noexcept {
+  delta_prev_ = std::numeric_limits<double>::infinity();
+  last_iterations_ = 0;
+  last_fell_back_ = false;
 }
 
 double MinEigenTracker::refine(const MatrixX& A, double shift) noexcept {
+  beginRefine();
+  double lambda = 0.0;
+  refineStep(A, shift, max_iterations_, lambda);
+  return lambda;
+}
+
+bool MinEigenTracker::refineStep(const MatrixX& A, double shift, int iterations, double& lambda) noexcept {
   // Power iteration on (A - sI)^{-1}, whose dominant eigenvalue is 1/(λ_min - s) since A - sI > 0.
-  last_fell_back_ = false;
-  double delta_prev = std::numeric_limits<double>::infinity();
-  for (int it = 1; it <= max_iterations_; ++it) {
+  assert(chol_.ready() && iterations >= 1);
+  for (int i = 0; i < iterations && last_iterations_ < max_iterations_; ++i) {
     y_ = x_;
-    llt_.solveInPlace(y_);
+    chol_.solveInPlace(y_);
     const double yy = y_.squaredNorm();
     const double delta = x_.dot(y_) / yy;  // Rayleigh quotient of A - sI at y: λ_min - s, from above
-    const double lambda = shift + delta;
+    lambda = shift + delta;
     // Residual of (A - sI) at ŷ = y/‖y‖: (A - sI)ŷ = x/‖y‖, so r = (x - δ y)/‖y‖; |δ - (λ_min - s)| ≤ ‖r‖.
     const double ynorm = std::sqrt(yy);
     double r2 = 0.0;
-    for (Eigen::Index i = 0; i < x_.size(); ++i) {
-      const double ri = x_[i] - delta * y_[i];
-      r2 += ri * ri;
+    for (Eigen::Index k = 0; k < x_.size(); ++k) {
+      const double rk = x_[k] - delta * y_[k];
+      r2 += rk * rk;
     }
     x_ = y_ / ynorm;
-    last_iterations_ = it;
-    if (!std::isfinite(lambda)) break;
+    ++last_iterations_;
+    if (!std::isfinite(lambda)) {
+      last_iterations_ = max_iterations_;
+      break;
+    }
     // Rigorous stop: the error is at most ‖r‖ (and ‖r‖²/gap). Heuristic stop: the Rayleigh quotient, whose
     // error falls as the square of the eigenvector's, has stagnated far below the target.
-    if (std::sqrt(r2) / ynorm <= tolerance_ * std::abs(lambda)) return lambda;
-    if (std::abs(delta - delta_prev) <= 1e-2 * tolerance_ * std::abs(lambda)) return lambda;
-    delta_prev = delta;
+    if (std::sqrt(r2) / ynorm <= tolerance_ * std::abs(lambda)) return true;
+    if (std::abs(delta - delta_prev_) <= 1e-2 * tolerance_ * std::abs(lambda)) return true;
+    delta_prev_ = delta;
   }
+  if (last_iterations_ < max_iterations_) return false;  // more iterations to come
   // Not converged (clustered λ_min or a poor start): full solve, bounded cost.
   last_fell_back_ = true;
   ++fallbacks_;
   if (!x_.allFinite()) x_.setConstant(1.0 / std::sqrt(static_cast<double>(x_.size())));
-  return eigensolverMin(A);
+  lambda = eigensolverMin(A);
+  return true;
 }
 
 double MinEigenTracker::eigensolverMin(const MatrixX& A) noexcept {
@@ -96,16 +117,20 @@ double MinEigenTracker::eigensolverMin(const MatrixX& A) noexcept {
 
 std::size_t MinEigenTracker::memoryBytes() const noexcept {
   const std::size_t N = static_cast<std::size_t>(x_.size());
-  // LLT factor (N²); eigensolver: eigenvector workspace N², eigenvalues, subdiagonal, Householder
-  // coefficients.
-  return sizeof(*this) + sizeof(double) * (2 * N * N + 5 * N);
+  // Cholesky factor (counted by chol_); eigensolver: eigenvector workspace N², eigenvalues, subdiagonal,
+  // Householder coefficients; x, y.
+  return sizeof(*this) - sizeof(chol_) + chol_.memoryBytes() + sizeof(double) * (N * N + 5 * N);
 }
 
 // ---------------------------------------------------------------------------------------------------------
 // ExcitationMemory
 
 ExcitationMemory::ExcitationMemory(int n, int N, const Options& options)
-    : n_(n), N_(N), opt_(options), tracker_(N > 0 ? N : 1, options.max_iterations, options.tolerance) {
+    : n_(n),
+      N_(N),
+      opt_(options),
+      tracker_(N > 0 ? N : 1, options.max_iterations, options.tolerance,
+               options.stages > 0 ? options.stages : 1) {
   if (n < 1) badOption("n must be >= 1, got " + std::to_string(n));
   if (N < 1) badOption("N must be >= 1, got " + std::to_string(N));
   if (!(opt_.dt > 0.0) || !std::isfinite(opt_.dt))
@@ -114,6 +139,9 @@ ExcitationMemory::ExcitationMemory(int n, int N, const Options& options)
     badOption("window must be positive, got " + std::to_string(opt_.window));
   if (opt_.block_steps < 1) badOption("block_steps must be >= 1, got " + std::to_string(opt_.block_steps));
   if (opt_.check_every < 1) badOption("check_every must be >= 1, got " + std::to_string(opt_.check_every));
+  if (opt_.stages < 1) badOption("stages must be >= 1, got " + std::to_string(opt_.stages));
+  if (opt_.iterations_per_push < 0)
+    badOption("iterations_per_push must be >= 0, got " + std::to_string(opt_.iterations_per_push));
   if (!(opt_.selection_margin >= 0.0) || !std::isfinite(opt_.selection_margin))
     badOption("selection_margin must be a finite number >= 0, got " + std::to_string(opt_.selection_margin));
   if (!(opt_.sigma >= 0.0) || !std::isfinite(opt_.sigma))
@@ -136,6 +164,8 @@ ExcitationMemory::ExcitationMemory(int n, int N, const Options& options)
   e_.resize(N);
   nvec_.resize(N);
   n_e_.resize(N);
+  cand_.resize(N, N);
+  cand_n_.resize(N);
   reset();
 }
 
@@ -157,8 +187,12 @@ void ExcitationMemory::reset() noexcept {
   n_e_.setZero();
   sigma_e_ = 0.0;
   version_ = 0;
-  pushes_ = checks_ = certified_ = quick_rejections_ = 0;
+  pushes_ = checks_ = certified_ = quick_rejections_ = skipped_ = 0;
   tracker_.reset();
+  eval_ = Eval::Idle;
+  cand_.setZero();
+  cand_n_.setZero();
+  cand_bar_ = 0.0;
 }
 
 int ExcitationMemory::windowSteps() const noexcept {
@@ -218,23 +252,52 @@ bool ExcitationMemory::push(const Eigen::Ref<const MatrixX>& Phi_f, const Eigen:
   nvec_ = (s_ + e_) + c_;
   theta_stale_ = upper_stale_ = true;  // Θ_k is assembled on demand: most pushes never need it
 
+  if (eval_ != Eval::Idle) {  // a spread check is running: advance it; a check due now is skipped
+    if (accept && pushes_ % opt_.check_every == 0) ++skipped_;
+    return evaluate();
+  }
   if (!accept || pushes_ % opt_.check_every != 0) return false;
   // Data selection (eq. (9)): keep Θ_k if λ_min(Θ_k) > σ_e. Certify first (cheap on failure).
   ++checks_;
-  assembleLower();  // the Rayleigh test, the LLT and the eigensolver read the lower triangle only
+  assembleLower();  // the Rayleigh test, the Cholesky and the eigensolver read the lower triangle only
   // The bar a new Θ_k must beat: σ_e, raised by the optional relative margin (fewer, larger selections).
   const double bar = sigma_e_ * (1.0 + opt_.selection_margin);
   if (version_ > 0 && tracker_.rejectByRayleigh(theta_, bar)) {
     ++quick_rejections_;
     return false;
   }
-  if (!tracker_.certifyAbove(theta_, bar)) return false;
-  ++certified_;
-  const double sigma = tracker_.refine(theta_, bar);
-  if (!(sigma > bar)) return false;
-  assembleTheta();
-  theta_e_ = theta_;
-  n_e_ = nvec_;
+  // The candidate, kept while its evaluation runs (Θ_k moves on): the assembled lower triangle changes
+  // places with the candidate buffer (no copy); the Θ_k cache is re-assembled when next needed.
+  cand_.swap(theta_);
+  theta_stale_ = upper_stale_ = true;
+  cand_n_ = nvec_;
+  cand_bar_ = bar;
+  tracker_.beginCertify(cand_, bar);
+  eval_ = Eval::Factoring;
+  return evaluate();
+}
+
+bool ExcitationMemory::evaluate() noexcept {
+  if (eval_ == Eval::Factoring) {
+    const StagedCholesky::State st = tracker_.certifyStep();
+    if (st == StagedCholesky::State::Failed) {
+      eval_ = Eval::Idle;
+      return false;
+    }
+    if (st != StagedCholesky::State::Ready) return false;
+    ++certified_;
+    tracker_.beginRefine();
+    eval_ = Eval::Refining;
+    if (tracker_.stages() > 1) return false;  // the last stage took this push's budget
+  }
+  const int iters = opt_.iterations_per_push > 0 ? opt_.iterations_per_push : opt_.max_iterations;
+  double sigma = 0.0;
+  if (!tracker_.refineStep(cand_, cand_bar_, iters, sigma)) return false;
+  eval_ = Eval::Idle;
+  if (!(sigma > cand_bar_)) return false;
+  theta_e_.swap(cand_);  // no allocation: the buffers trade places (cand_ is overwritten at the next check)
+  theta_e_.triangularView<Eigen::StrictlyUpper>() = theta_e_.transpose();
+  n_e_.swap(cand_n_);
   sigma_e_ = sigma;
   ++version_;
   return true;
@@ -276,7 +339,7 @@ std::size_t ExcitationMemory::memoryBytes() const noexcept {
   const auto bytes = [](const auto& m) { return sizeof(double) * static_cast<std::size_t>(m.size()); };
   return sizeof(*this) - sizeof(tracker_) + tracker_.memoryBytes() + bytes(ring_) + bytes(C_) + bytes(c_) +
          bytes(S_) + bytes(E_) + bytes(s_) + bytes(e_) + bytes(theta_) + bytes(nvec_) + bytes(theta_e_) +
-         bytes(n_e_);
+         bytes(n_e_) + bytes(cand_) + bytes(cand_n_);
 }
 
 }  // namespace rclrc

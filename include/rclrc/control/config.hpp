@@ -18,25 +18,32 @@ ControllerKind controllerKindFromString(const std::string& name);
 
 struct ControllerConfig {
   ControllerKind kind = ControllerKind::Rclrc;
-  double dt = 1e-3;            ///< control period T [s]
-  double alpha = 5.0;          ///< filter L(s) = α/(s+α) [rad/s]
-  double tau_d = 30.0;         ///< excitation window [s]
-  VectorX Lambda;              ///< Λ (n), sliding-surface gains [1/s]
-  MatrixX Gamma;               ///< Γ (N × N, SPD), learning rates
-  double kappa = 1.0;          ///< κ, weight of the prediction error
-  VectorX K_c;                 ///< K_c (n), feedback gains [N m s/rad]
-  double lambda_d = 50.0;      ///< DDF bandwidth of the CLRC baseline [rad/s]
-  double sigma = 0.0;          ///< IE threshold σ on λ_min(Θ)
+  double dt = 1e-3;                ///< control period T [s]
+  double alpha = 5.0;              ///< filter L(s) = α/(s+α) [rad/s]
+  double tau_d = 30.0;             ///< excitation window [s]
+  VectorX Lambda;                  ///< Λ (n), sliding-surface gains [1/s]
+  MatrixX Gamma;                   ///< Γ (N × N, SPD), learning rates
+  double kappa = 1.0;              ///< κ, weight of the prediction error
+  VectorX K_c;                     ///< K_c (n), feedback gains [N m s/rad]
+  double lambda_d = 50.0;          ///< DDF bandwidth of the CLRC baseline [rad/s]
+  double sigma = 0.0;              ///< IE threshold σ on λ_min(Θ)
   double accept_min_speed = 0.05;  ///< a new Θ_e is accepted only while ‖q̇‖ ≥ this [rad/s] (NOTES §10)
-  int block_steps = 100;       ///< excitation-window granularity [steps]
-  int check_every = 10;        ///< λ_min(Θ) check decimation [steps]
-  double selection_margin = 0.0;  ///< keep a new Θ_e only if λ_min grows by more than this factor (0: eq. (9))
-  bool explicit_update = false;  ///< explicit Euler law (diverges with the paper's gains; for comparison only)
-  VectorX W0;                  ///< initial estimate Ŵ(0) (N), zeros by default
+  int block_steps = 100;           ///< excitation-window granularity [steps]
+  int check_every = 10;            ///< λ_min(Θ) check decimation [steps]
+  double selection_margin =
+      0.0;  ///< keep a new Θ_e only if λ_min grows by more than this factor (0: eq. (9))
+  /// Steps over which the O(N³) work of a λ_min check (Cholesky) and of the refactorization of
+  /// Γ⁻¹ + TκΘ_e after a new Θ_e is spread (1: each in one step). Bounds the worst-case step; see README.
+  int spread_steps = 4;
+  int iterations_per_step = 2;  ///< inverse iterations per step of a spread check (0: until converged)
+  bool explicit_update =
+      false;   ///< explicit Euler law (diverges with the paper's gains; for comparison only)
+  VectorX W0;  ///< initial estimate Ŵ(0) (N), zeros by default
   BaseParameterMethod base_method = BaseParameterMethod::Rpna;
 
   /// The paper's defaults for a model whose estimate has N = m + 3n entries.
-  static ControllerConfig paperDefaults(const Model& model, int N, ControllerKind kind = ControllerKind::Rclrc);
+  static ControllerConfig paperDefaults(const Model& model, int N,
+                                        ControllerKind kind = ControllerKind::Rclrc);
   /// Throws std::invalid_argument naming the field and the reason (sizes, positivity, finiteness, Γ SPD).
   void validate(int n, int N) const;
 };

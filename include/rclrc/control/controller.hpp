@@ -4,9 +4,13 @@
 // e = q_d − q, e_s = ė + Λe, q̇_r = q̇_d + Λe, q̈_r = q̈_d + Λė; estimate Ŵ = [P_p W_link; f_v; f_c; f_o].
 // Learning (eq. (11)) in the unconditionally stable semi-implicit form of NOTES §7:
 //   (Γ⁻¹ + Tκ Q) Ŵ_{k+1} = Γ⁻¹ Ŵ_k + T (Φᵀ e_s + κ b)
-// with (Q, b) = (Θ_e, N_e) for rclrc/clrc (before IE: Θ_k, N_k), (Φ_fᵀΦ_f, Φ_fᵀτ_f) for carc, 0 for slotine_li.
-// A newly selected (Θ_e, N_e) is used from the next period on (its factorization is not done in the same step
-// as the selection).
+// with (Q, b) = (Θ_e, N_e) for rclrc/clrc (before IE: Θ_k, N_k), (Φ_fᵀΦ_f, Φ_fᵀτ_f) for carc, 0 for
+// slotine_li. Bounded work per step: a λ_min check of the excitation memory and the refactorization of Γ⁻¹ +
+// TκΘ_e after a new Θ_e are each spread over spread_steps periods (config). A newly selected (Θ_e, N_e) is
+// used once its factor is complete: the refactorization starts in the period after the selection and takes
+// spread_steps periods; until then the previous, consistent pair (Θ_e, N_e) and its factor stay in use.
+// Before IE (ξ = N_k − Θ_k Ŵ, a new matrix each period) and for carc, the factorization is done in full every
+// period.
 //
 // Bad input (wrong sizes, NaN or Inf anywhere) returns an error Status and leaves Ŵ, every filter state and
 // the excitation memory exactly as they were. The safe command is then the last valid command (zeros before
@@ -54,20 +58,26 @@ class AdaptiveController final : public Controller {
   ControllerKind kind() const noexcept override { return cfg_.kind; }
   int dof() const noexcept override { return n_; }
 
-  int numParameters() const noexcept { return N_; }            ///< N = m + 3n
+  int numParameters() const noexcept { return N_; }  ///< N = m + 3n
   const BaseParameters& baseParameters() const noexcept { return bp_; }
-  const VectorX& estimate() const noexcept { return W_; }      ///< Ŵ (N)
-  const MatrixX& regressorMatrix() const noexcept { return Y_; }  ///< [Φ P_m, Φ_fric] of the last step (n × N)
-  const MatrixX& filteredRegressor() const noexcept;            ///< Φ_f of the last step (n × N)
-  const VectorX& filteredTorque() const noexcept;               ///< τ_f of the last step (n)
+  const VectorX& estimate() const noexcept { return W_; }  ///< Ŵ (N)
+  const MatrixX& regressorMatrix() const noexcept {
+    return Y_;
+  }                                                   ///< [Φ P_m, Φ_fric] of the last step (n × N)
+  const MatrixX& filteredRegressor() const noexcept;  ///< Φ_f of the last step (n × N)
+  const VectorX& filteredTorque() const noexcept;     ///< τ_f of the last step (n)
   const ExcitationMemory& memory() const noexcept { return memory_; }
   const VectorX& slidingError() const noexcept { return es_; }  ///< e_s of the last step
   const ControllerConfig& config() const noexcept { return cfg_; }
+  /// memory().selectionVersion() of the Θ_e the learning law uses now (-1: none yet, e.g. before IE).
+  std::int64_t adoptedSelection() const noexcept { return factored_excited_ ? factored_version_ : -1; }
   /// The true estimate vector of a model's parameters in this controller's ordering: [P_p W_link; W_fric].
   VectorX trueParameters(const Model& plant) const;
 
  private:
-  bool usesMemory() const noexcept { return cfg_.kind == ControllerKind::Rclrc || cfg_.kind == ControllerKind::Clrc; }
+  bool usesMemory() const noexcept {
+    return cfg_.kind == ControllerKind::Rclrc || cfg_.kind == ControllerKind::Clrc;
+  }
   const Model& model_;
   ControllerConfig cfg_;
   int n_, m_, N_;
@@ -75,12 +85,14 @@ class AdaptiveController final : public Controller {
   RegressorData rd_;
   std::unique_ptr<FilteredRegressorBase> filt_;
   ExcitationMemory memory_;
+  void factorNow() noexcept;           // active_ ← Cholesky of A_, in full
   VectorX W_, rhs_, xi_, tmpN_, b_e_;  // b_e_: N_e of the factored Θ_e
   MatrixX Y_, Ginv_, A_;
-  Eigen::LLT<MatrixX> A_llt_;
-  std::int64_t factored_version_ = -1;
+  StagedCholesky active_;   // factor of Γ⁻¹ + TκQ in use
+  StagedCholesky pending_;  // factor of Γ⁻¹ + TκΘ_e for a newer Θ_e, in progress
+  VectorX pending_b_;       // its N_e
+  std::int64_t factored_version_ = -1, pending_version_ = -1, failed_version_ = -1;
   bool factored_excited_ = false;
-  bool deferred_ = false;  // a selection made last step is adopted this step
   VectorX e_, ed_, es_, qr_d_, qr_dd_, tau_, tau_prev_, eps_;
 };
 

@@ -7,10 +7,10 @@
 //
 // The sliding window is kept as block sums, never as Φ_f samples (NOTES §6: a sample ring for τ_d = 30 s at
 // 1 kHz, n = 7, N = 64 would take 109 MB). See ExcitationMemory for the exact window and the numerics.
-#include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
 #include <cstdint>
 
+#include "rclrc/learning/staged_cholesky.hpp"
 #include "rclrc/spatial/spatial.hpp"
 
 namespace rclrc {
@@ -19,28 +19,38 @@ namespace rclrc {
 ///  0. rejectByRayleigh(A, s): true if xᵀA x ≤ s for the current unit eigenvector estimate x, which proves
 ///     λ_min(A) ≤ s (the Rayleigh quotient bounds λ_min from above). One mat-vec; since Θ_k drifts slowly
 ///     from Θ_e, whose weak direction x is, it rejects most "no new maximum" steps without factorizing.
-///  1. certifyAbove(A, s): LLT of A - s I. It succeeds iff (to rounding) λ_min(A) > s, and fails at the first
-///     non-positive pivot, so the common "no new maximum" case is cheap.
-///  2. refine(A, s) after a successful certifyAbove: shifted inverse iteration with the factor just computed,
-///     warm-started from the previous eigenvector. Since every eigenvalue exceeds s, it converges to λ_min,
-///     fast when s is just below λ_min (ratio (λ_1 - s)/(λ_2 - s)). The eigenvalue is read from the shifted
-///     Rayleigh quotient s + xᵀy/yᵀy (y = (A - sI)⁻¹x), which keeps the small difference λ_1 - s accurate.
-///     Stops when the residual ‖(A - sI)ŷ - δŷ‖ ≤ tolerance·(s + δ) (which bounds the error), or when δ
-///     changes by less than 1e-2·tolerance·(s + δ) between iterations; at most max_iterations solves. If it
-///     does not converge, it falls back to a full eigenvalue solve (bounded cost, counted in fallbacks()).
-///     Fallbacks happen on cold starts far from λ_min with a clustered bottom of the spectrum (e.g. the first
-///     check, shift 0); once s tracks σ_e, a few iterations suffice.
+///  1. certifyAbove(A, s): Cholesky of A - s I (StagedCholesky). It succeeds iff (to rounding) λ_min(A) > s,
+///     and fails at the first non-positive pivot, so the common "no new maximum" case is cheap. In stages:
+///     beginCertify(A, s), then certifyStep() once per stage (the tracker was built with `stages`).
+///  2. refine(A, s) after a successful certification: shifted inverse iteration with the factor just
+///     computed, warm-started from the previous eigenvector. Since every eigenvalue exceeds s, it converges
+///     to λ_min, fast when s is just below λ_min (ratio (λ_1 - s)/(λ_2 - s)). The eigenvalue is read from the
+///     shifted Rayleigh quotient s + xᵀy/yᵀy (y = (A - sI)⁻¹x), which keeps the small difference λ_1 - s
+///     accurate. Stops when the residual ‖(A - sI)ŷ - δŷ‖ ≤ tolerance·(s + δ) (which bounds the error), or
+///     when δ changes by less than 1e-2·tolerance·(s + δ) between iterations; at most max_iterations solves.
+///     If it does not converge, it falls back to a full eigenvalue solve (bounded cost, counted in
+///     fallbacks()). Fallbacks happen on cold starts far from λ_min with a clustered bottom of the spectrum
+///     (e.g. the first check, shift 0); once s tracks σ_e, a few iterations suffice. In pieces:
+///     beginRefine(), then refineStep(A, s, k, λ) runs at most k more iterations and returns true once λ is
+///     known.
 ///  3. eigensolverMin(A): SelfAdjointEigenSolver, eigenvalues only (for the record and the fallback).
-/// Only the lower triangle of A is read by 1; 2 and 3 read the lower triangle too. No method allocates after
-/// construction (sizes must equal N).
+/// All steps read the lower triangle of A only. No method allocates after construction (sizes must equal N).
 class MinEigenTracker {
  public:
-  explicit MinEigenTracker(int N, int max_iterations = 20, double tolerance = 1e-10);
+  explicit MinEigenTracker(int N, int max_iterations = 20, double tolerance = 1e-10, int stages = 1);
 
   bool rejectByRayleigh(const MatrixX& A, double shift) noexcept;
   bool certifyAbove(const MatrixX& A, double shift) noexcept;
   double refine(const MatrixX& A, double shift) noexcept;
   double eigensolverMin(const MatrixX& A) noexcept;
+
+  void beginCertify(const MatrixX& A, double shift) noexcept;
+  /// One stage of the certificate: Factoring (more stages to go), Ready (λ_min > shift) or Failed.
+  StagedCholesky::State certifyStep() noexcept { return chol_.advance(); }
+  void beginRefine() noexcept;
+  /// Up to `iterations` (≥ 1) more inverse iterations, then the fallback if max_iterations is reached.
+  /// Returns true with lambda set once done. Requires a Ready certificate.
+  bool refineStep(const MatrixX& A, double shift, int iterations, double& lambda) noexcept;
 
   /// Unit eigenvector estimate for λ_min from the last refine (the warm start of the next one).
   const VectorX& eigenvector() const noexcept { return x_; }
@@ -49,15 +59,17 @@ class MinEigenTracker {
   int lastIterations() const noexcept { return last_iterations_; }
   bool lastFellBack() const noexcept { return last_fell_back_; }
   std::int64_t fallbacks() const noexcept { return fallbacks_; }
+  int stages() const noexcept { return chol_.stages(); }
   std::size_t memoryBytes() const noexcept;
   void reset() noexcept;
 
  private:
   int max_iterations_;
   double tolerance_;
-  Eigen::LLT<MatrixX, Eigen::Lower> llt_;
+  StagedCholesky chol_;
   Eigen::SelfAdjointEigenSolver<MatrixX> eig_;
   VectorX x_, y_;
+  double delta_prev_ = 0.0;
   int last_iterations_ = 0;
   bool last_fell_back_ = false;
   std::int64_t fallbacks_ = 0;
@@ -85,26 +97,39 @@ class MinEigenTracker {
 ///
 /// Selection. At pushes whose count (since reset) is a multiple of check_every and whose accept flag is true,
 /// λ_min(Θ_k) > σ_e is ruled out cheaply by MinEigenTracker::rejectByRayleigh when possible (after the first
-/// selection), else certified by MinEigenTracker::certifyAbove and only then computed by refine; a new
+/// selection), else certified by a Cholesky of Θ_k - σ_e I and only then computed by inverse iteration; a new
 /// maximum (above (1 + selection_margin) σ_e) replaces (Θ_e, N_e, σ_e) and increments selectionVersion(). So
 /// with margin 0 Θ_e is the argmax of λ_min over the checked, accepted steps, and with a margin it is within
 /// that factor of it (σ_e = 0, Θ_e = 0, N_e = 0 before the first selection).
 ///
+/// Spreading a check (bounded work per push). With stages = 1 and iterations_per_push = 0 (the defaults) a
+/// check runs to completion inside its push. Otherwise the candidate (Θ_k, N_k) of the checking push is
+/// snapshot there and its evaluation is spread: the checking push does the Rayleigh test, the snapshot and
+/// the first Cholesky stage; the next stages - 1 pushes one stage each; then each push runs at most
+/// iterations_per_push inverse iterations (starting in the push of the last stage only when stages = 1)
+/// until λ_min is known, and the push that completes it adopts the snapshot if it beats the bar. The result
+/// is the one the same check would give unspread (the same Θ_k, the same bar); only its adoption comes a few
+/// pushes later. A check due while an evaluation is still running is skipped (checksSkipped()). Nothing
+/// else about the window changes.
+///
 /// State. push changes: the current block (C, c, fill), at block boundaries S, E, the ring slot and its
-/// cursor, Θ_k, N_k, the counters, and on selection Θ_e, N_e, σ_e, the version and the tracker's warm start.
+/// cursor, Θ_k, N_k, the counters, the running check (snapshot, factor, iterate), and on selection Θ_e, N_e,
+/// σ_e, the version and the tracker's warm start.
 /// The object is copyable; copy-assignment between memories of equal sizes (a snapshot and its restore) does
 /// not allocate and costs a memcpy of memoryBytes().
 class ExcitationMemory {
  public:
   struct Options {
-    double dt = 1e-3;          ///< sample period T (s)
-    double window = 30.0;      ///< τ_d (s)
-    int block_steps = 100;     ///< B: window granularity in pushes
-    double sigma = 0.0;        ///< IE threshold σ ≥ 0: excited() once σ_e ≥ σ (and a selection exists)
-    int check_every = 1;       ///< λ_min check decimation (1 = every push)
+    double dt = 1e-3;       ///< sample period T (s)
+    double window = 30.0;   ///< τ_d (s)
+    int block_steps = 100;  ///< B: window granularity in pushes
+    double sigma = 0.0;     ///< IE threshold σ ≥ 0: excited() once σ_e ≥ σ (and a selection exists)
+    int check_every = 1;    ///< λ_min check decimation (1 = every push)
     double selection_margin = 0.0;  ///< a new Θ_k is kept only if λ_min(Θ_k) > (1 + margin) σ_e (0: eq. (9))
-    int max_iterations = 20;   ///< inverse-iteration cap (then eigensolver fallback)
-    double tolerance = 1e-10;  ///< inverse-iteration relative residual tolerance
+    int stages = 1;                 ///< pushes over which a check's Cholesky is spread (1: all in its push)
+    int iterations_per_push = 0;  ///< inverse iterations per push during a check (0: until converged)
+    int max_iterations = 20;      ///< inverse-iteration cap (then eigensolver fallback)
+    double tolerance = 1e-10;     ///< inverse-iteration relative residual tolerance
   };
 
   /// n ≥ 1 rows of Φ_f, N ≥ 1 parameters. Throws std::invalid_argument naming the bad option.
@@ -148,10 +173,14 @@ class ExcitationMemory {
   std::int64_t checks() const noexcept { return checks_; }                     ///< λ_min checks run
   std::int64_t certified() const noexcept { return certified_; }               ///< checks whose LLT succeeded
   std::int64_t quickRejections() const noexcept { return quick_rejections_; }  ///< checks rejected by step 0
+  std::int64_t checksSkipped() const noexcept { return skipped_; }  ///< due while an evaluation was running
+  bool evaluating() const noexcept { return eval_ != Eval::Idle; }  ///< a spread check is in progress
   const MinEigenTracker& tracker() const noexcept { return tracker_; }
   std::size_t memoryBytes() const noexcept;
 
  private:
+  enum class Eval { Idle, Factoring, Refining };
+  bool evaluate() noexcept;  // advance the running check; true if Θ_e was replaced
   void closeBlock() noexcept;
   void compensatedAdd(const double* packed, double sign) noexcept;
 
@@ -176,8 +205,12 @@ class ExcitationMemory {
   VectorX n_e_;
   double sigma_e_ = 0.0;
   std::int64_t version_ = 0;
-  std::int64_t pushes_ = 0, checks_ = 0, certified_ = 0, quick_rejections_ = 0;
+  std::int64_t pushes_ = 0, checks_ = 0, certified_ = 0, quick_rejections_ = 0, skipped_ = 0;
   MinEigenTracker tracker_;
+  Eval eval_ = Eval::Idle;  // the check being evaluated: candidate (Θ_k, N_k) snapshot, its bar
+  MatrixX cand_;
+  VectorX cand_n_;
+  double cand_bar_ = 0.0;
 };
 
 }  // namespace rclrc

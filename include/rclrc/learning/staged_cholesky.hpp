@@ -1,0 +1,59 @@
+#pragma once
+// Cholesky factorization whose O(N³) work can be spread over several control periods.
+#include <vector>
+
+#include "rclrc/spatial/spatial.hpp"
+
+namespace rclrc {
+
+/// A - s I = L Lᵀ (lower triangle of A read), by a left-looking blocked Cholesky in column panels, split into
+/// `stages` stages of about equal work (the panel costs are known from N alone, so the split is fixed at
+/// construction). start() copies the matrix (O(N²)); each advance() factors the next stage's panels; after
+/// `stages` calls the factor is ready. With one stage, start() + advance() is an ordinary LLT.
+///
+/// Left-looking: panel [j, j+b) first receives the update A(j:, j:j+b) -= L(j:, :j) L(j:j+b, :j)ᵀ from all
+/// the panels before it, then its b×b diagonal block is factored and the rows below are solved against it.
+/// A panel's cost ~ (N-j) j b peaks mid-matrix instead of at the first panel (as right-looking would), so
+/// the stages balance well. The factorization fails at the first pivot that is not positive and finite:
+/// that is the certificate λ_min(A) ≤ s (to rounding), found early when the failing pivot comes early.
+///
+/// No method allocates after construction; copies between objects of equal N do not allocate.
+class StagedCholesky {
+ public:
+  enum class State { Empty, Factoring, Ready, Failed };
+
+  explicit StagedCholesky(int N, int stages = 1, int panel = 8);
+
+  /// Begin factoring A - shift·I (reads the lower triangle of A, N×N). Discards any previous factor.
+  void start(const Eigen::Ref<const MatrixX>& A, double shift = 0.0) noexcept;
+  /// Factor the next stage; returns the state after it (Factoring until the last stage, then Ready, or
+  /// Failed). A no-op outside Factoring.
+  State advance() noexcept;
+  /// Factor all remaining stages.
+  State finish() noexcept;
+  State state() const noexcept { return state_; }
+  bool ready() const noexcept { return state_ == State::Ready; }
+
+  /// b ← (L Lᵀ)⁻¹ b. Requires ready(); size N.
+  void solveInPlace(Eigen::Ref<VectorX> b) const noexcept;
+  /// The factor L (lower triangle; the strict upper triangle holds no meaning).
+  const MatrixX& matrixL() const noexcept { return L_; }
+
+  int size() const noexcept { return static_cast<int>(L_.rows()); }
+  int stages() const noexcept { return static_cast<int>(stage_end_.size()); }
+  int stagesDone() const noexcept { return stage_; }
+  /// Column after the last panel of each stage (increasing, the last is N).
+  const std::vector<int>& stageEnds() const noexcept { return stage_end_; }
+  std::size_t memoryBytes() const noexcept;
+
+ private:
+  bool factorPanel(int j, int b) noexcept;
+
+  MatrixX L_;
+  int panel_;
+  std::vector<int> stage_end_;  // first panel column after each stage
+  int stage_ = 0;
+  State state_ = State::Empty;
+};
+
+}  // namespace rclrc

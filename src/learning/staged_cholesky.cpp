@@ -1,0 +1,116 @@
+#include "rclrc/learning/staged_cholesky.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+namespace rclrc {
+
+StagedCholesky::StagedCholesky(int N, int stages, int panel) : panel_(panel) {
+  if (N < 1) throw std::invalid_argument("StagedCholesky: N must be >= 1, got " + std::to_string(N));
+  if (stages < 1)
+    throw std::invalid_argument("StagedCholesky: stages must be >= 1, got " + std::to_string(stages));
+  if (panel < 1)
+    throw std::invalid_argument("StagedCholesky: panel must be >= 1, got " + std::to_string(panel));
+  L_ = MatrixX::Zero(N, N);
+  // Work of panel [j, j+b) in multiply-adds: left-looking update (N-j) j b, diagonal block b³/6, solve below
+  // (N-j-b) b²/2, plus a fixed overhead of about 20 b² per panel (kernel calls, scalar diagonal block; fitted
+  // to timings for N = 64, b = 8). Stages end at the panel boundary where the running work comes closest to
+  // s/stages of the total, with every stage at least one panel.
+  std::vector<int> starts;
+  std::vector<double> cost;
+  double total = 0.0;
+  for (int j = 0; j < N; j += panel) {
+    const double b = std::min(panel, N - j);
+    const double c = (N - j) * double(j) * b + b * b * b / 6.0 + (N - j - b) * b * b / 2.0 + 20.0 * b * b;
+    starts.push_back(j);
+    cost.push_back(c);
+    total += c;
+  }
+  const int S = std::min<int>(stages, static_cast<int>(starts.size()));
+  const int P = static_cast<int>(starts.size());
+  double run = 0.0;
+  for (int p = 0; p < P; ++p) {
+    run += cost[static_cast<std::size_t>(p)];
+    const int remaining = S - static_cast<int>(stage_end_.size()) - 1;  // stages after the current one
+    const int left = P - p - 1;                                         // panels after this one
+    bool end = left == 0 || left == remaining;
+    if (!end && remaining > 0) {
+      // End at the panel boundary closest to this stage's share of the total.
+      const double target = total * static_cast<double>(stage_end_.size() + 1) / S;
+      end = run >= target || run + cost[static_cast<std::size_t>(p + 1)] - target > target - run;
+    }
+    if (end) stage_end_.push_back(left == 0 ? N : starts[static_cast<std::size_t>(p + 1)]);
+  }
+}
+
+void StagedCholesky::start(const Eigen::Ref<const MatrixX>& A, double shift) noexcept {
+  assert(A.rows() == L_.rows() && A.cols() == L_.cols());
+  const Eigen::Index N = L_.rows();
+  for (Eigen::Index j = 0; j < N; ++j) L_.col(j).tail(N - j) = A.col(j).tail(N - j);
+  L_.diagonal().array() -= shift;
+  stage_ = 0;
+  state_ = State::Factoring;
+}
+
+bool StagedCholesky::factorPanel(int j, int b) noexcept {
+  const int N = static_cast<int>(L_.rows());
+  const int below = N - j - b;
+  if (j > 0)  // update from the panels already factored
+    L_.block(j, j, N - j, b).noalias() -= L_.block(j, 0, N - j, j) * L_.block(j, 0, b, j).transpose();
+  // Diagonal block, unblocked (lower).
+  for (int c = j; c < j + b; ++c) {
+    double d = L_(c, c);
+    for (int k = j; k < c; ++k) d -= L_(c, k) * L_(c, k);
+    if (!(d > 0.0) || !std::isfinite(d)) return false;
+    d = std::sqrt(d);
+    L_(c, c) = d;
+    for (int r = c + 1; r < j + b; ++r) {
+      double v = L_(r, c);
+      for (int k = j; k < c; ++k) v -= L_(r, k) * L_(c, k);
+      L_(r, c) = v / d;
+    }
+  }
+  // Rows below: X L_Dᵀ = A_below.
+  if (below > 0)
+    L_.block(j, j, b, b)
+        .triangularView<Eigen::Lower>()
+        .transpose()
+        .solveInPlace<Eigen::OnTheRight>(L_.block(j + b, j, below, b));
+  return true;
+}
+
+StagedCholesky::State StagedCholesky::advance() noexcept {
+  if (state_ != State::Factoring) return state_;
+  const int N = static_cast<int>(L_.rows());
+  const int begin = stage_ == 0 ? 0 : stage_end_[static_cast<std::size_t>(stage_ - 1)];
+  const int end = stage_end_[static_cast<std::size_t>(stage_)];
+  for (int j = begin; j < end; j += panel_) {
+    if (!factorPanel(j, std::min(panel_, N - j))) {
+      state_ = State::Failed;
+      return state_;
+    }
+  }
+  ++stage_;
+  if (stage_ == stages()) state_ = State::Ready;
+  return state_;
+}
+
+StagedCholesky::State StagedCholesky::finish() noexcept {
+  while (state_ == State::Factoring) advance();
+  return state_;
+}
+
+void StagedCholesky::solveInPlace(Eigen::Ref<VectorX> b) const noexcept {
+  assert(ready() && b.size() == L_.rows());
+  L_.triangularView<Eigen::Lower>().solveInPlace(b);
+  L_.triangularView<Eigen::Lower>().adjoint().solveInPlace(b);
+}
+
+std::size_t StagedCholesky::memoryBytes() const noexcept {
+  return sizeof(*this) + sizeof(double) * static_cast<std::size_t>(L_.size()) +
+         sizeof(int) * stage_end_.capacity();
+}
+
+}  // namespace rclrc

@@ -1,0 +1,128 @@
+// StagedCholesky: the factor equals Eigen's LLT for every stage split, the stage plan is balanced and
+// complete, failure certifies λ_min ≤ shift, and no method allocates.
+#include <gtest/gtest.h>
+
+#include <Eigen/Cholesky>
+#include <Eigen/Eigenvalues>
+#include <limits>
+#include <random>
+
+#include "alloc_guard.hpp"
+#include "rclrc/learning/staged_cholesky.hpp"
+
+using namespace rclrc;
+using State = StagedCholesky::State;
+
+namespace {
+
+MatrixX randomSpd(int N, unsigned seed, double cond = 1e4) {
+  std::srand(seed);
+  const Eigen::HouseholderQR<MatrixX> qr(MatrixX::Random(N, N));
+  const MatrixX Q = qr.householderQ();
+  const VectorX d = VectorX::LinSpaced(N, 0.0, std::log(cond)).array().exp();
+  return Q * d.asDiagonal() * Q.transpose();
+}
+
+}  // namespace
+
+TEST(StagedCholesky, FactorEqualsLltForAnySplit) {
+  for (const int N : {1, 5, 8, 9, 17, 64, 65}) {
+    const MatrixX A = randomSpd(N, 10 + N);
+    const double shift = 0.25;  // below λ_min = 1
+    const MatrixX As = A - shift * MatrixX::Identity(N, N);
+    const Eigen::LLT<MatrixX> ref(As);
+    const MatrixX Lref = ref.matrixL();
+    const VectorX b = VectorX::LinSpaced(N, -1.0, 2.0);
+    for (const int stages : {1, 2, 3, 4, 7, 100}) {
+      for (const int panel : {1, 3, 8, 16}) {
+        StagedCholesky c(N, stages, panel);
+        EXPECT_GE(c.stages(), 1);
+        EXPECT_LE(c.stages(), std::min(stages, (N + panel - 1) / panel));
+        // A full matrix with garbage in the strict upper triangle: only the lower one may be read.
+        MatrixX Ag = A;
+        Ag.triangularView<Eigen::StrictlyUpper>().setConstant(1e300);
+        c.start(Ag, shift);
+        for (int s = 1; s < c.stages(); ++s) {
+          EXPECT_EQ(c.advance(), State::Factoring) << N << " " << stages << " " << panel;
+          EXPECT_EQ(c.stagesDone(), s);
+        }
+        ASSERT_EQ(c.advance(), State::Ready) << N << " " << stages << " " << panel;
+        EXPECT_EQ(c.advance(), State::Ready);  // no-op once done
+        const MatrixX L = c.matrixL().triangularView<Eigen::Lower>();
+        EXPECT_LE((L - Lref).cwiseAbs().maxCoeff(), 1e-12 * Lref.cwiseAbs().maxCoeff())
+            << N << " " << stages << " " << panel;
+        VectorX x = b;
+        c.solveInPlace(x);
+        EXPECT_LE((As * x - b).norm(), 1e-10 * b.norm() * 1e4) << N;
+      }
+    }
+  }
+}
+
+TEST(StagedCholesky, StagePlanCoversEveryPanelOnce) {
+  for (const int N : {1, 7, 64, 100})
+    for (const int stages : {1, 2, 4, 6, 50})
+      for (const int panel : {1, 8}) {
+        const StagedCholesky c(N, stages, panel);
+        const auto& ends = c.stageEnds();
+        ASSERT_EQ(static_cast<int>(ends.size()), c.stages());
+        EXPECT_EQ(c.stages(), std::min(stages, (N + panel - 1) / panel))
+            << N << " " << stages << " " << panel;
+        EXPECT_EQ(ends.back(), N);
+        for (std::size_t s = 0; s < ends.size(); ++s) {
+          EXPECT_GT(ends[s], s ? ends[s - 1] : 0);
+          if (ends[s] != N) {
+            EXPECT_EQ(ends[s] % panel, 0);
+          }
+        }
+      }
+  // The Panda's estimate (N = 64) in 4 stages of 8-column panels: the work grows mid-matrix, so the first
+  // stage holds more panels than the middle ones.
+  const StagedCholesky c(64, 4);
+  ASSERT_EQ(c.stages(), 4);
+  EXPECT_GE(c.stageEnds()[0], 16);
+  EXPECT_LE(c.stageEnds()[1] - c.stageEnds()[0], 16);
+}
+
+TEST(StagedCholesky, FailsIffShiftReachesLambdaMin) {
+  const int N = 40;
+  const MatrixX A = randomSpd(N, 3, 100.0);  // λ_min = 1
+  for (const int stages : {1, 4}) {
+    StagedCholesky c(N, stages);
+    c.start(A, 1.0 + 1e-6);
+    EXPECT_EQ(c.finish(), State::Failed);
+    EXPECT_FALSE(c.ready());
+    EXPECT_EQ(c.advance(), State::Failed);  // stays failed until restarted
+    c.start(A, 1.0 - 1e-6);
+    EXPECT_EQ(c.finish(), State::Ready);
+    c.start(A, 200.0);  // far above λ_max: the first pivot fails, in the first stage
+    EXPECT_EQ(c.advance(), State::Failed);
+  }
+  // Non-finite input fails, never reports Ready.
+  MatrixX B = A;
+  B(20, 10) = std::numeric_limits<double>::quiet_NaN();
+  StagedCholesky c(N, 3);
+  c.start(B, 0.0);
+  EXPECT_EQ(c.finish(), State::Failed);
+}
+
+TEST(StagedCholesky, NoAllocStartAdvanceSolveAndSwap) {
+  const int N = 64;
+  const MatrixX A = randomSpd(N, 8);
+  StagedCholesky a(N, 4), b(N, 4);
+  VectorX x = VectorX::Ones(N);
+  long allocations = 0;
+  {
+    test::AllocGuard guard;
+    for (int r = 0; r < 10; ++r) {
+      a.start(A, 0.5);
+      while (a.advance() == State::Factoring) {
+      }
+      a.solveInPlace(x);
+      std::swap(a, b);
+    }
+    allocations = guard.count();
+  }
+  EXPECT_EQ(allocations, 0);
+  EXPECT_TRUE(x.allFinite());
+}
