@@ -29,22 +29,26 @@ def load(path):
 
 
 def collect(report, time_key):
-    """name -> dict(times=[ns per repetition], p90=[...], p99=[...], median_agg=ns or None), in run order."""
+    """name -> dict(times=[ns per repetition], p90=[...], p99=[...], median_agg=ns or None), in run order.
+
+    Benchmarks timed with UseManualTime (names ending in /manual_time) report their manual time, which is
+    real_time; their CPU time includes the untimed set-up of each iteration."""
     rows = {}
     for b in report["benchmarks"]:
         name = b.get("run_name", b["name"])
+        key = "real_time" if name.endswith("/manual_time") else time_key
         row = rows.setdefault(name, {"times": [], "p90": [], "p99": [], "median_agg": None})
         if "error_message" in b:
             row["error"] = b["error_message"]
             continue
         scale = TO_NS[b.get("time_unit", "ns")]
         if b.get("run_type", "iteration") == "iteration":
-            row["times"].append(b[time_key] * scale)
+            row["times"].append(b[key] * scale)
             for q in ("p90", "p99"):
                 if q + "_ns" in b:
                     row[q].append(b[q + "_ns"])
         elif b.get("aggregate_name") == "median":
-            row["median_agg"] = b[time_key] * scale
+            row["median_agg"] = b[key] * scale
             for q in ("p90", "p99"):
                 if q + "_ns" in b and not row[q]:
                     row[q].append(b[q + "_ns"])
