@@ -64,10 +64,10 @@ rclrc::MatrixX gammaFrom(py::handle h, int N) {
   return scalarOrVector(h, "Gamma", N).asDiagonal();
 }
 
-int toInt(py::handle h, const std::string& name) {
+int toInt(py::handle h, const std::string& name, int lo = 1) {
   const double x = toDouble(h, name);
-  if (x != static_cast<double>(static_cast<long long>(x)) || x < 1 || x > 1e9)
-    throw py::value_error(name + ": expected an integer >= 1");
+  if (x != static_cast<double>(static_cast<long long>(x)) || x < lo || x > 1e9)
+    throw py::value_error(name + ": expected an integer >= " + std::to_string(lo));
   return static_cast<int>(x);
 }
 
@@ -121,6 +121,12 @@ class PyController {
         c.check_every = toInt(value, key);
       else if (key == "block_steps")
         c.block_steps = toInt(value, key);
+      else if (key == "selection_margin")
+        c.selection_margin = toDouble(value, key);
+      else if (key == "spread_steps")
+        c.spread_steps = toInt(value, key);
+      else if (key == "iterations_per_step")
+        c.iterations_per_step = toInt(value, key, 0);
       else if (key == "explicit_update")
         c.explicit_update = value.cast<bool>();
       else
@@ -185,9 +191,10 @@ void bindController(py::module_& m, ModelGetter model_of) {
       m, "Controller",
       "Adaptive controller (rclrc, clrc, slotine_li or carc) of one robot, paper defaults\n"
       "(alpha = 5, tau_d = 30 s, Lambda = 10, Gamma = 0.2, kappa = 1, lambda_d = 50).\n"
-      "Gains: alpha, tau_d, kappa, lambda_d, sigma, accept_min_speed (numbers); Lambda, K_c\n"
-      "(number or n); Gamma (number, N or N x N); W0 (N); check_every, block_steps (int);\n"
-      "explicit_update (bool). Bad gains raise ValueError naming the field.")
+      "Gains: alpha, tau_d, kappa, lambda_d, sigma, accept_min_speed, selection_margin (numbers);\n"
+      "Lambda, K_c (number or n); Gamma (number, N or N x N); W0 (N); check_every, block_steps,\n"
+      "spread_steps, iterations_per_step (int); explicit_update (bool). Bad gains raise ValueError\n"
+      "naming the field.")
       .def(py::init(&PyController::make), py::arg("robot"), py::arg("kind") = "rclrc", py::arg("dt") = 1e-3)
       .def_static(
           "from_yaml", &PyController::fromYaml, py::arg("robot"), py::arg("path"),

@@ -70,7 +70,22 @@ def test_gains(robot):
                          lambda_d=40.0, kappa=2.0, sigma=0.0, accept_min_speed=0.1, check_every=5, block_steps=50)
     assert c.kind == "clrc"
     rclrc.Controller(robot, Gamma=0.5 * np.eye(N))
-    for kwargs in ({"alpha": 0.0}, {"K_c": [1, 2]}, {"Gamma": -np.eye(N)}, {"gamma": 1.0}, {"check_every": 0}):
+    # Spreading a check changes only when a new Theta_e is used: one-period and 4-period spreads select alike.
+    one = rclrc.Controller(robot, spread_steps=1, iterations_per_step=0, selection_margin=0.0)
+    four = rclrc.Controller(robot, spread_steps=4, iterations_per_step=2)
+    seen = {"one": [], "four": []}
+    for k in range(3000):
+        q_d, qd_d, qdd_d = ref(robot, 0.2 + 1e-3 * k)
+        for name, c in (("one", one), ("four", four)):
+            c.step(q_d - 0.01, qd_d - 0.01, q_d, qd_d, qdd_d)
+            if not seen[name] or seen[name][-1] != c.excitation_min_eig:
+                seen[name].append(c.excitation_min_eig)
+    # Same measured data, so the same sequence of sigma_e, bit for bit; the spread one is at most one behind.
+    assert len(seen["one"]) > 20
+    assert seen["four"] == seen["one"][: len(seen["four"])]
+    assert len(seen["four"]) >= len(seen["one"]) - 1
+    for kwargs in ({"alpha": 0.0}, {"K_c": [1, 2]}, {"Gamma": -np.eye(N)}, {"gamma": 1.0}, {"check_every": 0},
+                   {"spread_steps": 0}, {"iterations_per_step": -1}, {"selection_margin": -0.1}):
         with pytest.raises(ValueError):
             rclrc.Controller(robot, **kwargs)
     with pytest.raises(ValueError):
