@@ -203,7 +203,7 @@ TEST_P(AdaptiveKinds, BadInputLeavesStateUnchanged) {
   };
   valid(1500);
   const double nan = std::numeric_limits<double>::quiet_NaN(), inf = std::numeric_limits<double>::infinity();
-  int cases = 0;
+  int cases = 0, mid_check = 0;
   for (int which = 0; which < 5; ++which) {
     for (int bad = 0; bad < 3; ++bad) {  // NaN, -Inf, wrong size
       r.at(k);
@@ -215,6 +215,7 @@ TEST_P(AdaptiveKinds, BadInputLeavesStateUnchanged) {
       const MatrixX Pf = a.filteredRegressor(), Th = a.memory().theta(), The = a.memory().thetaE();
       const double se = a.memory().sigmaE();
       const auto pushes = a.memory().pushes();
+      mid_check += a.memory().evaluating() ? 1 : 0;  // a spread check in progress must survive it too
       const Status st = stepWith(a, v[0], v[1], v[2], v[3], v[4], ca);
       EXPECT_EQ(st, bad == 2 ? Status::BadSize : Status::NonFinite) << which << "/" << bad;
       EXPECT_TRUE(bitEqual(ca.tau, last));
@@ -238,6 +239,9 @@ TEST_P(AdaptiveKinds, BadInputLeavesStateUnchanged) {
   EXPECT_TRUE((small.tau.array() == 3.0).all());
   valid(20);
   EXPECT_EQ(cases, 15);
+  if (GetParam() == ControllerKind::Rclrc || GetParam() == ControllerKind::Clrc) {
+    EXPECT_GT(mid_check, 0);
+  }
 }
 
 INSTANTIATE_TEST_SUITE_P(Kinds, AdaptiveKinds,
