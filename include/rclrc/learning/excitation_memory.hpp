@@ -92,8 +92,9 @@ class MinEigenTracker {
 /// is bounded by B samples. The sum S of the complete blocks in the window changes only at block boundaries
 /// (add the block just completed, subtract the block leaving), with Neumaier compensation (S, E): the error
 /// of S + E stays at ε‖S‖ plus ε² times the sum of all block magnitudes ever added, so it does not drift. Θ_k
-/// = (S + E) + C_current is assembled each push (O(N²)). A push does O(n N²) work, plus O(N²) at a block
-/// boundary, plus the check; never O(K N²).
+/// = (S + E) + C_current is assembled only when needed (a check, theta(); O(N²)). A push does O(n N²) work,
+/// plus O(N²) at a block boundary, plus the check (O(N²) when the Rayleigh test rejects, else O(N³) in one
+/// push or spread over stages); never O(K N²).
 ///
 /// Selection. At pushes whose count (since reset) is a multiple of check_every and whose accept flag is true,
 /// λ_min(Θ_k) > σ_e is ruled out cheaply by MinEigenTracker::rejectByRayleigh when possible (after the first
