@@ -7,3 +7,6 @@ find_package(rclrc REQUIRED)
 
 add_executable(panda_dynamics panda_dynamics.cpp)
 target_link_libraries(panda_dynamics PRIVATE rclrc::rclrc)
+
+add_executable(adaptive_control_loop adaptive_control_loop.cpp)
+target_link_libraries(adaptive_control_loop PRIVATE rclrc::rclrc)

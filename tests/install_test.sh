@@ -22,6 +22,10 @@ ldd "$tmp/build/panda_dynamics" | grep "librclrc" | grep -q "$tmp/prefix/" || {
 grep -q "^M(q_home)" "$tmp/out.txt"
 grep -q "^tau(q_home" "$tmp/out.txt"
 
+# The control-loop example: 20 s of RCLRC on the simulated Panda; it exits non-zero unless it tracks and learns.
+"$tmp/build/adaptive_control_loop" | tee "$tmp/loop.txt"
+grep -q "^rejected inputs: 0" "$tmp/loop.txt"
+
 # The installed command-line tool (when built) finds the installed library too.
 if [ -x "$tmp/prefix/bin/rclrc" ]; then "$tmp/prefix/bin/rclrc" info --robot panda; fi
 echo "install test passed"
