@@ -127,6 +127,8 @@ class PyController {
         c.spread_steps = toInt(value, key);
       else if (key == "iterations_per_step")
         c.iterations_per_step = toInt(value, key, 0);
+      else if (key == "max_iterations")
+        c.max_iterations = toInt(value, key);
       else if (key == "explicit_update")
         c.explicit_update = value.cast<bool>();
       else
@@ -193,7 +195,8 @@ void bindController(py::module_& m, ModelGetter model_of) {
       "(alpha = 5, tau_d = 30 s, Lambda = 10, Gamma = 0.2, kappa = 1, lambda_d = 50).\n"
       "Gains: alpha, tau_d, kappa, lambda_d, sigma, accept_min_speed, selection_margin (numbers);\n"
       "Lambda, K_c (number or n); Gamma (number, N or N x N); W0 (N); check_every, block_steps,\n"
-      "spread_steps, iterations_per_step (int); explicit_update (bool). Bad gains raise ValueError\n"
+      "spread_steps, iterations_per_step, max_iterations (int); explicit_update (bool). Bad gains raise "
+      "ValueError\n"
       "naming the field.")
       .def(py::init(&PyController::make), py::arg("robot"), py::arg("kind") = "rclrc", py::arg("dt") = 1e-3)
       .def_static(

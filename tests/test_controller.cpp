@@ -206,6 +206,8 @@ TEST_P(AdaptiveKinds, BadInputLeavesStateUnchanged) {
   int cases = 0, mid_check = 0;
   for (int which = 0; which < 5; ++which) {
     for (int bad = 0; bad < 3; ++bad) {  // NaN, -Inf, wrong size
+      // Every other case lands inside a running spread check (rclrc, clrc), when there is one.
+      for (int i = 0; i < 60 && cases % 2 == 0 && !a.memory().evaluating(); ++i) valid(1);
       r.at(k);
       VectorX v[5] = {r.q, r.qd, r.q_d, r.qd_d, r.qdd_d};
       if (bad == 0) v[which][which % n] = nan;
@@ -374,6 +376,7 @@ TEST(ControllerConfig, BadGainsNameTheField) {
   expectError("spread_steps: 0", "spread_steps");
   expectError("spread_steps: 2.5", "spread_steps");
   expectError("iterations_per_step: -1", "iterations_per_step");
+  expectError("max_iterations: 0", "max_iterations");
   EXPECT_EQ(parseControllerConfig("spread_steps: 6\niterations_per_step: 0", m, N).spread_steps, 6);
   EXPECT_EQ(parseControllerConfig("iterations_per_step: 0", m, N).iterations_per_step, 0);
 

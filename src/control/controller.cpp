@@ -38,6 +38,7 @@ ExcitationMemory::Options memoryOptions(const ControllerConfig& c) {
   o.selection_margin = c.selection_margin;
   o.stages = c.spread_steps;
   o.iterations_per_push = c.iterations_per_step;
+  o.max_iterations = c.max_iterations;
   return o;
 }
 }  // namespace

@@ -36,6 +36,10 @@ struct ControllerConfig {
   /// Γ⁻¹ + TκΘ_e after a new Θ_e is spread (1: each in one step). Bounds the worst-case step; see README.
   int spread_steps = 4;
   int iterations_per_step = 2;  ///< inverse iterations per step of a spread check (0: until converged)
+  /// Inverse iterations of a check before its eigen-solve fallback (~120 µs in one step for N = 64). Slow
+  /// convergence happens early in the window filling, when λ_min jumps far above σ_e; 50 (25 steps at 2 per
+  /// step) avoids the fallback there.
+  int max_iterations = 50;
   bool explicit_update =
       false;   ///< explicit Euler law (diverges with the paper's gains; for comparison only)
   VectorX W0;  ///< initial estimate Ŵ(0) (N), zeros by default
