@@ -30,18 +30,19 @@ struct ControllerConfig {
   double accept_min_speed = 0.05;  ///< a new Θ_e is accepted only while ‖q̇‖ ≥ this [rad/s] (NOTES §10)
   int block_steps = 100;           ///< excitation-window granularity [steps]
   int check_every = 10;            ///< λ_min(Θ) check decimation [steps]
-  double selection_margin =
-      0.0;  ///< keep a new Θ_e only if λ_min grows by more than this factor (0: eq. (9))
+  /// Keep a new Θ_e only if λ_min grows by more than this factor (0: eq. (9)).
+  double selection_margin = 0.0;
   /// Steps over which the O(N³) work of a λ_min check (Cholesky) and of the refactorization of
   /// Γ⁻¹ + TκΘ_e after a new Θ_e is spread (1: each in one step). Bounds the worst-case step; see README.
+  /// At most one step per 8-column panel of the N × N factor (larger values act as ⌈N/8⌉).
   int spread_steps = 4;
   int iterations_per_step = 2;  ///< inverse iterations per step of a spread check (0: until converged)
   /// Inverse iterations of a check before its eigen-solve fallback (~120 µs in one step for N = 64). Slow
   /// convergence happens early in the window filling, when λ_min jumps far above σ_e; 50 (25 steps at 2 per
-  /// step) avoids the fallback there.
+  /// step) avoids most fallbacks there (README, Speed).
   int max_iterations = 50;
-  bool explicit_update =
-      false;   ///< explicit Euler law (diverges with the paper's gains; for comparison only)
+  /// Explicit Euler law (diverges with the paper's gains; for comparison only).
+  bool explicit_update = false;
   VectorX W0;  ///< initial estimate Ŵ(0) (N), zeros by default
   BaseParameterMethod base_method = BaseParameterMethod::Rpna;
 
