@@ -158,9 +158,9 @@ Status AdaptiveController::step(const Measurement& meas, const Reference& ref, C
         factored_version_ = memory_.selectionVersion();
         b = &b_e_;
       } else {
-        // A newer (Θ_e, N_e): factor Γ⁻¹ + TκΘ_e in stages from the step after its selection on (never in
-        // the selecting step, whose check already did a stage), then switch; the pair in use stays
-        // consistent (b_e_ is the N_e of the factored Θ_e).
+        // A newer (Θ_e, N_e): factor Γ⁻¹ + TκΘ_e in stages from the step after its selection on (the
+        // selecting step already ran the check's last inverse iterations), then switch; the pair in use
+        // stays consistent (b_e_ is the N_e of the factored Θ_e).
         const std::int64_t v = memory_.selectionVersion();
         if (pending_version_ < 0 && !selected && factored_version_ != v && failed_version_ != v) {
           A_ = Ginv_;
@@ -184,7 +184,7 @@ Status AdaptiveController::step(const Measurement& meas, const Reference& ref, C
         b = &b_e_;
       }
     } else if (cfg_.kind == ControllerKind::Carc) {
-      // Q = Φ_fᵀ Φ_f as a rank-n update of the lower triangle (all the LLT reads).
+      // Q = Φ_fᵀ Φ_f as a rank-n update of the lower triangle (all the Cholesky reads).
       xi_.noalias() = filt_->phiF().transpose() * filt_->tauF();
       b = &xi_;
       A_ = Ginv_;
