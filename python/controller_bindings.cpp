@@ -131,7 +131,12 @@ class PyController {
         c.max_iterations = toInt(value, key);
       else if (key == "explicit_update")
         c.explicit_update = value.cast<bool>();
-      else
+      else if (key == "base_parameters") {
+        const std::string b = py::str(value);
+        if (b != "rpna" && b != "qr")
+          throw py::value_error("base_parameters: expected rpna or qr, got '" + b + "'");
+        c.base_method = b == "qr" ? rclrc::BaseParameterMethod::Qr : rclrc::BaseParameterMethod::Rpna;
+      } else
         throw py::value_error(key + ": unknown gain");
     }
     return std::make_unique<PyController>(model, c);  // std::invalid_argument (bad gains) -> ValueError
@@ -195,9 +200,8 @@ void bindController(py::module_& m, ModelGetter model_of) {
       "(alpha = 5, tau_d = 30 s, Lambda = 10, Gamma = 0.2, kappa = 1, lambda_d = 50).\n"
       "Gains: alpha, tau_d, kappa, lambda_d, sigma, accept_min_speed, selection_margin (numbers);\n"
       "Lambda, K_c (number or n); Gamma (number, N or N x N); W0 (N); check_every, block_steps,\n"
-      "spread_steps, iterations_per_step, max_iterations (int); explicit_update (bool). Bad gains raise "
-      "ValueError\n"
-      "naming the field.")
+      "spread_steps, iterations_per_step, max_iterations (int); explicit_update (bool);\n"
+      "base_parameters ('rpna' or 'qr'). Bad gains raise ValueError naming the field.")
       .def(py::init(&PyController::make), py::arg("robot"), py::arg("kind") = "rclrc", py::arg("dt") = 1e-3)
       .def_static(
           "from_yaml", &PyController::fromYaml, py::arg("robot"), py::arg("path"),

@@ -70,6 +70,7 @@ def test_gains(robot):
                          lambda_d=40.0, kappa=2.0, sigma=0.0, accept_min_speed=0.1, check_every=5, block_steps=50)
     assert c.kind == "clrc"
     rclrc.Controller(robot, Gamma=0.5 * np.eye(N))
+    assert rclrc.Controller(robot, base_parameters="qr").N == N  # same count by either method
     # Spreading a check changes only when a new Theta_e is used: one-period and 4-period spreads select alike.
     one = rclrc.Controller(robot, spread_steps=1, iterations_per_step=0, selection_margin=0.0)
     four = rclrc.Controller(robot, spread_steps=4, iterations_per_step=2)
@@ -85,7 +86,8 @@ def test_gains(robot):
     assert seen["four"] == seen["one"][: len(seen["four"])]
     assert len(seen["four"]) >= len(seen["one"]) - 1
     for kwargs in ({"alpha": 0.0}, {"K_c": [1, 2]}, {"Gamma": -np.eye(N)}, {"gamma": 1.0}, {"check_every": 0},
-                   {"spread_steps": 0}, {"iterations_per_step": -1}, {"selection_margin": -0.1}):
+                   {"spread_steps": 0}, {"iterations_per_step": -1}, {"selection_margin": -0.1},
+                   {"base_parameters": "svd"}):
         with pytest.raises(ValueError):
             rclrc.Controller(robot, **kwargs)
     with pytest.raises(ValueError):
