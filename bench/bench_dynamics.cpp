@@ -2,16 +2,19 @@
 // Each benchmark is one call per iteration, cycling through benchStates(robot). Peers check once, before
 // timing, that they compute the same quantity as rclrc (else the benchmark reports an error).
 #include <benchmark/benchmark.h>
+#include <mujoco/mujoco.h>
 
 #include <kdl/chaindynparam.hpp>
 #include <kdl/chainidsolver_recursive_newton_euler.hpp>
 #include <kdl/jntspaceinertiamatrix.hpp>
+#include <stdexcept>
 #include <string>
 
 #include "bench_common.hpp"
 #include "kdl_chain.hpp"
-#include "mjcf_model.hpp"
 #include "rclrc/dynamics/dynamics.hpp"
+#include "rclrc/model/loaders.hpp"
+#include "rclrc/simulation/mujoco_plant.hpp"
 
 namespace {
 
@@ -92,10 +95,11 @@ void BM_KDL_MassMatrix(benchmark::State& state, const char* robot) {
 void BM_MuJoCo_Inverse(benchmark::State& state, const char* robot) {
   const Model& model = benchModel(robot);
   const States& s = benchStates(robot);
-  std::string error;
-  const MjModelPtr m = loadMjcfString(toMjcf(model), &error);
-  if (!m) {
-    state.SkipWithError(("MuJoCo could not load the MJCF: " + error).c_str());
+  MjModelPtr m;
+  try {
+    m = compileMjcf(toMjcf(model));
+  } catch (const std::runtime_error& e) {
+    state.SkipWithError(e.what());
     return;
   }
   const MjDataPtr d(mj_makeData(m.get()));

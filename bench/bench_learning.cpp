@@ -133,15 +133,18 @@ BENCHMARK(BM_ExcitationCheck_rayleigh)
     ->Name("BM_ExcitationCheck/rayleigh_reject")
     ->Unit(benchmark::kMicrosecond);
 
-// LLT of Θ - s I that succeeds (s = 0.999 λ_min): the full factorization.
-void BM_ExcitationCheck_llt(benchmark::State& state) {
+// Cholesky of Θ - s I in one piece, at s = factor · λ_min: 0.999 succeeds (the full factorization), 1.001
+// fails (s = σ_e above λ_min(Θ_k), the common case once the window is full).
+void BM_ExcitationCheck_certify(benchmark::State& state, double factor) {
   const MatrixX& theta = filledMemory().theta();
-  const double shift = 0.999 * lambdaMinOf(theta);
+  const double shift = factor * lambdaMinOf(theta);
   MinEigenTracker tr(kParams);
   for (auto _ : state) benchmark::DoNotOptimize(tr.certifyAbove(theta, shift));
   state.counters["passes"] = tr.certifyAbove(theta, shift) ? 1.0 : 0.0;
 }
-BENCHMARK(BM_ExcitationCheck_llt)->Name("BM_ExcitationCheck/llt")->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(BM_ExcitationCheck_certify, llt, 0.999)
+    ->Name("BM_ExcitationCheck/llt")
+    ->Unit(benchmark::kMicrosecond);
 
 // The same factorization by Eigen's LLT (the peer of the staged, left-looking one above, same run).
 void BM_ExcitationCheck_llt_eigen(benchmark::State& state) {
@@ -183,15 +186,9 @@ BENCHMARK(BM_ExcitationCheck_llt_stage)
     ->UseManualTime()
     ->Unit(benchmark::kMicrosecond);
 
-// LLT that fails (s = σ_e above λ_min(Θ_k), the common case once the window is full).
-void BM_ExcitationCheck_llt_fail(benchmark::State& state) {
-  const MatrixX& theta = filledMemory().theta();
-  const double shift = 1.001 * lambdaMinOf(theta);
-  MinEigenTracker tr(kParams);
-  for (auto _ : state) benchmark::DoNotOptimize(tr.certifyAbove(theta, shift));
-  state.counters["passes"] = tr.certifyAbove(theta, shift) ? 1.0 : 0.0;
-}
-BENCHMARK(BM_ExcitationCheck_llt_fail)->Name("BM_ExcitationCheck/llt_fail")->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(BM_ExcitationCheck_certify, llt_fail, 1.001)
+    ->Name("BM_ExcitationCheck/llt_fail")
+    ->Unit(benchmark::kMicrosecond);
 
 // Inverse iteration with the factor of Θ_k - s I, s = 0.999 λ_min(Θ_k), warm-started from the λ_min
 // eigenvector of the window 1 s earlier (the realistic warm start).

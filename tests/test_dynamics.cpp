@@ -14,10 +14,7 @@ using rclrc::test::relErr;
 namespace {
 
 std::vector<Model> models() {
-  std::vector<Model> ms{Model::panda()};
-  unsigned seed = 11;
-  for (int n : {1, 2, 3, 6, 7, 9, 12}) ms.push_back(randomChain(n, seed++, n % 3 == 0));
-  return ms;
+  return test::pandaAndChains({1, 2, 3, 6, 7, 9, 12}, 11, [](int n) { return n % 3 == 0; });
 }
 
 }  // namespace

@@ -11,6 +11,14 @@ VectorX randomVector(int n, std::mt19937& rng, double scale) {
   return v;
 }
 
+std::vector<Model> pandaAndChains(std::initializer_list<int> sizes, unsigned first_seed,
+                                  bool (*prismatic)(int)) {
+  std::vector<Model> ms{Model::panda()};
+  unsigned seed = first_seed;
+  for (const int n : sizes) ms.push_back(randomChain(n, seed++, prismatic(n)));
+  return ms;
+}
+
 Model randomChain(int n, unsigned seed, bool allow_prismatic) {
   std::mt19937 rng(seed);
   std::uniform_real_distribution<double> U(-1.0, 1.0), P(0.0, 1.0);

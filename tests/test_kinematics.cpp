@@ -18,10 +18,7 @@ namespace {
 using Mat6X = Eigen::Matrix<double, 6, Eigen::Dynamic>;
 
 std::vector<Model> models() {
-  std::vector<Model> ms{Model::panda()};
-  unsigned seed = 101;
-  for (int n : {2, 3, 5, 7}) ms.push_back(randomChain(n, seed++, true));
-  return ms;
+  return test::pandaAndChains({2, 3, 5, 7}, 101, [](int) { return true; });
 }
 
 bool hasPrismatic(const Model& m) {

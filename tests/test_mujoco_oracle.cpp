@@ -6,13 +6,13 @@
 
 #include <algorithm>
 #include <cstdio>
-#include <cstring>
 #include <map>
 #include <memory>
 #include <string>
 
 #include "rclrc/dynamics/dynamics.hpp"
 #include "rclrc/model/loaders.hpp"
+#include "rclrc/simulation/mujoco_plant.hpp"
 #include "test_helpers.hpp"
 
 using namespace rclrc;
@@ -23,33 +23,6 @@ using rclrc::test::relErr;
 namespace {
 
 constexpr double kTol = 1e-9;
-
-struct MjModelDeleter {
-  void operator()(mjModel* m) const { mj_deleteModel(m); }
-};
-struct MjDataDeleter {
-  void operator()(mjData* d) const { mj_deleteData(d); }
-};
-using MjModelPtr = std::unique_ptr<mjModel, MjModelDeleter>;
-using MjDataPtr = std::unique_ptr<mjData, MjDataDeleter>;
-
-/// Compile an MJCF string through a virtual file system (no temporary files).
-MjModelPtr loadMjcf(const std::string& xml, std::string* error) {
-  auto vfs = std::make_unique<mjVFS>();
-  mj_defaultVFS(vfs.get());
-  const char* name = "model.xml";
-  if (mj_makeEmptyFileVFS(vfs.get(), name, static_cast<int>(xml.size())) != 0) {
-    *error = "mj_makeEmptyFileVFS failed";
-    return nullptr;
-  }
-  const int idx = mj_findFileVFS(vfs.get(), name);
-  std::memcpy(vfs->filedata[idx], xml.data(), xml.size());
-  char err[1000] = "";
-  MjModelPtr m(mj_loadXML(name, vfs.get(), err, sizeof err));
-  mj_deleteVFS(vfs.get());
-  *error = err;
-  return m;
-}
 
 std::vector<Model> models() {
   std::vector<Model> ms{Model::panda()};
@@ -89,9 +62,7 @@ TEST(MujocoOracle, InverseDynamicsMassMatrixAndKinematicsAgree) {
   for (const Model& model : models()) {
     SCOPED_TRACE("model #" + std::to_string(index++) + " " + model.name);
     const int n = model.dof();
-    std::string error;
-    const MjModelPtr m = loadMjcf(toMjcf(model), &error);
-    ASSERT_TRUE(m) << error;
+    const MjModelPtr m = compileMjcf(toMjcf(model));
     ASSERT_EQ(m->nq, n);
     ASSERT_EQ(m->nv, n);
     ASSERT_EQ(m->nbody, n + 1);
@@ -160,9 +131,7 @@ TEST(MujocoOracle, ExportedInertialsReproduceTheLinkParameters) {
   const std::string xml = toMjcf(model);
   EXPECT_NE(xml.find("contact=\"disable\""), std::string::npos);
   EXPECT_NE(xml.find("gravity=\"0 0 -9.8100000000000005\""), std::string::npos) << xml;
-  std::string error;
-  const MjModelPtr m = loadMjcf(xml, &error);
-  ASSERT_TRUE(m) << error;
+  const MjModelPtr m = compileMjcf(xml);
   for (int i = 0; i < model.dof(); ++i) {
     const RigidBodyInertia b = RigidBodyInertia::fromParameters(model.joints[i].W);
     const int body = i + 1;

@@ -12,10 +12,7 @@ using rclrc::test::relErr;
 
 namespace {
 std::vector<Model> models() {
-  std::vector<Model> ms{Model::panda()};
-  unsigned seed = 101;
-  for (int n : {1, 2, 4, 7, 9, 12}) ms.push_back(randomChain(n, seed++, n % 2 == 0));
-  return ms;
+  return test::pandaAndChains({1, 2, 4, 7, 9, 12}, 101, [](int n) { return n % 2 == 0; });
 }
 }  // namespace
 
@@ -42,8 +39,9 @@ TEST(Regressors, SlotineLiMomentumCoriolisGravityFriction) {
       EXPECT_LT(relErr(VectorX(rd.YG * W), G), 1e-12) << m.name;
       const MatrixX YG = rd.YG;
       EXPECT_LT(relErr(gravityRegressor(m, rd, q), YG), 1e-14);
-      EXPECT_LT(relErr(VectorX(frictionRegressor(m, rd, qd) * m.frictionParameters()),
-                       frictionTorque(m, d, qd)), 1e-14);
+      EXPECT_LT(
+          relErr(VectorX(frictionRegressor(m, rd, qd) * m.frictionParameters()), frictionTorque(m, d, qd)),
+          1e-14);
     }
   }
 }

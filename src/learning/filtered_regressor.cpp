@@ -2,7 +2,8 @@
 
 namespace rclrc {
 
-FilteredRegressorBase::FilteredRegressorBase(const Model& model, const BaseParameters& bp, double alpha, double dt)
+FilteredRegressorBase::FilteredRegressorBase(const Model& model, const BaseParameters& bp, double alpha,
+                                             double dt)
     : model_(model),
       bp_(bp),
       lpf_(alpha, dt),
@@ -13,8 +14,9 @@ FilteredRegressorBase::FilteredRegressorBase(const Model& model, const BaseParam
       phi_f_(MatrixX::Zero(n_, N_)),
       tau_f_(VectorX::Zero(n_)) {}
 
-AccelerationFreeFilteredRegressor::AccelerationFreeFilteredRegressor(const Model& model, const BaseParameters& bp,
-                                                                     double alpha, double dt)
+AccelerationFreeFilteredRegressor::AccelerationFreeFilteredRegressor(const Model& model,
+                                                                     const BaseParameters& bp, double alpha,
+                                                                     double dt)
     : FilteredRegressorBase(model, bp, alpha, dt),
       X_(n_, m_),
       Xfr_(n_, 3 * n_),
@@ -28,7 +30,8 @@ AccelerationFreeFilteredRegressor::AccelerationFreeFilteredRegressor(const Model
       Pfr_prev_(n_, 3 * n_),
       drive_(n_, m_) {}
 
-void AccelerationFreeFilteredRegressor::update(const Eigen::Ref<const VectorX>& q, const Eigen::Ref<const VectorX>& qd,
+void AccelerationFreeFilteredRegressor::update(const Eigen::Ref<const VectorX>& q,
+                                               const Eigen::Ref<const VectorX>& qd,
                                                const Eigen::Ref<const VectorX>& tau_prev) noexcept {
   const double ad = lpf_.alphaDiscrete();
   // Φ1, Φ2, Φ_G of the new sample, projected to base parameters (column selection by P_m).
@@ -76,10 +79,8 @@ void DdfFilteredRegressor::update(const Eigen::Ref<const VectorX>& q, const Eige
   }
   ddf_.estimate(qd, qdd_hat_);
   ddf_.update(qd);
-  // Φ(q, q̇, q̇, q̈̂) — the regressor of M q̈ + C q̇ + G with the estimated acceleration.
-  const MatrixX& Y = regressor(model_, rd_, q, qd, qd, qdd_hat_);
-  for (int k = 0; k < m_; ++k) phi_prev_.col(k) = Y.col(bp_.selected[k]);
-  phi_prev_.rightCols(3 * n_) = frictionRegressor(model_, rd_, qd);
+  // [Φ(q, q̇, q̇, q̈̂) P_m, Φ_fric(q̇)]: the regressor of M q̈ + C q̇ + G + F with the estimated acceleration.
+  controlRegressor(model_, rd_, bp_, q, qd, qd, qdd_hat_, phi_prev_);
   initialized_ = true;
 }
 

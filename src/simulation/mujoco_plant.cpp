@@ -27,30 +27,34 @@ void passiveFriction(const mjModel* m, mjData* d) {
   }
 }
 
-mjModel* compile(const std::string& xml) {
-  mjVFS vfs;
-  mj_defaultVFS(&vfs);
-  const char* name = "rclrc_plant.xml";
-  if (mj_makeEmptyFileVFS(&vfs, name, static_cast<int>(xml.size())) != 0)
-    throw std::runtime_error("MujocoPlant: cannot create the virtual MJCF file");
-  std::memcpy(vfs.filedata[mj_findFileVFS(&vfs, name)], xml.data(), xml.size());
+}  // namespace
+
+void MjDeleter::operator()(mjModel_* m) const {
+  mj_deleteModel(m);
+}
+void MjDeleter::operator()(mjData_* d) const {
+  mj_deleteData(d);
+}
+
+MjModelPtr compileMjcf(const std::string& xml) {
+  auto vfs = std::make_unique<mjVFS>();  // ~2 MB: not on the stack
+  mj_defaultVFS(vfs.get());
+  const char* name = "rclrc_model.xml";
+  if (mj_makeEmptyFileVFS(vfs.get(), name, static_cast<int>(xml.size())) != 0)
+    throw std::runtime_error("compileMjcf: cannot create the virtual MJCF file");
+  std::memcpy(vfs->filedata[mj_findFileVFS(vfs.get(), name)], xml.data(), xml.size());
   char err[1000] = "";
-  mjModel* m = mj_loadXML(name, &vfs, err, sizeof err);
-  mj_deleteVFS(&vfs);
-  if (!m) throw std::runtime_error(std::string("MujocoPlant: MuJoCo rejected the exported model: ") + err);
+  MjModelPtr m(mj_loadXML(name, vfs.get(), err, sizeof err));
+  mj_deleteVFS(vfs.get());
+  if (!m) throw std::runtime_error(std::string("compileMjcf: MuJoCo rejected the model: ") + err);
   return m;
 }
 
-}  // namespace
-
-void MujocoPlant::Deleter::operator()(mjModel_* m) const { mj_deleteModel(m); }
-void MujocoPlant::Deleter::operator()(mjData_* d) const { mj_deleteData(d); }
-
 MujocoPlant::MujocoPlant(Model model, const SimulatorOptions& options) : Plant(std::move(model), options) {
-  m_.reset(compile(toMjcf(model_)));
+  m_ = compileMjcf(toMjcf(model_));
   if (m_->nq != model_.dof() || m_->nv != model_.dof())
-    throw std::runtime_error("MujocoPlant: the exported model has " + std::to_string(m_->nv) + " DoF, expected " +
-                             std::to_string(model_.dof()));
+    throw std::runtime_error("MujocoPlant: the exported model has " + std::to_string(m_->nv) +
+                             " DoF, expected " + std::to_string(model_.dof()));
   m_->opt.timestep = options_.dt / options_.substeps;
   m_->opt.integrator = mjINT_RK4;
   d_.reset(mj_makeData(m_.get()));
