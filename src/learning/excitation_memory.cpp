@@ -192,7 +192,6 @@ void ExcitationMemory::reset() noexcept {
   eval_ = Eval::Idle;
   cand_.setZero();
   cand_n_.setZero();
-  cand_bar_ = 0.0;
 }
 
 int ExcitationMemory::windowSteps() const noexcept {
@@ -260,8 +259,7 @@ bool ExcitationMemory::push(const Eigen::Ref<const MatrixX>& Phi_f, const Eigen:
   // Data selection (eq. (9)): keep Θ_k if λ_min(Θ_k) > σ_e. Certify first (cheap on failure).
   ++checks_;
   assembleLower();  // the Rayleigh test, the Cholesky and the eigensolver read the lower triangle only
-  // The bar a new Θ_k must beat: σ_e, raised by the optional relative margin (fewer, larger selections).
-  const double bar = sigma_e_ * (1.0 + opt_.selection_margin);
+  const double bar = selectionBar();
   if (version_ > 0 && tracker_.rejectByRayleigh(theta_, bar)) {
     ++quick_rejections_;
     return false;
@@ -271,7 +269,6 @@ bool ExcitationMemory::push(const Eigen::Ref<const MatrixX>& Phi_f, const Eigen:
   cand_.swap(theta_);
   theta_stale_ = upper_stale_ = true;
   cand_n_ = nvec_;
-  cand_bar_ = bar;
   tracker_.beginCertify(cand_, bar);
   eval_ = Eval::Factoring;
   return evaluate();
@@ -292,9 +289,10 @@ bool ExcitationMemory::evaluate() noexcept {
   }
   const int iters = opt_.iterations_per_push > 0 ? opt_.iterations_per_push : opt_.max_iterations;
   double sigma = 0.0;
-  if (!tracker_.refineStep(cand_, cand_bar_, iters, sigma)) return false;
+  const double bar = selectionBar();  // σ_e does not change while a check runs
+  if (!tracker_.refineStep(cand_, bar, iters, sigma)) return false;
   eval_ = Eval::Idle;
-  if (!(sigma > cand_bar_)) return false;
+  if (!(sigma > bar)) return false;
   theta_e_.swap(cand_);  // no allocation: the buffers trade places (cand_ is overwritten at the next check)
   theta_e_.triangularView<Eigen::StrictlyUpper>() = theta_e_.transpose();
   n_e_.swap(cand_n_);

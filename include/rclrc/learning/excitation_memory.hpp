@@ -181,7 +181,11 @@ class ExcitationMemory {
 
  private:
   enum class Eval { Idle, Factoring, Refining };
-  bool evaluate() noexcept;  // advance the running check; true if Θ_e was replaced
+  bool evaluate() noexcept;
+  // The bar a new Θ_k must beat: σ_e, raised by the optional relative margin (fewer, larger selections).
+  double selectionBar() const noexcept {
+    return sigma_e_ * (1.0 + opt_.selection_margin);
+  }  // advance the running check; true if Θ_e was replaced
   void closeBlock() noexcept;
   void compensatedAdd(const double* packed, double sign) noexcept;
 
@@ -208,10 +212,9 @@ class ExcitationMemory {
   std::int64_t version_ = 0;
   std::int64_t pushes_ = 0, checks_ = 0, certified_ = 0, quick_rejections_ = 0, skipped_ = 0;
   MinEigenTracker tracker_;
-  Eval eval_ = Eval::Idle;  // the check being evaluated: candidate (Θ_k, N_k) snapshot, its bar
+  Eval eval_ = Eval::Idle;  // the check being evaluated, on the candidate (Θ_k, N_k) snapshot
   MatrixX cand_;
   VectorX cand_n_;
-  double cand_bar_ = 0.0;
 };
 
 }  // namespace rclrc
