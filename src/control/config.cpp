@@ -4,9 +4,7 @@
 
 #include <Eigen/Cholesky>
 #include <cmath>
-#include <fstream>
 #include <set>
-#include <sstream>
 #include <stdexcept>
 #include <tuple>
 
@@ -220,11 +218,7 @@ ControllerConfig parseControllerConfig(const std::string& text, const Model& mod
 }
 
 ControllerConfig loadControllerConfig(const std::string& path, const Model& model, int N) {
-  std::ifstream in(path);
-  if (!in) throw LoadError(path + ": cannot open file");
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return parseControllerConfig(ss.str(), model, N, path);
+  return parseControllerConfig(readTextFile(path), model, N, path);
 }
 
 }  // namespace rclrc

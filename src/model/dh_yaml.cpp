@@ -1,12 +1,10 @@
-// Modified-DH (Craig) YAML loader: ^{i-1}T_i = RotX(alpha_{i-1}) TransX(a_{i-1}) RotZ(q_i + offset_i) TransZ(d_i).
+// Modified-DH (Craig) YAML loader: ^{i-1}T_i = RotX(alpha_{i-1}) TransX(a_{i-1}) RotZ(q_i + offset_i)
+// TransZ(d_i).
 #include <yaml-cpp/yaml.h>
 
 #include <cmath>
-#include <filesystem>
-#include <fstream>
 #include <limits>
 #include <set>
-#include <sstream>
 
 #include "rclrc/model/loaders.hpp"
 
@@ -34,7 +32,8 @@ class Reader {
     return x;
   }
 
-  double numberOr(const YAML::Node& parent, const char* key, const std::string& field, double fallback) const {
+  double numberOr(const YAML::Node& parent, const char* key, const std::string& field,
+                  double fallback) const {
     const YAML::Node n = parent[key];
     return n ? number(n, field) : fallback;
   }
@@ -61,7 +60,8 @@ class Reader {
   }
 
   /// Every key a known scalar, none repeated (yaml-cpp accepts duplicates; the spec forbids them).
-  void onlyKeys(const YAML::Node& node, const std::string& field, const std::set<std::string>& allowed) const {
+  void onlyKeys(const YAML::Node& node, const std::string& field,
+                const std::set<std::string>& allowed) const {
     if (!node.IsMap()) fail(field.empty() ? "document" : field, "expected a mapping");
     std::set<std::string> seen;
     for (const auto& kv : node) {
@@ -112,14 +112,16 @@ Model parseDhYamlImpl(const std::string& text, const std::string& source) {
   const int n = static_cast<int>(joints.size());
   const double inf = std::numeric_limits<double>::infinity();
   VectorX fv = VectorX::Zero(n), fc = VectorX::Zero(n), fo = VectorX::Zero(n), eps = VectorX::Zero(n);
-  VectorX qmin = VectorX::Constant(n, -inf), qmax = VectorX::Constant(n, inf), qdmax = VectorX::Constant(n, inf),
-          qddmax = VectorX::Constant(n, inf), taumax = VectorX::Constant(n, inf);
+  VectorX qmin = VectorX::Constant(n, -inf), qmax = VectorX::Constant(n, inf),
+          qdmax = VectorX::Constant(n, inf), qddmax = VectorX::Constant(n, inf),
+          taumax = VectorX::Constant(n, inf);
   bool any_limits = false;
 
   for (int i = 0; i < n; ++i) {
     const YAML::Node j = joints[i];
     const std::string f = "joints[" + std::to_string(i) + "]";
-    rd.onlyKeys(j, f, {"name", "a", "alpha", "d", "offset", "type", "mass", "com", "inertia", "friction", "limits"});
+    rd.onlyKeys(
+        j, f, {"name", "a", "alpha", "d", "offset", "type", "mass", "com", "inertia", "friction", "limits"});
     Joint joint;
     joint.name = rd.textOr(j, "name", f + ".name", "joint" + std::to_string(i + 1));
     const double a = rd.number(j["a"], f + ".a");
@@ -128,9 +130,12 @@ Model parseDhYamlImpl(const std::string& text, const std::string& source) {
     const double offset = rd.numberOr(j, "offset", f + ".offset", 0.0);
     if (j["type"]) {
       const std::string t = rd.text(j["type"], f + ".type");
-      if (t == "revolute") joint.type = JointType::Revolute;
-      else if (t == "prismatic") joint.type = JointType::Prismatic;
-      else rd.fail(f + ".type", "unsupported joint type '" + t + "' (expected revolute or prismatic)");
+      if (t == "revolute")
+        joint.type = JointType::Revolute;
+      else if (t == "prismatic")
+        joint.type = JointType::Prismatic;
+      else
+        rd.fail(f + ".type", "unsupported joint type '" + t + "' (expected revolute or prismatic)");
     }
     joint.X_tree = dhTree(a, alpha, d, offset);
     joint.axis = Vec3::UnitZ();
@@ -171,8 +176,9 @@ Model parseDhYamlImpl(const std::string& text, const std::string& source) {
 
   if (const YAML::Node fl = root["flange"]) {
     rd.onlyKeys(fl, "flange", {"a", "alpha", "d", "theta"});
-    model.X_flange = dhTree(rd.numberOr(fl, "a", "flange.a", 0.0), rd.numberOr(fl, "alpha", "flange.alpha", 0.0),
-                            rd.numberOr(fl, "d", "flange.d", 0.0), rd.numberOr(fl, "theta", "flange.theta", 0.0));
+    model.X_flange =
+        dhTree(rd.numberOr(fl, "a", "flange.a", 0.0), rd.numberOr(fl, "alpha", "flange.alpha", 0.0),
+               rd.numberOr(fl, "d", "flange.d", 0.0), rd.numberOr(fl, "theta", "flange.theta", 0.0));
   }
   if (root["home"]) model.home = rd.vector(root["home"], "home", n);
   try {
@@ -195,14 +201,7 @@ Model parseDhYaml(const std::string& text, const std::string& source) {
 }
 
 Model loadDhYaml(const std::string& path) {
-  std::error_code ec;
-  if (std::filesystem::is_directory(path, ec)) throw LoadError(path + ": cannot read file (is a directory)");
-  std::ifstream in(path);
-  if (!in) throw LoadError(path + ": cannot open file");
-  std::stringstream ss;
-  ss << in.rdbuf();
-  if (in.bad()) throw LoadError(path + ": cannot read file");
-  return parseDhYaml(ss.str(), path);
+  return parseDhYaml(readTextFile(path), path);
 }
 
 }  // namespace rclrc

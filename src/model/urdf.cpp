@@ -18,9 +18,7 @@
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
-#include <fstream>
 #include <limits>
-#include <sstream>
 
 #include "rclrc/model/loaders.hpp"
 
@@ -224,11 +222,7 @@ Model parseUrdf(const std::string& text, const std::string& root, const std::str
 }
 
 Model loadUrdf(const std::string& path, const std::string& root, const std::string& tip) {
-  std::ifstream in(path);
-  if (!in) throw LoadError(path + ": cannot open file");
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return parseUrdf(ss.str(), root, tip, path);
+  return parseUrdf(readTextFile(path), root, tip, path);
 }
 
 }  // namespace rclrc

@@ -13,6 +13,10 @@ class LoadError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+/// The whole text of a file, for the loaders; throws LoadError "<path>: cannot open file" (or read, or "is a
+/// directory").
+std::string readTextFile(const std::string& path);
+
 /// Modified-DH (Craig) YAML file (schema in docs/notation.md and README).
 Model loadDhYaml(const std::string& path);
 /// Same schema from a YAML string; `source` names it in error messages.
@@ -21,13 +25,15 @@ Model parseDhYaml(const std::string& yaml_text, const std::string& source = "<st
 /// URDF through urdfdom: the chain from link `root` down to link `tip`. Fixed joints are merged into their
 /// parent link; frame i is the child link frame of the i-th moving joint. A fixed tail after the last moving
 /// joint becomes the flange. Details:
-/// - X_tree_i = fixed joint origins since frame i-1 times the origin of joint i (URDF rpy: Rz(y) Ry(p) Rx(r));
+/// - X_tree_i = fixed joint origins since frame i-1 times the origin of joint i (URDF rpy: Rz(y) Ry(p)
+/// Rx(r));
 ///   the axis is the URDF <axis>, normalized. revolute/continuous -> Revolute, prismatic -> Prismatic;
 ///   floating, planar and mimic joints on the path are errors (elsewhere they are ignored).
 /// - Every body attached to a moving link through fixed joints (on the path or off it, also below `tip`) is
 ///   merged into it; bodies fixed to `root` form the fixed base and are ignored, as are side branches that
 ///   start with a moving joint.
-/// - A link without <inertial> (or with mass and inertia all zero) is massless; any other <inertial> must pass
+/// - A link without <inertial> (or with mass and inertia all zero) is massless; any other <inertial> must
+/// pass
 ///   RigidBodyInertia::isPhysicallyValid; the chain must carry some mass.
 /// - Limits from <limit>: lower/upper when lower < upper (equal, e.g. both omitted, = unlimited; continuous
 ///   joints are unlimited), velocity and effort when > 0; qdd_max = +inf. <dynamics damping friction> ->
