@@ -117,14 +117,33 @@ Status AdaptiveController::step(const Measurement& meas, const Reference& ref, C
   controlRegressor(model_, rd_, bp_, meas.q, meas.qd, qr_d_, qr_dd_, Y_);
   tau_ = cfg_.K_c.cwiseProduct(es_);
   tau_.noalias() += Y_ * W_;
+  tmpN_.noalias() = Y_.transpose() * es_;  // Φᵀ e_s
+  adapt(meas, tau_prev_);
+  tau_prev_ = tau_;
+  cmd.tau = tau_;
+  return Status::Ok;
+}
 
+Status AdaptiveController::learn(const Measurement& meas, const Eigen::Ref<const VectorX>& tau_applied,
+                                 LearnMode mode) noexcept {
+  if (meas.q.size() != n_ || meas.qd.size() != n_ || tau_applied.size() != n_) return Status::BadSize;
+  if (!meas.q.allFinite() || !meas.qd.allFinite() || !tau_applied.allFinite()) return Status::NonFinite;
+  if (mode == LearnMode::FiltersOnly) {
+    if (cfg_.kind != ControllerKind::SlotineLi) filt_->update(meas.q, meas.qd, tau_applied);
+    return Status::Ok;
+  }
+  tmpN_.setZero();  // no reference: the tracking term is off
+  adapt(meas, tau_applied);
+  return Status::Ok;
+}
+
+void AdaptiveController::adapt(const Measurement& meas, const Eigen::Ref<const VectorX>& tau_applied) noexcept {
   // Filtered regressor of the period just measured, with the torque applied over it.
-  if (cfg_.kind != ControllerKind::SlotineLi) filt_->update(meas.q, meas.qd, tau_prev_);
+  if (cfg_.kind != ControllerKind::SlotineLi) filt_->update(meas.q, meas.qd, tau_applied);
   const bool selected =
       usesMemory() && memory_.push(filt_->phiF(), filt_->tauF(), meas.qd.norm() >= cfg_.accept_min_speed);
 
   const double T = cfg_.dt, kappa = cfg_.kappa;
-  tmpN_.noalias() = Y_.transpose() * es_;  // Φᵀ e_s
   if (cfg_.explicit_update) {
     if (usesMemory()) {
       memory_.xi(W_, xi_);
@@ -198,9 +217,6 @@ Status AdaptiveController::step(const Measurement& meas, const Reference& ref, C
     W_ = rhs_;
     active_.solveInPlace(W_);
   }
-  tau_prev_ = tau_;
-  cmd.tau = tau_;
-  return Status::Ok;
 }
 
 ModelBasedController::ModelBasedController(const Model& model, const ControllerConfig& config)

@@ -32,8 +32,10 @@ AccelerationFreeFilteredRegressor::AccelerationFreeFilteredRegressor(const Model
 
 void AccelerationFreeFilteredRegressor::update(const Eigen::Ref<const VectorX>& q,
                                                const Eigen::Ref<const VectorX>& qd,
-                                               const Eigen::Ref<const VectorX>& tau_prev) noexcept {
-  const double ad = lpf_.alphaDiscrete();
+                                               const Eigen::Ref<const VectorX>& tau_prev,
+                                               double step) noexcept {
+  const double g = lpf_.gainFor(step);
+  const double ad = step == lpf_.dt() ? lpf_.alphaDiscrete() : g / step;
   // Φ1, Φ2, Φ_G of the new sample, projected to base parameters (column selection by P_m).
   momentumRegressors(model_, rd_, q, qd);
   selectColumns(bp_, rd_.Y1, P1_);
@@ -42,15 +44,20 @@ void AccelerationFreeFilteredRegressor::update(const Eigen::Ref<const VectorX>& 
   Pfr_ = frictionRegressor(model_, rd_, qd);
   if (!initialized_) {
     X_ = -ad * P1_;  // carries the −w(t) Φ1(0) term (E1/E2)
+    a_rep_ = ad;
     Xfr_.setZero();
     tau_f_.setZero();
     initialized_ = true;
   } else {
     // Drive over the period just measured: −α_d Φ1_{k-1} − ½(Φ2_{k-1}+Φ2_k) + ½(Φ_G,k-1 + Φ_G,k).
     drive_ = -ad * P1_prev_ - 0.5 * (P2_prev_ + P2_) + 0.5 * (PG_prev_ + PG_);
-    lpf_.update(X_, drive_);
-    lpf_.update(Xfr_, 0.5 * (Pfr_prev_ + Pfr_));
-    lpf_.update(tau_f_, tau_prev);
+    LowPassFilter::blend(X_, drive_, g);
+    if (a_rep_ != ad) {  // a new step length: re-express y = a Φ1 P_m + X with the new α_d (header)
+      X_ += ((1.0 - g) * (a_rep_ - ad)) * P1_prev_;
+      a_rep_ = ad;
+    }
+    LowPassFilter::blend(Xfr_, 0.5 * (Pfr_prev_ + Pfr_), g);
+    LowPassFilter::blend(tau_f_, tau_prev, g);
   }
   phi_f_.leftCols(m_) = ad * P1_ + X_;
   phi_f_.rightCols(3 * n_) = Xfr_;
@@ -65,20 +72,23 @@ DdfFilteredRegressor::DdfFilteredRegressor(const Model& model, const BaseParamet
     : FilteredRegressorBase(model, bp, alpha, dt),
       ddf_(lambda_d, dt, model.dof()),
       qdd_hat_(VectorX::Zero(model.dof())),
+      qd_prev_(VectorX::Zero(model.dof())),
       phi_prev_(MatrixX::Zero(model.dof(), bp.m + 3 * model.dof())) {}
 
 void DdfFilteredRegressor::update(const Eigen::Ref<const VectorX>& q, const Eigen::Ref<const VectorX>& qd,
-                                  const Eigen::Ref<const VectorX>& tau_prev) noexcept {
+                                  const Eigen::Ref<const VectorX>& tau_prev, double step) noexcept {
   if (!initialized_) {
     ddf_.reset(qd);
     phi_f_.setZero();
     tau_f_.setZero();
   } else {
-    lpf_.update(phi_f_, phi_prev_);
-    lpf_.update(tau_f_, tau_prev);
+    const double g = lpf_.gainFor(step);
+    LowPassFilter::blend(phi_f_, phi_prev_, g);
+    LowPassFilter::blend(tau_f_, tau_prev, g);
+    ddf_.update(qd_prev_, step);  // z_k = e^{-λ_d Δt} z_k-1 + (1 - e^{-λ_d Δt}) q̇_k-1, once Δt is known
   }
   ddf_.estimate(qd, qdd_hat_);
-  ddf_.update(qd);
+  qd_prev_ = qd;
   // [Φ(q, q̇, q̇, q̈̂) P_m, Φ_fric(q̇)]: the regressor of M q̈ + C q̇ + G + F with the estimated acceleration.
   controlRegressor(model_, rd_, bp_, q, qd, qd, qdd_hat_, phi_prev_);
   initialized_ = true;

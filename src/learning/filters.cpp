@@ -40,6 +40,11 @@ void DirtyDerivativeFilter::update(const Eigen::Ref<const VectorX>& qd) noexcept
   lpf_.update(z_, qd);
 }
 
+void DirtyDerivativeFilter::update(const Eigen::Ref<const VectorX>& qd, double step) noexcept {
+  assert(qd.size() == z_.size());
+  LowPassFilter::blend(z_, qd, lpf_.gainFor(step));
+}
+
 void DirtyDerivativeFilter::reset(const Eigen::Ref<const VectorX>& qd0) noexcept {
   assert(qd0.size() == z_.size());
   z_ = qd0;

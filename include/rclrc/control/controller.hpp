@@ -58,6 +58,18 @@ class AdaptiveController final : public Controller {
   ControllerKind kind() const noexcept override { return cfg_.kind; }
   int dof() const noexcept override { return n_; }
 
+  /// What learn() does with a sample.
+  enum class LearnMode {
+    Full,         ///< filters, excitation memory and the learning law
+    FiltersOnly,  ///< filters only: Ŵ and the memory are unchanged (e.g. before a log's training range)
+  };
+  /// Open-loop learning from a measured sample, for logs (`rclrc replay`): the step's filtered regressor,
+  /// excitation memory and learning law with the tracking term Φᵀe_s off (no reference is known) and
+  /// `tau_applied` (n) — the torque applied over the period that ended at this sample — in place of the last
+  /// command. Same real-time contract and input checks as step() (no command is produced).
+  Status learn(const Measurement& meas, const Eigen::Ref<const VectorX>& tau_applied,
+               LearnMode mode = LearnMode::Full) noexcept;
+
   int numParameters() const noexcept { return N_; }  ///< N = m + 3n
   const BaseParameters& baseParameters() const noexcept { return bp_; }
   const VectorX& estimate() const noexcept { return W_; }  ///< Ŵ (N)
@@ -86,6 +98,8 @@ class AdaptiveController final : public Controller {
   std::unique_ptr<FilteredRegressorBase> filt_;
   ExcitationMemory memory_;
   void factorNow() noexcept;           // active_ ← Cholesky of A_, in full
+  // Filters, memory and law for one sample; tmpN_ holds the tracking term T-less (Φᵀ e_s, or 0).
+  void adapt(const Measurement& meas, const Eigen::Ref<const VectorX>& tau_applied) noexcept;
   VectorX W_, rhs_, xi_, tmpN_, b_e_;  // b_e_: N_e of the factored Θ_e
   MatrixX Y_, Ginv_, A_;
   StagedCholesky active_;   // factor of Γ⁻¹ + TκQ in use

@@ -9,6 +9,12 @@
 // with trapezoid averages Φ̄ = ½(Φ_k-1 + Φ_k) over the period just measured (causal), β = e^{-αT},
 // α_d = (1-β)/T. The projection onto base parameters is applied before filtering (n × m, not n × 10n).
 //
+// Irregular sampling (logs): update(..., Δt) runs the same recursions over a step Δt_k with β_k = e^{-αΔt_k},
+// exact under the same holds. The momentum part is the filtered difference quotient of p = Φ1 P_m W,
+// y_k+1 = β_k y_k + α_d,k (p_k+1 − p_k) with α_d,k = (1−β_k)/Δt_k; it is kept as y_k = a_k Φ1_k P_m + X_k, and
+// when α_d changes from a to a' the state is re-expressed, X ← X + β_k (a − a') Φ1_k P_m (zero for a uniform
+// log, which then gives the uniform filter bit for bit).
+//
 // DDF baseline (CLRC): q̈̂ = λ_d s/(s+λ_d)[q̇] and Φ_f = L[[Φ(q, q̇, q̇, q̈̂) P_m, Φ_fric]] (ZOH, like τ).
 #include "rclrc/learning/filters.hpp"
 #include "rclrc/regressors/base_parameters.hpp"
@@ -21,8 +27,14 @@ namespace rclrc {
 class FilteredRegressorBase {
  public:
   virtual ~FilteredRegressorBase() = default;
+  void update(const Eigen::Ref<const VectorX>& q, const Eigen::Ref<const VectorX>& qd,
+              const Eigen::Ref<const VectorX>& tau_prev) noexcept {
+    update(q, qd, tau_prev, lpf_.dt());
+  }
+  /// The same after a step of `step` seconds (> 0, finite) since the previous call (irregular logs); τ_k-1 is
+  /// the torque over that step.
   virtual void update(const Eigen::Ref<const VectorX>& q, const Eigen::Ref<const VectorX>& qd,
-                      const Eigen::Ref<const VectorX>& tau_prev) noexcept = 0;
+                      const Eigen::Ref<const VectorX>& tau_prev, double step) noexcept = 0;
   const MatrixX& phiF() const noexcept { return phi_f_; }  ///< Φ_f,k (n × N)
   const VectorX& tauF() const noexcept { return tau_f_; }  ///< τ_f,k (n)
   bool initialized() const noexcept { return initialized_; }
@@ -44,27 +56,31 @@ class FilteredRegressorBase {
 class AccelerationFreeFilteredRegressor final : public FilteredRegressorBase {
  public:
   AccelerationFreeFilteredRegressor(const Model& model, const BaseParameters& bp, double alpha, double dt);
+  using FilteredRegressorBase::update;
   void update(const Eigen::Ref<const VectorX>& q, const Eigen::Ref<const VectorX>& qd,
-              const Eigen::Ref<const VectorX>& tau_prev) noexcept override;
+              const Eigen::Ref<const VectorX>& tau_prev, double step) noexcept override;
 
  private:
   MatrixX X_, Xfr_;                   // filter states (n × m, n × 3n)
   MatrixX P1_, P2_, PG_, Pfr_;        // Φ1_k P_m, Φ2_k P_m, Φ_G,k P_m, Φ_fric,k
   MatrixX P1_prev_, P2_prev_, PG_prev_, Pfr_prev_;
   MatrixX drive_;                     // n × m scratch
+  double a_rep_ = 0.0;                // the α_d of the representation Φ_f = a Φ1 P_m + X
 };
 
 /// The DDF-based filtered regressor of the CLRC baseline (uses an estimated acceleration).
 class DdfFilteredRegressor final : public FilteredRegressorBase {
  public:
   DdfFilteredRegressor(const Model& model, const BaseParameters& bp, double alpha, double lambda_d, double dt);
+  using FilteredRegressorBase::update;
   void update(const Eigen::Ref<const VectorX>& q, const Eigen::Ref<const VectorX>& qd,
-              const Eigen::Ref<const VectorX>& tau_prev) noexcept override;
+              const Eigen::Ref<const VectorX>& tau_prev, double step) noexcept override;
   const VectorX& accelerationEstimate() const noexcept { return qdd_hat_; }
 
  private:
   DirtyDerivativeFilter ddf_;
   VectorX qdd_hat_;
+  VectorX qd_prev_;   // q̇_k-1: the DDF state advances over a step once its length is known
   MatrixX phi_prev_;  // [Φ(q, q̇, q̇, q̈̂) P_m, Φ_fric] at k-1 (n × N)
 };
 

@@ -3,6 +3,7 @@
 // Both are real-time: update/estimate are noexcept, work in place and never allocate.
 #include <Eigen/Core>
 #include <cassert>
+#include <cmath>
 
 #include "rclrc/spatial/spatial.hpp"
 
@@ -32,12 +33,20 @@ class LowPassFilter {
   /// temporary block expression).
   template <class S, class U>
   void update(Eigen::MatrixBase<S>& state, const Eigen::MatrixBase<U>& input) const noexcept {
-    assert(state.rows() == input.rows() && state.cols() == input.cols());
-    state += gain_ * (input - state);
+    blend(state, input, gain_);
   }
   template <class S, class U>
   void update(Eigen::MatrixBase<S>&& state, const Eigen::MatrixBase<U>& input) const noexcept {
-    update(state, input);
+    blend(state, input, gain_);
+  }
+
+  /// 1 - e^{-α Δt} for a step Δt other than the nominal one (irregular logs); gain() when Δt == dt().
+  double gainFor(double step) const noexcept { return step == dt_ ? gain_ : -std::expm1(-alpha_ * step); }
+  /// state ← state + g (input - state): the ZOH update over a step whose gain g = gainFor(Δt).
+  template <class S, class U>
+  static void blend(Eigen::MatrixBase<S>& state, const Eigen::MatrixBase<U>& input, double g) noexcept {
+    assert(state.rows() == input.rows() && state.cols() == input.cols());
+    state += g * (input - state);
   }
 
  private:
@@ -65,6 +74,8 @@ class DirtyDerivativeFilter {
   void estimate(const Eigen::Ref<const VectorX>& qd, Eigen::Ref<VectorX> out) const noexcept;
   /// z ← e^{-λ_d T} z + (1 - e^{-λ_d T}) q̇_k.
   void update(const Eigen::Ref<const VectorX>& qd) noexcept;
+  /// The same over a step Δt (> 0) other than T (irregular logs): z ← e^{-λ_d Δt} z + (1 - e^{-λ_d Δt}) q̇_k.
+  void update(const Eigen::Ref<const VectorX>& qd, double step) noexcept;
   /// z ← q̇_0, so that the first estimate is zero.
   void reset(const Eigen::Ref<const VectorX>& qd0) noexcept;
 
