@@ -5,6 +5,7 @@
 
 #include "rclrc/dynamics/dynamics.hpp"
 #include "rclrc/model/loaders.hpp"
+#include "log_commands.hpp"
 #include "rclrc/simulation/study.hpp"
 
 #include <cstdlib>
@@ -111,9 +112,13 @@ int main(int argc, char** argv) {
   rep->add_option("--candidates", cfg.candidates, "Task 1 candidates")->capture_default_str();
   rep->add_option("--csv-decimation", cfg.csv_decimation, "one CSV row every N steps")->capture_default_str();
   rep->add_flag("--no-plots", no_plots, "skip the matplotlib figures");
+  rclrc_cli::LogCommands logs;
+  rclrc_cli::addLogCommands(app, logs);
   CLI11_PARSE(app, argc, argv);
   try {
     if (*info) return runInfo(robot);
+    if (*logs.identify) return rclrc_cli::runIdentify(logs.args, loadRobot(logs.args.robot));
+    if (*logs.replay) return rclrc_cli::runReplay(logs.args, loadRobot(logs.args.robot));
     if (*rep) {
       cfg.controllers.clear();
       std::stringstream ss(controllers);

@@ -40,7 +40,8 @@ for name in ["rclrc", "clrc"]:
     with open(os.path.join(out, name + ".csv")) as f:
         rows = list(csv.reader(f))
     header = rows[0]
-    expect = (["t"] + ["q%d" % j for j in range(1, n + 1)] + ["q_d%d" % j for j in range(1, n + 1)] +
+    expect = (["t"] + ["q%d" % j for j in range(1, n + 1)] + ["qd%d" % j for j in range(1, n + 1)] +
+              ["q_d%d" % j for j in range(1, n + 1)] +
               ["e%d" % j for j in range(1, n + 1)] + ["tau%d" % j for j in range(1, n + 1)] +
               ["w_link_err", "w_fric_err", "sigma_e"])
     assert header == expect, header

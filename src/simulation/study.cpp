@@ -70,7 +70,7 @@ void runOne(const Model& plant, const Model& ctrl_model, const StudyTrajectory& 
   std::FILE* csv = std::fopen(csv_path.c_str(), "w");
   if (!csv) throw std::runtime_error(csv_path + ": cannot write");
   std::fprintf(csv, "t");
-  for (const char* p : {"q", "q_d", "e", "tau"})
+  for (const char* p : {"q", "qd", "q_d", "e", "tau"})
     for (int j = 1; j <= n; ++j) std::fprintf(csv, ",%s%d", p, j);
   std::fprintf(csv, ",w_link_err,w_fric_err,sigma_e\n");
   const long mark[3] = {std::lround(30.0 / ccfg.dt), std::lround(100.0 / ccfg.dt), steps - 1};
@@ -103,6 +103,7 @@ void runOne(const Model& plant, const Model& ctrl_model, const StudyTrajectory& 
     if (k % cfg.csv_decimation == 0) {
       std::fprintf(csv, "%.3f", t);
       for (int j = 0; j < n; ++j) std::fprintf(csv, ",%.9g", sim.q()[j]);
+      for (int j = 0; j < n; ++j) std::fprintf(csv, ",%.9g", sim.qd()[j]);
       for (int j = 0; j < n; ++j) std::fprintf(csv, ",%.9g", qd_[j]);
       for (int j = 0; j < n; ++j) std::fprintf(csv, ",%.6g", qd_[j] - sim.q()[j]);
       for (int j = 0; j < n; ++j) std::fprintf(csv, ",%.6g", cmd.tau[j]);
