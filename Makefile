@@ -3,7 +3,7 @@ BUILD ?= build
 JOBS ?= 2
 DEBIAN_PACKAGES = cmake make g++ pkg-config libeigen3-dev libyaml-cpp-dev liburdfdom-dev liburdfdom-headers-dev \
   libcli11-dev libgtest-dev libgmock-dev libbenchmark-dev pybind11-dev python3-dev python3-numpy \
-  python3-matplotlib python3-pytest python3-pykdl liborocos-kdl-dev libmujoco-dev
+  python3-matplotlib python3-yaml python3-pytest python3-pykdl liborocos-kdl-dev libmujoco-dev
 
 .PHONY: all deps configure build test reproduce bench install clean format
 

@@ -12,6 +12,7 @@
 
 #include "arg_check.hpp"
 #include "controller_bindings.hpp"
+#include "identification_bindings.hpp"
 #include "rclrc/dynamics/dynamics.hpp"
 #include "rclrc/model/loaders.hpp"
 #include "rclrc/regressors/base_parameters.hpp"
@@ -270,4 +271,5 @@ PYBIND11_MODULE(rclrc, m) {
         return "<rclrc.Robot '" + r.model().name + "' with " + std::to_string(r.dof()) + " joints>";
       });
   bindController(m, [](py::handle h) -> const rclrc::Model& { return h.cast<const Robot&>().model(); });
+  bindIdentification(m, [](py::handle h) -> const rclrc::Model& { return h.cast<const Robot&>().model(); });
 }

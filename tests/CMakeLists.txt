@@ -36,3 +36,12 @@ set_tests_properties(install_and_example PROPERTIES TIMEOUT 600 LABELS install)
 # A short run of the main job: CSV/JSON schema, figures, identity residuals.
 add_test(NAME reproduce_short COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/reproduce_test.py $<TARGET_FILE:rclrc_cli>)
 set_tests_properties(reproduce_short PROPERTIES TIMEOUT 600)
+
+# Identification from logs: on the study's own simulated log (always), and on the real Panda log (skipped by
+# ctest, exit 77, when ../shared/data/real/ or $RCLRC_REAL_LOG does not have it).
+add_test(NAME identify_sim COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/identify_sim_test.py
+  $<TARGET_FILE:rclrc_cli> ${PROJECT_BINARY_DIR}/python)
+set_tests_properties(identify_sim PROPERTIES TIMEOUT 600)
+add_test(NAME identify_real COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/identify_real_test.py
+  $<TARGET_FILE:rclrc_cli> ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR}/python)
+set_tests_properties(identify_real PROPERTIES TIMEOUT 600 SKIP_RETURN_CODE 77)

@@ -106,7 +106,7 @@ void runOne(const Model& plant, const Model& ctrl_model, const StudyTrajectory& 
       for (int j = 0; j < n; ++j) std::fprintf(csv, ",%.9g", sim.qd()[j]);
       for (int j = 0; j < n; ++j) std::fprintf(csv, ",%.9g", qd_[j]);
       for (int j = 0; j < n; ++j) std::fprintf(csv, ",%.6g", qd_[j] - sim.q()[j]);
-      for (int j = 0; j < n; ++j) std::fprintf(csv, ",%.6g", cmd.tau[j]);
+      for (int j = 0; j < n; ++j) std::fprintf(csv, ",%.9g", cmd.tau[j]);
       std::fprintf(csv, ",%.6g,%.6g,%.6g\n", el, ef, ctrl.memory().sigmaE());
     }
     if (!cmd.tau.allFinite() || !Wh.allFinite()) {
