@@ -16,7 +16,10 @@ def main(out):
     path = os.path.join(out, "validation.csv")
     with open(path) as f:
         header = f.readline().strip().split(",")
-    data = np.loadtxt(path, delimiter=",", skiprows=1, ndmin=2)
+        body = f.read()
+    # One parse of the whole body (np.loadtxt is several times slower on ~6k x 36 cells).
+    data = np.array(body.replace("\n", ",").rstrip(",").split(","), dtype=float).reshape(-1, len(header))
+    data = data[::4]  # 250 Hz is plenty for torques smoothed to ~30 Hz, and 4x faster to draw
     t = data[:, 0]
     n = sum(1 for h in header if h.startswith("tau"))
     methods = []
