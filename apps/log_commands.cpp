@@ -202,6 +202,8 @@ void addLogCommands(CLI::App& app, LogCommands& c) {
   c.identify->add_option("--method", a.methods, "comma-separated: af, ddf, idim")->capture_default_str();
   c.identify->add_option("--alpha", a.alpha, "filter bandwidth of af and ddf [rad/s]")->capture_default_str();
   c.identify->add_option("--lambda-d", a.id.lambda_d, "DDF bandwidth of ddf [rad/s]")->capture_default_str();
+  c.identify->add_option("--filter-order", a.id.filter_order, "af/ddf learning filter: 1 (L) or 2 (L^2)")
+      ->capture_default_str();
   c.identify->add_option("--ridge", a.id.ridge, "ridge weight toward the model file's parameters (relative to tr(Theta)/N)")
       ->capture_default_str();
   c.identify->add_option("--idim-decimation", a.id.idim_decimation, "idim keeps every N-th 1 kHz sample")
@@ -210,7 +212,7 @@ void addLogCommands(CLI::App& app, LogCommands& c) {
   common(c.replay);
   c.replay->add_option("--controller", a.controller, "rclrc or clrc (any adaptive kind)")->capture_default_str();
   c.replay->add_option("--config", a.config, "controller YAML (over the paper's defaults)");
-  c.replay->add_option("--alpha", a.alpha, "filter bandwidth (default: the controller's, 5)")
+  c.replay->add_option("--alpha", a.alpha, "filter bandwidth (default: the controller's, 10)")
       ->each([&a](const std::string&) { a.alpha_set = true; });
   c.replay->add_option("--csv-decimation", a.csv_decimation, "one replay.csv row every N periods")
       ->capture_default_str()
@@ -385,6 +387,7 @@ int runReplay(const LogCommandArgs& a, const rclrc::Model& loaded) {
   auto score = [&](const VectorX& W) { return W.size() ? scorer.score(W).rel_rms : std::numeric_limits<double>::quiet_NaN(); };
   rclrc::IdentificationOptions batch = p.id;
   batch.alpha = cfg.alpha;
+  batch.filter_order = cfg.filter_order;  // the controller's own filter
   const rclrc::IdentificationResult af = rclrc::identify(model, p.bp, p.log, rclrc::IdentificationMethod::Af, batch);
   const double s5 = score(r.W_5), s10 = score(r.W_10), se = score(r.W_end), saf = scorer.score(af.W).rel_rms;
   std::printf("replay %s (alpha %g): validation relative RMS %s at +5 s, %s at +10 s, %s at the end (%.3f s); batch af "
@@ -393,6 +396,7 @@ int runReplay(const LogCommandArgs& a, const rclrc::Model& loaded) {
               saf, se / saf, static_cast<long long>(r.selections), r.wall_s);
   std::ostringstream js;
   js << "{\"controller\": \"" << rclrc::toString(cfg.kind) << "\", \"alpha\": " << num(cfg.alpha)
+     << ", \"filter_order\": " << cfg.filter_order
      << ", \"log\": " << jsonString(std::filesystem::path(p.log.source).filename().string()) << ",\n " << splitJson(p)
      << ", \"tau_hold\": \"" << rclrc::toString(p.id.tau_hold) << "\",\n \"validation_rel_rms\": {\"5\": " << num(s5)
      << ", \"10\": " << num(s10) << ", \"end\": " << num(se) << "}, \"batch_af_validation_rel_rms\": " << num(saf)

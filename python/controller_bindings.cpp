@@ -129,6 +129,8 @@ class PyController {
         c.iterations_per_step = toInt(value, key, 0);
       else if (key == "max_iterations")
         c.max_iterations = toInt(value, key);
+      else if (key == "filter_order")
+        c.filter_order = toInt(value, key);
       else if (key == "explicit_update")
         c.explicit_update = value.cast<bool>();
       else if (key == "base_parameters") {
@@ -196,11 +198,12 @@ void bindController(py::module_& m, ModelGetter model_of) {
   g_model_of = model_of;
   py::class_<PyController>(
       m, "Controller",
-      "Adaptive controller (rclrc, clrc, slotine_li or carc) of one robot, paper defaults\n"
-      "(alpha = 5, tau_d = 30 s, Lambda = 10, Gamma = 0.2, kappa = 1, lambda_d = 50).\n"
+      "Adaptive controller (rclrc, clrc, slotine_li or carc) of one robot: the paper's gains (tau_d = 30 s,\n"
+      "Lambda = 10, Gamma = 0.2, kappa = 1, lambda_d = 50) with the noise-robust learning filter L^2 at\n"
+      "alpha = 10 (filter_order=1, alpha=5 give the paper's L at alpha = 5).\n"
       "Gains: alpha, tau_d, kappa, lambda_d, sigma, accept_min_speed, selection_margin (numbers);\n"
       "Lambda, K_c (number or n); Gamma (number, N or N x N); W0 (N); check_every, block_steps,\n"
-      "spread_steps, iterations_per_step, max_iterations (int); explicit_update (bool);\n"
+      "spread_steps, iterations_per_step, max_iterations, filter_order (int); explicit_update (bool);\n"
       "base_parameters ('rpna' or 'qr'). Bad gains raise ValueError naming the field.")
       .def(py::init(&PyController::make), py::arg("robot"), py::arg("kind") = "rclrc", py::arg("dt") = 1e-3)
       .def_static(

@@ -59,14 +59,15 @@ ident = open(os.path.join(out, "identified.yaml")).read()
 assert "methods:" in ident and "  af:" in ident and "base_parameters:" in ident and "friction:" in ident
 assert not [f for f in os.listdir(out) if ".tmp" in f]  # no temporary file left
 
-# replay: rclrc's online learner over the training range (alpha 5, the paper's gains) vs batch af at alpha 5.
+# replay: rclrc's online learner over the training range (default config: L^2 at alpha 10) vs batch af with the
+# same filter.
 outs = []
 for i in range(2):
     o = tempfile.mkdtemp(prefix="rclrc_replay_real_")
     run("replay", log, "--robot", "panda", "--controller", "rclrc", "--out", o)
     outs.append(o)
 r = json.load(open(os.path.join(outs[0], "replay.json")))
-assert r["controller"] == "rclrc" and r["alpha"] == 5
+assert r["controller"] == "rclrc" and r["alpha"] == 10 and r["filter_order"] == 2
 v = r["validation_rel_rms"]
 assert set(v) == {"5", "10", "end"}
 print(f"replay: {v}, batch af {r['batch_af_validation_rel_rms']:.4f}")

@@ -313,6 +313,54 @@ TEST(Identification, AfRecoversThePlantFromANoiseFreeSimulatedLog) {
   EXPECT_LT(rr.W.norm(), 0.5 * W.norm());
 }
 
+TEST(SecondOrderFilter, KeepsTheIdentityAndRemovesMostOfTheNoiseBias) {
+  const Model plant = smoothPanda();
+  const BaseParameters bp = computeBaseParameters(plant);
+  const VectorX W = trueW(plant, bp);
+  const int m = bp.m, n = plant.dof();
+  const JointLog clean = simulatedLog(plant, 20.0, 0.0);
+  // L² = L applied to the first stage's outputs: its residual is a running convex combination of the first
+  // stage's, so it can only be smaller.
+  AccelerationFreeFilteredRegressor f1(plant, bp, 5.0, 1e-3);
+  SecondOrderFilteredRegressor f2(std::make_unique<AccelerationFreeFilteredRegressor>(plant, bp, 5.0, 1e-3), plant,
+                                  bp, 5.0, 1e-3);
+  double r1 = 0, r2 = 0;
+  for (int k = 0; k < clean.samples(); ++k) {
+    const VectorX q = clean.q.row(k).transpose(), qd = clean.qd.row(k).transpose();
+    const VectorX tau = clean.tau.row(k > 0 ? k - 1 : 0).transpose();
+    f1.update(q, qd, tau);
+    f2.update(q, qd, tau);
+    EXPECT_EQ(f2.firstStage().phiF(), f1.phiF());
+    r1 = std::max(r1, (f1.phiF() * W - f1.tauF()).cwiseAbs().maxCoeff());
+    r2 = std::max(r2, (f2.phiF() * W - f2.tauF()).cwiseAbs().maxCoeff());
+  }
+  EXPECT_LT(r1, 2e-3);
+  EXPECT_LE(r2, r1 + 1e-12);
+  // White q̇ noise (σ = 1e-2 rad/s) biases the batch estimate through α_d Φ1(q, q̇ + noise) (errors in
+  // variables); L² cuts it (issue #10's prototype: 2.4e-2 -> 1.6e-3 link). Averaged over three seeds.
+  IdentificationOptions o;
+  o.alpha = 5.0;
+  o.tau_hold = TorqueHold::Previous;
+  double e1 = 0, e2 = 0, f1e = 0, f2e = 0;
+  for (unsigned seed = 1; seed <= 3; ++seed) {
+    JointLog noisy = clean;
+    std::mt19937 rng(seed);
+    std::normal_distribution<double> noise(0.0, 1e-2);
+    for (int k = 0; k < noisy.samples(); ++k)
+      for (int j = 0; j < n; ++j) noisy.qd(k, j) += noise(rng);
+    o.filter_order = 1;
+    const VectorX w1 = identify(plant, bp, noisy, IdentificationMethod::Af, o).W;
+    o.filter_order = 2;
+    const VectorX w2 = identify(plant, bp, noisy, IdentificationMethod::Af, o).W;
+    e1 += relErr(w1.head(m), W.head(m)) / 3, e2 += relErr(w2.head(m), W.head(m)) / 3;
+    f1e += relErr(w1.tail(3 * n), W.tail(3 * n)) / 3, f2e += relErr(w2.tail(3 * n), W.tail(3 * n)) / 3;
+  }
+  std::printf("q̇ noise 1e-2, batch af at alpha 5: L link %.3g friction %.3g; L^2 link %.3g friction %.3g\n", e1, f1e, e2,
+              f2e);
+  EXPECT_LT(e2, e1 / 3.0);
+  EXPECT_LT(f2e, f1e);
+}
+
 TEST(Identification, ReplayConvergesToTheSameAndIsDeterministic) {
   const Model plant = smoothPanda();
   const BaseParameters bp = computeBaseParameters(plant);

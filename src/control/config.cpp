@@ -71,6 +71,7 @@ void ControllerConfig::validate(int n, int N) const {
   if (spread_steps < 1) bad("spread_steps", "must be >= 1");
   if (iterations_per_step < 0) bad("iterations_per_step", "must be >= 0");
   if (max_iterations < 1) bad("max_iterations", "must be >= 1");
+  if (filter_order != 1 && filter_order != 2) bad("filter_order", "must be 1 or 2");
   if (tau_d < dt * block_steps) bad("tau_d", "must cover at least one block (block_steps * dt)");
   auto vec = [&](const VectorX& v, const char* field, int size) {
     if (v.size() != size)
@@ -150,7 +151,8 @@ ControllerConfig parseControllerConfig(const std::string& text, const Model& mod
                                    "selection_margin",
                                    "spread_steps",
                                    "iterations_per_step",
-                                   "max_iterations"};
+                                   "max_iterations",
+                                   "filter_order"};
   for (const auto& kv : root) {
     const std::string key = kv.first.as<std::string>();
     if (!keys.count(key)) throw LoadError(src + ": " + key + ": unknown key");
@@ -174,7 +176,8 @@ ControllerConfig parseControllerConfig(const std::string& text, const Model& mod
                               {"check_every", &c.check_every, 1},
                               {"spread_steps", &c.spread_steps, 1},
                               {"iterations_per_step", &c.iterations_per_step, 0},
-                              {"max_iterations", &c.max_iterations, 1}})
+                              {"max_iterations", &c.max_iterations, 1},
+                              {"filter_order", &c.filter_order, 1}})
     if (root[key]) {
       const double x = number(root[key], src, key);
       if (x != std::floor(x) || x < lo || x > 1e9)

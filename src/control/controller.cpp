@@ -62,6 +62,8 @@ AdaptiveController::AdaptiveController(const Model& model, const ControllerConfi
     filt_ = std::make_unique<DdfFilteredRegressor>(model_, bp_, cfg_.alpha, cfg_.lambda_d, cfg_.dt);
   else
     filt_ = std::make_unique<AccelerationFreeFilteredRegressor>(model_, bp_, cfg_.alpha, cfg_.dt);
+  if (cfg_.filter_order == 2)
+    filt_ = std::make_unique<SecondOrderFilteredRegressor>(std::move(filt_), model_, bp_, cfg_.alpha, cfg_.dt);
   W_ = cfg_.W0;
   rhs_ = xi_ = tmpN_ = b_e_ = pending_b_ = VectorX::Zero(N_);
   Y_ = MatrixX::Zero(n_, N_);

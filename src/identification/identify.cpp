@@ -51,6 +51,7 @@ bool finitePositive(double v) { return std::isfinite(v) && v > 0.0; }
 void IdentificationOptions::check() const {
   require(finitePositive(alpha), "alpha: must be positive and finite");
   require(finitePositive(lambda_d), "lambda_d: must be positive and finite");
+  require(filter_order == 1 || filter_order == 2, "filter_order: must be 1 or 2");
   require(std::isfinite(skip) && skip >= 0.0, "skip: must be >= 0 and finite");
   for (const auto& [name, r] : {std::pair<const char*, const double*>{"train", train}, {"validate", validate}})
     require(std::isfinite(r[0]) && std::isfinite(r[1]) && r[0] >= 0.0 && r[1] <= 1.0 && r[0] < r[1],
@@ -122,6 +123,8 @@ void filteredLeastSquares(const Model& model, const BaseParameters& bp, const Jo
     f = std::make_unique<AccelerationFreeFilteredRegressor>(model, bp, o.alpha, nominal);
   else
     f = std::make_unique<DdfFilteredRegressor>(model, bp, o.alpha, o.lambda_d, nominal);
+  if (o.filter_order == 2)
+    f = std::make_unique<SecondOrderFilteredRegressor>(std::move(f), model, bp, o.alpha, nominal);
   const int n = model.dof();
   VectorX q(n), qd(n), tau(n);
   used = 0;

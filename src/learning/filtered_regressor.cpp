@@ -94,4 +94,28 @@ void DdfFilteredRegressor::update(const Eigen::Ref<const VectorX>& q, const Eige
   initialized_ = true;
 }
 
+SecondOrderFilteredRegressor::SecondOrderFilteredRegressor(std::unique_ptr<FilteredRegressorBase> first,
+                                                           const Model& model, const BaseParameters& bp,
+                                                           double alpha, double dt)
+    : FilteredRegressorBase(model, bp, alpha, dt), first_(std::move(first)) {}
+
+void SecondOrderFilteredRegressor::update(const Eigen::Ref<const VectorX>& q, const Eigen::Ref<const VectorX>& qd,
+                                          const Eigen::Ref<const VectorX>& tau_prev, double step) noexcept {
+  first_->update(q, qd, tau_prev, step);
+  if (!initialized_) {  // the first stage starts at Φ_f⁽¹⁾ = 0, τ_f⁽¹⁾ = 0 (up to the E1/E2 term): so does this one
+    phi_f_ = first_->phiF();
+    tau_f_ = first_->tauF();
+    initialized_ = true;
+    return;
+  }
+  const double g = lpf_.gainFor(step);
+  LowPassFilter::blend(phi_f_, first_->phiF(), g);
+  LowPassFilter::blend(tau_f_, first_->tauF(), g);
+}
+
+void SecondOrderFilteredRegressor::reset() noexcept {
+  first_->reset();
+  initialized_ = false;
+}
+
 }  // namespace rclrc

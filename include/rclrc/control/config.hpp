@@ -1,7 +1,9 @@
 #pragma once
 // Controller gains and options (YAML schema in README "Controller configuration"). Defaults are the paper's
-// simulation settings (section VI): α = 5, τ_d = 30 s, Λ = 10 I, Γ = 0.2 I, κ = 1,
-// K_c = diag(20,20,20,20,8,8,5) on a 7-joint robot (20 per joint otherwise), λ_d = 50, T = 1 ms, Ŵ(0) = 0.
+// simulation settings (section VI) — τ_d = 30 s, Λ = 10 I, Γ = 0.2 I, κ = 1, K_c = diag(20,20,20,20,8,8,5) on a
+// 7-joint robot (20 per joint otherwise), λ_d = 50, T = 1 ms, Ŵ(0) = 0 — except the learning filter: L² at
+// α = 10 instead of the paper's L at α = 5, chosen on measurements of q̇ noise (README, Robustness);
+// filter_order = 1 with alpha = 5 is the paper's exactly.
 #include <string>
 
 #include "rclrc/model/model.hpp"
@@ -19,7 +21,10 @@ ControllerKind controllerKindFromString(const std::string& name);
 struct ControllerConfig {
   ControllerKind kind = ControllerKind::Rclrc;
   double dt = 1e-3;                ///< control period T [s]
-  double alpha = 5.0;              ///< filter L(s) = α/(s+α) [rad/s]
+  double alpha = 10.0;             ///< filter L(s) = α/(s+α) [rad/s] (the paper: 5, with filter_order 1)
+  /// Relative degree of the learning filter: 1 = L (the paper's), 2 = L² (SecondOrderFilteredRegressor;
+  /// robust to q̇ noise, README Robustness).
+  int filter_order = 2;
   double tau_d = 30.0;             ///< excitation window [s]
   VectorX Lambda;                  ///< Λ (n), sliding-surface gains [1/s]
   MatrixX Gamma;                   ///< Γ (N × N, SPD), learning rates

@@ -37,6 +37,7 @@ TorqueHold torqueHoldFromString(const std::string& name);
 struct IdentificationOptions {
   double alpha = 50.0;     ///< af/ddf filter bandwidth [rad/s]
   double lambda_d = 50.0;  ///< ddf bandwidth [rad/s]
+  int filter_order = 1;    ///< af/ddf filter L (1) or L² (2, SecondOrderFilteredRegressor, as the controllers)
   double skip = 2.0;       ///< start-up left out of both ranges [s]
   /// Training and validation ranges as fractions [a, b) of the log after the skip.
   double train[2] = {0.0, 0.7}, validate[2] = {0.7, 1.0};

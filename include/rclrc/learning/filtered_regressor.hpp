@@ -16,6 +16,8 @@
 // log, which then gives the uniform filter bit for bit).
 //
 // DDF baseline (CLRC): q̈̂ = λ_d s/(s+λ_d)[q̇] and Φ_f = L[[Φ(q, q̇, q̇, q̈̂) P_m, Φ_fric]] (ZOH, like τ).
+#include <memory>
+
 #include "rclrc/learning/filters.hpp"
 #include "rclrc/regressors/base_parameters.hpp"
 #include "rclrc/regressors/regressors.hpp"
@@ -82,6 +84,26 @@ class DdfFilteredRegressor final : public FilteredRegressorBase {
   VectorX qdd_hat_;
   VectorX qd_prev_;   // q̇_k-1: the DDF state advances over a step once its length is known
   MatrixX phi_prev_;  // [Φ(q, q̇, q̇, q̈̂) P_m, Φ_fric] at k-1 (n × N)
+};
+
+/// Relative degree 2 (issue #10, noise): Φ_f = L[Φ_f⁽¹⁾], τ_f = L[τ_f⁽¹⁾] — a second first-order stage over any
+/// filtered regressor (its own lpf, the same α). Since L is linear, Φ_f⁽¹⁾W = τ_f⁽¹⁾ gives Φ_f W = τ_f exactly, and
+/// the acceleration-free regressor then has the continuous form L²[ṗ] = α(L[p] − L²[p]) (s L² = α(L − L²)): the
+/// raw q̇ of the current sample enters with weight α_d (1−β) ≈ α²T instead of α_d ≈ α, which removes most of the
+/// errors-in-variables bias of q̇ noise in Θ (README, Robustness). The price: more lag, a smaller λ_min(Θ).
+class SecondOrderFilteredRegressor final : public FilteredRegressorBase {
+ public:
+  /// Takes ownership of the first stage, which must have been built with the same model, bp, alpha and dt.
+  SecondOrderFilteredRegressor(std::unique_ptr<FilteredRegressorBase> first, const Model& model,
+                               const BaseParameters& bp, double alpha, double dt);
+  using FilteredRegressorBase::update;
+  void update(const Eigen::Ref<const VectorX>& q, const Eigen::Ref<const VectorX>& qd,
+              const Eigen::Ref<const VectorX>& tau_prev, double step) noexcept override;
+  void reset() noexcept override;
+  const FilteredRegressorBase& firstStage() const noexcept { return *first_; }
+
+ private:
+  std::unique_ptr<FilteredRegressorBase> first_;
 };
 
 }  // namespace rclrc
