@@ -111,6 +111,9 @@ int main(int argc, char** argv) {
   rep->add_option("--noise-q", cfg.noise_q, "std dev of position measurement noise [rad]");
   rep->add_option("--candidates", cfg.candidates, "Task 1 candidates")->capture_default_str();
   rep->add_option("--csv-decimation", cfg.csv_decimation, "one CSV row every N steps")->capture_default_str();
+  rep->add_option("--tau-scale", cfg.tau_scale, "the controllers' torque limits: the model's tau_max times S")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
   rep->add_flag("--no-plots", no_plots, "skip the matplotlib figures");
   rclrc_cli::LogCommands logs;
   rclrc_cli::addLogCommands(app, logs);

@@ -131,6 +131,10 @@ class PyController {
         c.max_iterations = toInt(value, key);
       else if (key == "filter_order")
         c.filter_order = toInt(value, key);
+      else if (key == "saturate")
+        c.saturate = value.cast<bool>();
+      else if (key == "torque_rate_limit")
+        c.torque_rate_limit = scalarOrVector(value, key, n);
       else if (key == "explicit_update")
         c.explicit_update = value.cast<bool>();
       else if (key == "base_parameters") {
@@ -174,6 +178,7 @@ class PyController {
   }
 
   const rclrc::AdaptiveController& c() const { return *ctrl_; }
+  const rclrc::Command& command() const { return cmd_; }
   void reset() { ctrl_->reset(); }
   rclrc::VectorX leastSquares() const {
     rclrc::VectorX out(ctrl_->numParameters());
@@ -203,7 +208,8 @@ void bindController(py::module_& m, ModelGetter model_of) {
       "alpha = 10 (filter_order=1, alpha=5 give the paper's L at alpha = 5).\n"
       "Gains: alpha, tau_d, kappa, lambda_d, sigma, accept_min_speed, selection_margin (numbers);\n"
       "Lambda, K_c (number or n); Gamma (number, N or N x N); W0 (N); check_every, block_steps,\n"
-      "spread_steps, iterations_per_step, max_iterations, filter_order (int); explicit_update (bool);\n"
+      "spread_steps, iterations_per_step, max_iterations, filter_order (int); explicit_update, saturate (bool);\n"
+      "torque_rate_limit (number or n, N m/s);\n"
       "base_parameters ('rpna' or 'qr'). Bad gains raise ValueError naming the field.")
       .def(py::init(&PyController::make), py::arg("robot"), py::arg("kind") = "rclrc", py::arg("dt") = 1e-3)
       .def_static(
@@ -223,6 +229,12 @@ void bindController(py::module_& m, ModelGetter model_of) {
           "m", [](const PyController& p) { return p.c().baseParameters().m; }, "Number of base parameters.")
       .def_property_readonly("base_parameter_names",
                              [](const PyController& p) { return p.c().baseParameters().names; })
+      .def_property_readonly(
+          "saturated", [](const PyController& p) { return p.command().saturated; },
+          "Joints whose last command was clamped to +-tau_max (the applied torque is the clamped one).")
+      .def_property_readonly(
+          "rate_limited", [](const PyController& p) { return p.command().rate_limited; },
+          "Joints whose last command change was cut by torque_rate_limit.")
       .def_property_readonly(
           "estimate", [](const PyController& p) { return rclrc::VectorX(p.c().estimate()); },
           "Estimate [P_p W_link; f_v; f_c; f_o] (N).")

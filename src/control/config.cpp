@@ -72,6 +72,7 @@ void ControllerConfig::validate(int n, int N) const {
   if (iterations_per_step < 0) bad("iterations_per_step", "must be >= 0");
   if (max_iterations < 1) bad("max_iterations", "must be >= 1");
   if (filter_order != 1 && filter_order != 2) bad("filter_order", "must be 1 or 2");
+
   if (tau_d < dt * block_steps) bad("tau_d", "must cover at least one block (block_steps * dt)");
   auto vec = [&](const VectorX& v, const char* field, int size) {
     if (v.size() != size)
@@ -82,6 +83,7 @@ void ControllerConfig::validate(int n, int N) const {
   };
   vec(Lambda, "Lambda", n);
   vec(K_c, "K_c", n);
+  if (torque_rate_limit.size() != 0) vec(torque_rate_limit, "torque_rate_limit", n);
   if (Gamma.rows() != N || Gamma.cols() != N)
     bad("Gamma", "expected " + std::to_string(N) + " x " + std::to_string(N) + ", got " +
                      std::to_string(Gamma.rows()) + " x " + std::to_string(Gamma.cols()));
@@ -152,7 +154,9 @@ ControllerConfig parseControllerConfig(const std::string& text, const Model& mod
                                    "spread_steps",
                                    "iterations_per_step",
                                    "max_iterations",
-                                   "filter_order"};
+                                   "filter_order",
+                                   "saturate",
+                                   "torque_rate_limit"};
   for (const auto& kv : root) {
     const std::string key = kv.first.as<std::string>();
     if (!keys.count(key)) throw LoadError(src + ": " + key + ": unknown key");
@@ -187,6 +191,12 @@ ControllerConfig parseControllerConfig(const std::string& text, const Model& mod
   if (root["Lambda"]) c.Lambda = perJoint(root["Lambda"], n, src, "Lambda");
   if (root["K_c"]) c.K_c = perJoint(root["K_c"], n, src, "K_c");
   if (root["W0"]) c.W0 = perJoint(root["W0"], N, src, "W0");
+  if (root["torque_rate_limit"]) c.torque_rate_limit = perJoint(root["torque_rate_limit"], n, src, "torque_rate_limit");
+  if (const YAML::Node sat = root["saturate"]) {
+    if (!sat.IsScalar() || (sat.Scalar() != "true" && sat.Scalar() != "false"))
+      throw LoadError(src + ": saturate: expected true or false");
+    c.saturate = sat.Scalar() == "true";
+  }
   if (const YAML::Node g = root["Gamma"]) {
     if (g.IsScalar()) {
       c.Gamma = number(g, src, "Gamma") * MatrixX::Identity(N, N);

@@ -27,6 +27,24 @@ Status validateInput(int n, const Measurement& meas, const Reference& ref, const
   return Status::Ok;
 }
 
+void applyActuatorLimits(const Model& model, const ControllerConfig& c, const VectorX& tau_prev, VectorX& tau,
+                         int& saturated, int& rate_limited) noexcept {
+  saturated = rate_limited = 0;
+  const Eigen::Index n = tau.size();
+  if (c.saturate && model.limits.hasTorque())
+    for (Eigen::Index j = 0; j < n; ++j) {
+      const double lim = model.limits.tau_max[j];
+      if (tau[j] > lim) tau[j] = lim, ++saturated;
+      else if (tau[j] < -lim) tau[j] = -lim, ++saturated;
+    }
+  if (c.torque_rate_limit.size() == n)
+    for (Eigen::Index j = 0; j < n; ++j) {
+      const double step = c.torque_rate_limit[j] * c.dt, d = tau[j] - tau_prev[j];
+      if (d > step) tau[j] = tau_prev[j] + step, ++rate_limited;
+      else if (d < -step) tau[j] = tau_prev[j] - step, ++rate_limited;
+    }
+}
+
 namespace {
 ExcitationMemory::Options memoryOptions(const ControllerConfig& c) {
   ExcitationMemory::Options o;
@@ -120,7 +138,8 @@ Status AdaptiveController::step(const Measurement& meas, const Reference& ref, C
   tau_ = cfg_.K_c.cwiseProduct(es_);
   tau_.noalias() += Y_ * W_;
   tmpN_.noalias() = Y_.transpose() * es_;  // Φᵀ e_s
-  adapt(meas, tau_prev_);
+  adapt(meas, tau_prev_);  // learns from the torque applied over the last period: the limited command
+  applyActuatorLimits(model_, cfg_, tau_prev_, tau_, cmd.saturated, cmd.rate_limited);
   tau_prev_ = tau_;
   cmd.tau = tau_;
   return Status::Ok;
@@ -248,6 +267,7 @@ Status ModelBasedController::step(const Measurement& meas, const Reference& ref,
     a_ = ref.qdd_d + 2.0 * L.cwiseProduct(ed_) + L.cwiseProduct(L).cwiseProduct(e_);
     cmd.tau = inverseDynamics(model_, data_, meas.q, meas.qd, a_);
   }
+  applyActuatorLimits(model_, cfg_, tau_prev_, cmd.tau, cmd.saturated, cmd.rate_limited);
   tau_prev_ = cmd.tau;
   return Status::Ok;
 }

@@ -88,6 +88,7 @@ void runOne(const Model& plant, const Model& ctrl_model, const StudyTrajectory& 
       res.finite = false;
       break;
     }
+    if (cmd.saturated) ++res.saturated_steps;
     const double e = (qd_ - sim.q()).norm();
     if (t <= t1_end) s1 += e * e, ++c1;
     if (t >= t2_start) s2 += e * e, ++c2, emax2 = std::max(emax2, e);
@@ -154,8 +155,9 @@ void writeSummary(const StudyResult& r, const std::string& path) {
                  c.task1_rms_error, c.task2_rms_error, c.task2_max_error);
     std::fprintf(f, "\"identity_residual_max\": %.6g, \"sigma_e\": %.6g, \"ls_link_error_rel\": %.6g,\n   ",
                  c.identity_residual_max, c.sigma_e, c.ls_link_error_rel);
-    std::fprintf(f, "\"step_us_median\": %.3f, \"step_us_p99\": %.3f, \"wall_s\": %.3f, \"finite\": %s}",
-                 c.step_us_median, c.step_us_p99, c.wall_s, c.finite ? "true" : "false");
+    std::fprintf(f, "\"step_us_median\": %.3f, \"step_us_p99\": %.3f, \"wall_s\": %.3f, \"saturated_steps\": %ld, "
+                 "\"finite\": %s}",
+                 c.step_us_median, c.step_us_p99, c.wall_s, c.saturated_steps, c.finite ? "true" : "false");
   }
   std::fprintf(f, "}}\n");
   std::fclose(f);
@@ -172,6 +174,11 @@ StudyResult runStudy(const Model& robot, const StudyConfig& cfg, const std::stri
   if (cfg.coulomb_smoothing > 0.0) plant.friction.smoothing.setConstant(cfg.coulomb_smoothing);
   Model ctrl_model = plant;
   if (cfg.regressor_exact_sign) ctrl_model.friction.smoothing.setZero();
+  if (cfg.tau_scale != 1.0) {  // saturation study: the controllers clamp their commands to scaled limits
+    if (!(cfg.tau_scale > 0.0) || !std::isfinite(cfg.tau_scale)) throw std::invalid_argument("tau_scale must be > 0");
+    if (!ctrl_model.limits.hasTorque()) throw std::invalid_argument("tau_scale: the model has no torque limits");
+    ctrl_model.limits.tau_max *= cfg.tau_scale;
+  }
   const BaseParameters bp = computeBaseParameters(ctrl_model);
   const int n = robot.dof(), N = bp.m + 3 * n;
 

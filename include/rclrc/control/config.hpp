@@ -46,6 +46,12 @@ struct ControllerConfig {
   /// convergence happens early in the window filling, when λ_min jumps far above σ_e; 50 (25 steps at 2 per
   /// step) avoids most fallbacks there (README, Speed).
   int max_iterations = 50;
+  /// Actuator limits, applied to every command as the last step (the libfranka/ros2_control place): clamp to
+  /// the model's tau_max when it has torque limits (on by default), then an optional rate limit
+  /// |τ_k − τ_k−1| ≤ torque_rate_limit·T per joint (empty: off; the Panda's is 1000 N m/s). The learning uses the
+  /// limited torque, which is the one applied (Command reports what was limited).
+  bool saturate = true;
+  VectorX torque_rate_limit;  ///< [N m/s] (n), empty = no rate limit
   /// Explicit Euler law (diverges with the paper's gains; for comparison only).
   bool explicit_update = false;
   VectorX W0;  ///< initial estimate Ŵ(0) (N), zeros by default

@@ -36,8 +36,15 @@ struct Reference {
 };
 struct Command {
   explicit Command(int n) : tau(VectorX::Zero(n)) {}
-  VectorX tau;  ///< joint torques to apply over the next period (n)
+  VectorX tau;           ///< joint torques to apply over the next period (n), within the actuator limits
+  int saturated = 0;     ///< joints whose command was clamped to ±tau_max in this step
+  int rate_limited = 0;  ///< joints whose command change was cut by the torque-rate limit in this step
 };
+
+/// The actuator limits of ControllerConfig (saturate, torque_rate_limit) applied in place to tau, given the
+/// previous applied command; sets cmd-style counters. noexcept, no allocation.
+void applyActuatorLimits(const Model& model, const ControllerConfig& config, const VectorX& tau_prev, VectorX& tau,
+                         int& saturated, int& rate_limited) noexcept;
 
 class Controller {
  public:

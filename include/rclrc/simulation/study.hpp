@@ -22,6 +22,7 @@ struct StudyConfig {
   int candidates = 200;            ///< Task 1 candidates
   int csv_decimation = 10;         ///< one CSV row every this many control steps
   std::string config_path;         ///< optional controller YAML (over the paper's defaults)
+  double tau_scale = 1.0;          ///< the controllers' torque limits are the model's tau_max times this
   bool progress = false;           ///< progress bar on stderr
 };
 
@@ -35,6 +36,7 @@ struct ControllerResult {
   double ls_link_error_rel = 0;      ///< ‖P(Θ_e⁻¹N_e) − W‖/‖W‖, link part (the data floor, NOTES §10)
   double step_us_median = 0, step_us_p99 = 0;
   double wall_s = 0;
+  long saturated_steps = 0;          ///< control steps in which the command was clamped to ±tau_max
   bool finite = true;
 };
 
