@@ -6,6 +6,7 @@
 #include "rclrc/dynamics/dynamics.hpp"
 #include "rclrc/model/loaders.hpp"
 #include "log_commands.hpp"
+#include "sweep.hpp"
 #include "rclrc/simulation/study.hpp"
 
 #include <cstdlib>
@@ -114,11 +115,14 @@ int main(int argc, char** argv) {
   rep->add_flag("--no-plots", no_plots, "skip the matplotlib figures");
   rclrc_cli::LogCommands logs;
   rclrc_cli::addLogCommands(app, logs);
+  rclrc_cli::SweepCommand sweep;
+  rclrc_cli::addSweepCommand(app, sweep);
   CLI11_PARSE(app, argc, argv);
   try {
     if (*info) return runInfo(robot);
     if (*logs.identify) return rclrc_cli::runIdentify(logs.args, loadRobot(logs.args.robot));
     if (*logs.replay) return rclrc_cli::runReplay(logs.args, loadRobot(logs.args.robot));
+    if (*sweep.sweep) return rclrc_cli::runSweep(sweep.args, argv[0]);
     if (*rep) {
       cfg.controllers.clear();
       std::stringstream ss(controllers);
