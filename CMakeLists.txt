@@ -78,7 +78,7 @@ endif()
 # Install: headers, library, exported package (find_package(rclrc) -> rclrc::rclrc), models.
 install(DIRECTORY include/rclrc DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 install(FILES models/panda.yaml DESTINATION ${CMAKE_INSTALL_DATADIR}/rclrc/models)
-install(PROGRAMS scripts/plot_study.py scripts/plot_identify.py DESTINATION ${CMAKE_INSTALL_DATADIR}/rclrc)
+install(PROGRAMS scripts/plot_study.py scripts/plot_identify.py scripts/plot_sweep.py DESTINATION ${CMAKE_INSTALL_DATADIR}/rclrc)
 install(TARGETS rclrc EXPORT rclrcTargets
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
