@@ -37,6 +37,10 @@ set_tests_properties(install_and_example PROPERTIES TIMEOUT 600 LABELS install)
 add_test(NAME reproduce_short COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/reproduce_test.py $<TARGET_FILE:rclrc_cli>)
 set_tests_properties(reproduce_short PROPERTIES TIMEOUT 600)
 
+# `rclrc sweep` on a tiny grid: job list, table schema and values, a failing run as a row, grid errors, figure.
+add_test(NAME sweep_tiny COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/sweep_test.py $<TARGET_FILE:rclrc_cli>)
+set_tests_properties(sweep_tiny PROPERTIES TIMEOUT 300)
+
 # Identification from logs: on the study's own simulated log (always), and on the real Panda log (skipped by
 # ctest, exit 77, when ../shared/data/real/ or $RCLRC_REAL_LOG does not have it).
 add_test(NAME identify_sim COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/identify_sim_test.py
