@@ -1,0 +1,4 @@
+# q̇ measurement noise, default configuration (L² at α = 10), five seeds each (README, Robustness).
+# rclrc sweep docs/robustness/noise.yaml --out OUT
+args: ["--duration", "150", "--controllers", "rclrc,clrc"]
+vary: {"--noise-qd": [0, 0.001, 0.01], "--seed": [1, 2, 3, 4, 5]}
