@@ -112,6 +112,12 @@ int main(int argc, char** argv) {
   rep->add_option("--noise-q", cfg.noise_q, "std dev of position measurement noise [rad]");
   rep->add_option("--candidates", cfg.candidates, "Task 1 candidates")->capture_default_str();
   rep->add_option("--csv-decimation", cfg.csv_decimation, "one CSV row every N steps")->capture_default_str();
+  rep->add_option("--stribeck", cfg.stribeck_ratio,
+                  "plant only: Stribeck peak f_s = S f_c (S > 1; the controllers' friction stays linear)")
+      ->check(CLI::PositiveNumber);
+  rep->add_option("--stribeck-velocity", cfg.stribeck_velocity, "Stribeck velocity v_s [rad/s]")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
   rep->add_option("--tau-scale", cfg.tau_scale, "the controllers' torque limits: the model's tau_max times S")
       ->capture_default_str()
       ->check(CLI::PositiveNumber);

@@ -91,9 +91,7 @@ const VectorX& rnea(const Model& model, Data& data, const VecIn& q, const VecIn&
 
 const VectorX& frictionTorque(const Model& model, Data& data, const VecIn& qd) {
   assert(qd.size() == data.n);
-  const FrictionModel& fr = model.friction;
-  for (int j = 0; j < data.n; ++j)
-    data.friction[j] = fr.viscous[j] * qd[j] + fr.coulomb[j] * model.coulombShape(j, qd[j]) + fr.offset[j];
+  for (int j = 0; j < data.n; ++j) data.friction[j] = model.jointFriction(j, qd[j]);
   return data.friction;
 }
 

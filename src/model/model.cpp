@@ -50,6 +50,10 @@ void Model::finalize() {
   fill(friction.coulomb, "friction.coulomb");
   fill(friction.offset, "friction.offset");
   fill(friction.smoothing, "friction.smoothing");
+  if (friction.stribeck.size() != 0 && friction.stribeck.size() != n)
+    throw std::invalid_argument("friction.stribeck: expected " + std::to_string(n) + " entries");
+  if (friction.stribeck.size() != 0 && !(friction.stribeck_velocity > 0.0))
+    throw std::invalid_argument("friction.stribeck_velocity: must be > 0");
   fill(home, "home");
   for (auto* v : {&limits.q_min, &limits.q_max, &limits.qd_max, &limits.qdd_max, &limits.tau_max})
     if (v->size() != 0 && v->size() != n) throw std::invalid_argument("limits: expected " + std::to_string(n) + " entries");

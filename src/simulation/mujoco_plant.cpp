@@ -20,11 +20,7 @@ thread_local const mjModel* t_mj_model = nullptr;
 void passiveFriction(const mjModel* m, mjData* d) {
   const Model* model = t_friction_model;
   if (!model || m != t_mj_model) return;
-  const FrictionModel& f = model->friction;
-  for (int j = 0; j < model->dof(); ++j) {
-    const double qd = d->qvel[j];
-    d->qfrc_passive[j] -= f.viscous[j] * qd + f.coulomb[j] * model->coulombShape(j, qd) + f.offset[j];
-  }
+  for (int j = 0; j < model->dof(); ++j) d->qfrc_passive[j] -= model->jointFriction(j, d->qvel[j]);
 }
 
 }  // namespace

@@ -173,6 +173,11 @@ StudyResult runStudy(const Model& robot, const StudyConfig& cfg, const std::stri
   Model plant = robot;
   if (cfg.coulomb_smoothing > 0.0) plant.friction.smoothing.setConstant(cfg.coulomb_smoothing);
   Model ctrl_model = plant;
+  if (cfg.stribeck_ratio > 0.0) {  // the plant gets a Stribeck peak that the controllers' friction model lacks
+    if (!(cfg.stribeck_velocity > 0.0)) throw std::invalid_argument("stribeck velocity must be > 0");
+    plant.friction.stribeck = (cfg.stribeck_ratio - 1.0) * plant.friction.coulomb;
+    plant.friction.stribeck_velocity = cfg.stribeck_velocity;
+  }
   if (cfg.regressor_exact_sign) ctrl_model.friction.smoothing.setZero();
   if (cfg.tau_scale != 1.0) {  // saturation study: the controllers clamp their commands to scaled limits
     if (!(cfg.tau_scale > 0.0) || !std::isfinite(cfg.tau_scale)) throw std::invalid_argument("tau_scale must be > 0");

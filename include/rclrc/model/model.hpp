@@ -29,6 +29,10 @@ struct JointLimits {
 struct FrictionModel {
   VectorX viscous, coulomb, offset;  ///< f_v, f_c, f_o, each n (zeros when absent)
   VectorX smoothing;                 ///< eps [rad/s] per joint; 0 means exact sign
+  /// Optional Stribeck term for plants (not linear in parameters, so no regressor has it): the Coulomb
+  /// amplitude becomes f_c + Δ_s e^{−(q̇/v_s)²} with Δ_s = f_s − f_c per joint (empty: none).
+  VectorX stribeck;
+  double stribeck_velocity = 0.05;  ///< v_s [rad/s]
 };
 
 /// One joint and the link after it.
@@ -69,6 +73,15 @@ class Model {
   double coulombShape(int j, double qd) const {
     const double eps = friction.smoothing[j];
     return eps > 0.0 ? std::tanh(qd / eps) : (qd > 0.0 ? 1.0 : (qd < 0.0 ? -1.0 : 0.0));
+  }
+  /// Friction torque of joint j: f_v q̇ + (f_c [+ Δ_s e^{−(q̇/v_s)²}]) s(q̇) + f_o.
+  double jointFriction(int j, double qd) const {
+    double fc = friction.coulomb[j];
+    if (friction.stribeck.size() != 0) {
+      const double r = qd / friction.stribeck_velocity;
+      fc += friction.stribeck[j] * std::exp(-r * r);
+    }
+    return friction.viscous[j] * qd + fc * coulombShape(j, qd) + friction.offset[j];
   }
   /// Fills defaults (friction zeros, home zeros, names) and checks consistency; throws std::invalid_argument.
   void finalize();

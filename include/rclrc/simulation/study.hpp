@@ -22,6 +22,8 @@ struct StudyConfig {
   int candidates = 200;            ///< Task 1 candidates
   int csv_decimation = 10;         ///< one CSV row every this many control steps
   std::string config_path;         ///< optional controller YAML (over the paper's defaults)
+  /// Plant-only Stribeck friction (regressor mismatch study): f_s = stribeck_ratio · f_c, v_s [rad/s]; 0 = off.
+  double stribeck_ratio = 0.0, stribeck_velocity = 0.05;
   double tau_scale = 1.0;          ///< the controllers' torque limits are the model's tau_max times this
   bool progress = false;           ///< progress bar on stderr
 };
