@@ -47,6 +47,15 @@ file(GLOB_RECURSE RCLRC_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/sr
 file(READ ${CMAKE_CURRENT_SOURCE_DIR}/models/panda.yaml PANDA_YAML)
 set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/models/panda.yaml)
 configure_file(cmake/panda_model_text.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/generated/panda_model_text.hpp @ONLY)
+# The other built-in robots: models/<name>.urdf and its sidecar models/<name>.yaml, compiled in.
+foreach(robot ur5e iiwa14 gen3)
+  string(TOUPPER ${robot} R)
+  file(READ ${CMAKE_CURRENT_SOURCE_DIR}/models/${robot}.urdf ${R}_URDF)
+  file(READ ${CMAKE_CURRENT_SOURCE_DIR}/models/${robot}.yaml ${R}_YAML)
+  set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS
+    ${CMAKE_CURRENT_SOURCE_DIR}/models/${robot}.urdf ${CMAKE_CURRENT_SOURCE_DIR}/models/${robot}.yaml)
+endforeach()
+configure_file(cmake/builtin_models_text.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/generated/builtin_models_text.hpp @ONLY)
 add_library(rclrc SHARED ${RCLRC_SOURCES})
 add_library(rclrc::rclrc ALIAS rclrc)
 target_include_directories(rclrc PUBLIC
@@ -77,7 +86,8 @@ endif()
 
 # Install: headers, library, exported package (find_package(rclrc) -> rclrc::rclrc), models.
 install(DIRECTORY include/rclrc DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
-install(FILES models/panda.yaml DESTINATION ${CMAKE_INSTALL_DATADIR}/rclrc/models)
+install(FILES models/panda.yaml models/ur5e.urdf models/ur5e.yaml models/iiwa14.urdf models/iiwa14.yaml
+  models/gen3.urdf models/gen3.yaml DESTINATION ${CMAKE_INSTALL_DATADIR}/rclrc/models)
 install(PROGRAMS scripts/plot_study.py DESTINATION ${CMAKE_INSTALL_DATADIR}/rclrc)
 install(TARGETS rclrc EXPORT rclrcTargets
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}

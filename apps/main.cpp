@@ -14,21 +14,19 @@
 
 namespace {
 
-rclrc::Model loadRobot(const std::string& robot) {
-  if (robot == "panda") return rclrc::Model::panda();
-  if (robot.size() > 5 && robot.substr(robot.size() - 5) == ".urdf")
-    throw rclrc::LoadError(robot + ": a URDF needs --root and --tip; use the Python or C++ API");
-  return rclrc::loadDhYaml(robot);
-}
-
 int runInfo(const std::string& robot_name) {
-  const rclrc::Model model = loadRobot(robot_name);
+  const rclrc::Model model = rclrc::loadRobot(robot_name);
   rclrc::Data data(model);
   const int n = model.dof();
   const rclrc::VectorX q = model.home;
   std::printf("robot        %s\n", model.name.c_str());
   std::printf("DoF          %d\n", n);
   std::printf("parameters   %d link (10 per link) + %d friction\n", model.numLinkParameters(), 3 * n);
+  if (model.hasArmature()) {
+    std::printf("armature    ");
+    for (int i = 0; i < n; ++i) std::printf(" %.5g", model.armature[i]);
+    std::printf(" kg m^2\n");
+  }
   rclrc::forwardKinematics(model, data, q);
   const auto T = rclrc::flangePose(data);
   std::printf("home q       ");
@@ -52,7 +50,7 @@ std::string plotScript() {
 }
 
 int runReproduce(const std::string& robot_name, rclrc::StudyConfig cfg, const std::string& out, bool plots) {
-  const rclrc::Model model = loadRobot(robot_name);
+  const rclrc::Model model = rclrc::loadRobot(robot_name);
   cfg.progress = isatty(STDERR_FILENO) != 0;
   std::printf("rclrc reproduce: %s, controllers", model.name.c_str());
   for (const auto& c : cfg.controllers) std::printf(" %s", c.c_str());
@@ -67,6 +65,9 @@ int runReproduce(const std::string& robot_name, rclrc::StudyConfig cfg, const st
     std::printf("%-11s %10.3g %10.3g %10.3g %10.3g %10.3g %10.3g %11.3g %7.2fus %7.2fus\n", c.name.c_str(),
                 c.link_error_rel[0], c.link_error_rel[1], c.link_error_rel[2], c.fric_error_rel[1],
                 c.task1_rms_error, c.task2_rms_error, c.identity_residual_max, c.step_us_median, c.step_us_p99);
+  for (const auto& c : r.controllers)
+    std::printf("%-11s max |tau|/tau_max %.3f, max |q - mid|/half-range %.3f\n", c.name.c_str(), c.max_torque_ratio,
+                c.max_joint_ratio);
   for (const auto& c : r.controllers)
     std::printf("%-11s simulated %.0f s in %.1f s wall: real-time factor %.1f\n", c.name.c_str(), cfg.duration,
                 c.wall_s, c.wall_s > 0 ? cfg.duration / c.wall_s : 0.0);
@@ -91,7 +92,8 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   std::string robot = "panda";
   auto* info = app.add_subcommand("info", "Show a robot model: DoF, parameter counts, dynamics at home");
-  info->add_option("--robot", robot, "panda or a modified-DH YAML file");
+  const char* robot_help = "panda, ur5e, iiwa14, gen3, FILE.urdf (FILE.yaml beside it is its sidecar), a sidecar YAML or a modified-DH YAML";
+  info->add_option("--robot", robot, robot_help)->capture_default_str();
   auto* rep = app.add_subcommand("reproduce", "Run the paper's simulation study (section VI) and write CSV, JSON, PNG");
   rclrc::StudyConfig cfg;
   std::string out = "results", controllers = "rclrc,clrc";
@@ -99,7 +101,7 @@ int main(int argc, char** argv) {
   rep->add_option("--out", out, "output directory")->capture_default_str();
   rep->add_option("--controllers", controllers, "comma-separated: rclrc, clrc, slotine_li, carc")->capture_default_str();
   rep->add_option("--duration", cfg.duration, "simulated time [s]")->capture_default_str()->check(CLI::PositiveNumber);
-  rep->add_option("--robot", robot, "panda or a modified-DH YAML file")->capture_default_str();
+  rep->add_option("--robot", robot, robot_help)->capture_default_str();
   rep->add_option("--config", cfg.config_path, "controller YAML (over the paper's defaults)");
   rep->add_option("--seed", cfg.seed, "seed of the Task 1 design and of the noise")->capture_default_str();
   rep->add_option("--plant", cfg.plant, "rk4 (rclrc's RK4 plant) or mujoco (MuJoCo 2.2)")->capture_default_str();

@@ -206,9 +206,17 @@ PYBIND11_MODULE(rclrc, m) {
           [](const std::string& path, const std::string& root, const std::string& tip) {
             return Robot(rclrc::loadUrdf(path, root, tip));
           },
-          py::arg("path"), py::arg("root"), py::arg("tip"),
+          py::arg("path"), py::arg("root") = "", py::arg("tip") = "",
           "Load the chain from link `root` down to link `tip` of a URDF file (fixed joints merged).\n"
-          "Raises rclrc.LoadError naming the file, element and reason.")
+          "Empty root/tip: the tree's root and its only leaf. Raises rclrc.LoadError naming the file, element\n"
+          "and reason.")
+      .def_static(
+          "from_name", [](const std::string& name) { return Robot(rclrc::loadRobot(name)); }, py::arg("name"),
+          "A built-in robot (panda, ur5e, iiwa14, gen3) or a file: FILE.urdf (FILE.yaml beside it is its\n"
+          "sidecar), a sidecar YAML (with a `urdf` key) or a modified-DH YAML.")
+      .def_property_readonly(
+          "armature", [](const Robot& r) { return rclrc::VectorX(r.model().armature); },
+          "Reflected rotor inertia per joint (n), zeros when none: a diagonal term of M.")
       .def_property_readonly("dof", &Robot::dof, "Number of joints n.")
       .def_property_readonly(
           "name", [](const Robot& r) { return r.model().name; }, "Model name.")

@@ -14,7 +14,12 @@ using rclrc::test::relErr;
 namespace {
 
 std::vector<Model> models() {
-  return test::pandaAndChains({1, 2, 3, 6, 7, 9, 12}, 11, [](int n) { return n % 3 == 0; });
+  std::vector<Model> ms = test::pandaAndChains({1, 2, 3, 6, 7, 9, 12}, 11, [](int n) { return n % 3 == 0; });
+  for (const char* arm : {"ur5e", "iiwa14", "gen3"}) ms.push_back(Model::fromName(arm));  // iiwa: armature
+  Model rotor = randomChain(5, 19, true);
+  rotor.armature = (VectorX(5) << 0.3, 0.0, 1.2, 0.05, 2.0).finished();
+  ms.push_back(rotor);
+  return ms;
 }
 
 }  // namespace
@@ -62,5 +67,32 @@ TEST(DynamicsInvariants, MassMatrixSymmetricPositiveAndEqualsRneaColumns) {
       const VectorX tau = inverseDynamics(m, d, q, qd, qdd);
       EXPECT_LT(relErr(forwardDynamics(m, d, q, qd, tau), qdd), 1e-10) << m.name;
     }
+  }
+}
+
+// Armature I_a: M gains diag(I_a), RNEA gains I_a ζ̇ and nothing else; zero armature is bit for bit the model
+// without it.
+TEST(DynamicsArmature, DiagonalTermOnlyAndZeroIsExact) {
+  Model plain = Model::fromName("iiwa14");
+  const VectorX Ia = plain.armature;
+  plain.armature.setZero();
+  Model rotor = plain;
+  rotor.armature = Ia;
+  Model none = plain;
+  none.armature.resize(0);  // as before armature existed
+  Data d0(plain), d1(rotor), d2(none);
+  std::mt19937 rng(4);
+  for (int k = 0; k < 10; ++k) {
+    const VectorX q = randomVector(7, rng, 2.0), qd = randomVector(7, rng, 2.0), z = randomVector(7, rng),
+                  zd = randomVector(7, rng, 4.0);
+    const MatrixX M0 = crba(plain, d0, q);
+    EXPECT_EQ(M0, crba(none, d2, q));
+    MatrixX diff = crba(rotor, d1, q) - M0;
+    EXPECT_LT((diff - MatrixX(Ia.asDiagonal())).cwiseAbs().maxCoeff(), 1e-14);
+    const VectorX t0 = rnea(plain, d0, q, qd, z, zd);
+    EXPECT_EQ(t0, rnea(none, d2, q, qd, z, zd));
+    EXPECT_LT((rnea(rotor, d1, q, qd, z, zd) - t0 - Ia.cwiseProduct(zd)).cwiseAbs().maxCoeff(), 1e-12);
+    EXPECT_EQ(coriolisMatrix(rotor, d1, q, qd), coriolisMatrix(plain, d0, q, qd));
+    EXPECT_EQ(gravityTorque(rotor, d1, q), gravityTorque(plain, d0, q));
   }
 }

@@ -86,6 +86,11 @@ std::vector<Model> models() {
     for (Joint& j : m.joints) j.axis = randomVector(3, rng).normalized();
     ms.push_back(m);
   }
+  for (const char* arm : {"ur5e", "iiwa14", "gen3"}) {  // built-in arms; KDL has no rotor inertia
+    Model m = Model::fromName(arm);
+    m.armature.setZero();
+    ms.push_back(m);
+  }
   return ms;
 }
 
@@ -186,7 +191,7 @@ TEST(KdlOracle, DynamicsKinematicsAndJacobianAgree) {
     }
     ++checked_models;
   }
-  EXPECT_EQ(checked_models, 1 + 21 + 3);
+  EXPECT_EQ(checked_models, 1 + 21 + 3 + 3);
 }
 
 // Negative control: the comparison is sensitive (a small change of one parameter or of the tree is seen), and

@@ -35,6 +35,10 @@ std::vector<Model> models() {
     for (Joint& j : m.joints) j.axis = randomVector(3, rng).normalized();  // general hinge/slide axes
     ms.push_back(m);
   }
+  for (const char* arm : {"ur5e", "iiwa14", "gen3"}) ms.push_back(Model::fromName(arm));  // iiwa: armature
+  Model rotor = randomChain(6, 950u, true);  // armature on a random chain with prismatic joints
+  rotor.armature = randomVector(6, rng).cwiseAbs();
+  ms.push_back(rotor);
   return ms;
 }
 
@@ -69,7 +73,7 @@ TEST(MujocoOracle, InverseDynamicsMassMatrixAndKinematicsAgree) {
     ASSERT_EQ(m->nsite, 1);
     // The exporter adds nothing that would change the dynamics.
     for (int i = 0; i < n; ++i) {
-      EXPECT_EQ(m->dof_armature[i], 0.0);
+      EXPECT_EQ(m->dof_armature[i], model.armature[i]);
       EXPECT_EQ(m->dof_damping[i], 0.0);
       EXPECT_EQ(m->jnt_limited[i], 0);
     }
@@ -95,8 +99,8 @@ TEST(MujocoOracle, InverseDynamicsMassMatrixAndKinematicsAgree) {
       worst.add("qfrc_inverse", err);
       EXPECT_LE(err, kTol);
 
-      mj_rne(m.get(), dm.get(), 1, res.data());
-      err = relErr(res, tau);
+      mj_rne(m.get(), dm.get(), 1, res.data());  // bodies only: MuJoCo adds armature in mj_inverse
+      err = relErr(VectorX(res + model.armature.cwiseProduct(qdd)), tau);
       worst.add("mj_rne_acc", err);
       EXPECT_LE(err, kTol);
       // Bias only: C q̇ + G.

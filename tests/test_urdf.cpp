@@ -328,3 +328,27 @@ TEST(UrdfErrors, FileErrorsNameThePath) {
     EXPECT_NE(std::string(e.what()).find(", ... (12 links)"), std::string::npos) << e.what();
   }
 }
+
+// Root and tip default to the tree's root and its only leaf; a branching tree names the leaves to choose from.
+TEST(UrdfDefaults, RootAndTipAreTheChainEnds) {
+  const std::string text = readFile(kPandaUrdf);
+  const Model explicit_ends = parseUrdf(text, "panda_link0", "panda_hand");
+  const Model default_root = parseUrdf(text, "", "panda_hand");
+  EXPECT_EQ(default_root.linkParameters(), explicit_ends.linkParameters());
+  EXPECT_EQ(default_root.X_flange.matrix(), explicit_ends.X_flange.matrix());
+  expectLoadError(text, "", "",
+                  "tip link: the tree below 'panda_link0' has 2 leaves, choose the tip (candidates: "
+                  "'panda_leftfinger', 'panda_rightfinger')");
+  const std::string chain =
+      robot("<link name=\"a\"/>" + massLink("b") + massLink("c") + joint("j1", "revolute", "a", "b", kLimit) +
+            joint("j2", "revolute", "b", "c", kLimit));
+  const Model ends = parseUrdf(chain);
+  EXPECT_EQ(ends.dof(), 2);
+  EXPECT_EQ(ends.link_names.back(), "c");
+  EXPECT_EQ(ends.linkParameters(), parseUrdf(chain, "a", "c").linkParameters());
+  const std::string branching =
+      robot("<link name=\"a\"/>" + massLink("b") + massLink("c") + joint("j1", "revolute", "a", "b", kLimit) +
+            joint("j2", "revolute", "a", "c", kLimit));
+  expectLoadError(branching, "", "", "tip link: the tree below 'a' has 2 leaves, choose the tip (candidates: 'b', 'c')");
+  EXPECT_EQ(parseUrdf(branching, "", "c").dof(), 1);
+}

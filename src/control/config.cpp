@@ -121,14 +121,14 @@ VectorX perJoint(const YAML::Node& node, int size, const std::string& src, const
 }  // namespace
 
 ControllerConfig parseControllerConfig(const std::string& text, const Model& model, int N,
-                                       const std::string& src) {
+                                       const std::string& src, const ControllerConfig* base) {
   YAML::Node root;
   try {
     root = YAML::Load(text);
   } catch (const YAML::Exception& e) {
     throw LoadError(src + ": invalid YAML: " + e.what());
   }
-  ControllerConfig c = ControllerConfig::paperDefaults(model, N);
+  ControllerConfig c = base ? *base : ControllerConfig::paperDefaults(model, N);
   if (!root || root.IsNull()) return c;
   if (!root.IsMap()) throw LoadError(src + ": document: expected a mapping");
   const std::set<std::string> keys{"controller",
@@ -217,8 +217,9 @@ ControllerConfig parseControllerConfig(const std::string& text, const Model& mod
   return c;
 }
 
-ControllerConfig loadControllerConfig(const std::string& path, const Model& model, int N) {
-  return parseControllerConfig(readTextFile(path), model, N, path);
+ControllerConfig loadControllerConfig(const std::string& path, const Model& model, int N,
+                                      const ControllerConfig* base) {
+  return parseControllerConfig(readTextFile(path), model, N, path, base);
 }
 
 }  // namespace rclrc

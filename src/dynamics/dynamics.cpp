@@ -60,6 +60,7 @@ void rneaImpl(const Model& model, Data& data, const VecIn& qd, const VecIn& zeta
     data.tau[i] = data.S[i].dot(data.f[i]);
     if (i > 0) data.f[i - 1] += data.X_up[i].applyTranspose(data.f[i]);
   }
+  if (model.hasArmature()) data.tau += model.armature.cwiseProduct(zetad);  // rotor: I_a,j ζ̇_j
 }
 
 void updateJointTransforms(const Model& model, Data& data, const VecIn& q) {
@@ -127,6 +128,7 @@ const MatrixX& crba(const Model& model, Data& data, const VecIn& q) {
       data.M(i, j - 1) = data.M(j - 1, i) = data.S[j - 1].dot(F);
     }
   }
+  if (model.hasArmature()) data.M.diagonal() += model.armature;
   return data.M;
 }
 

@@ -7,78 +7,11 @@
 #include <set>
 
 #include "rclrc/model/loaders.hpp"
+#include "yaml_reader.hpp"
 
 namespace rclrc {
+using detail::Reader;
 namespace {
-
-class Reader {
- public:
-  explicit Reader(std::string source) : source_(std::move(source)) {}
-
-  [[noreturn]] void fail(const std::string& field, const std::string& reason) const {
-    throw LoadError(source_ + ": " + field + ": " + reason);
-  }
-
-  double number(const YAML::Node& node, const std::string& field) const {
-    if (!node) fail(field, "missing");
-    if (!node.IsScalar()) fail(field, "expected a number");
-    double x = 0.0;
-    try {
-      x = node.as<double>();
-    } catch (const YAML::Exception&) {
-      fail(field, "expected a number, got '" + node.Scalar() + "'");
-    }
-    if (!std::isfinite(x)) fail(field, "must be finite, got '" + node.Scalar() + "'");
-    return x;
-  }
-
-  double numberOr(const YAML::Node& parent, const char* key, const std::string& field,
-                  double fallback) const {
-    const YAML::Node n = parent[key];
-    return n ? number(n, field) : fallback;
-  }
-
-  VectorX vector(const YAML::Node& node, const std::string& field, int size) const {
-    if (!node) fail(field, "missing");
-    if (!node.IsSequence()) fail(field, "expected a list of " + std::to_string(size) + " numbers");
-    if (static_cast<int>(node.size()) != size)
-      fail(field, "expected " + std::to_string(size) + " numbers, got " + std::to_string(node.size()));
-    VectorX v(size);
-    for (int i = 0; i < size; ++i) v[i] = number(node[i], field + "[" + std::to_string(i) + "]");
-    return v;
-  }
-
-  std::string text(const YAML::Node& node, const std::string& field) const {
-    if (!node.IsScalar()) fail(field, "expected a string");
-    return node.Scalar();
-  }
-
-  std::string textOr(const YAML::Node& parent, const char* key, const std::string& field,
-                     const std::string& fallback) const {
-    const YAML::Node n = parent[key];
-    return n ? text(n, field) : fallback;
-  }
-
-  /// Every key a known scalar, none repeated (yaml-cpp accepts duplicates; the spec forbids them).
-  void onlyKeys(const YAML::Node& node, const std::string& field,
-                const std::set<std::string>& allowed) const {
-    if (!node.IsMap()) fail(field.empty() ? "document" : field, "expected a mapping");
-    std::set<std::string> seen;
-    for (const auto& kv : node) {
-      if (!kv.first.IsScalar()) fail(field.empty() ? "document" : field, "keys must be plain names");
-      const std::string key = kv.first.Scalar();
-      if (!seen.insert(key).second) fail(field.empty() ? key : field + "." + key, "duplicate key");
-      if (!allowed.count(key)) {
-        std::string list;
-        for (const auto& a : allowed) list += (list.empty() ? "" : ", ") + a;
-        fail(field.empty() ? key : field + "." + key, "unknown key (expected one of: " + list + ")");
-      }
-    }
-  }
-
- private:
-  std::string source_;
-};
 
 Transform dhTree(double a, double alpha, double d, double offset) {
   // Pose of the pre-joint frame in frame i-1: RotX(alpha) TransX(a) RotZ(offset) TransZ(d).
@@ -181,12 +114,7 @@ Model parseDhYamlImpl(const std::string& text, const std::string& source) {
                rd.numberOr(fl, "d", "flange.d", 0.0), rd.numberOr(fl, "theta", "flange.theta", 0.0));
   }
   if (root["home"]) model.home = rd.vector(root["home"], "home", n);
-  try {
-    model.finalize();
-  } catch (const std::invalid_argument& e) {
-    throw LoadError(source + ": " + e.what());
-  }
-  return model;
+  return detail::finalizeLoaded(std::move(model), source);
 }
 
 }  // namespace

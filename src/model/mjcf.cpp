@@ -56,7 +56,7 @@ std::string xmlEscape(const std::string& s) {
 std::string toMjcf(const Model& model) {
   std::ostringstream s;
   s << "<mujoco model=\"" << xmlEscape(model.name) << "\">\n";
-  // No geoms: the inertials are authoritative; no armature, damping, limits or contacts (plain rigid chain).
+  // No geoms: the inertials are authoritative; armature from the model; no damping, limits or contacts.
   s << "  <compiler angle=\"radian\" inertiafromgeom=\"false\" boundmass=\"0\" boundinertia=\"0\"/>\n";
   s << "  <option gravity=\"" << vec(model.gravity) << "\">\n";
   s << "    <flag contact=\"disable\"/>\n";
@@ -73,7 +73,9 @@ std::string toMjcf(const Model& model) {
     const std::string in = indent + "  ";
     s << in << "<joint name=\"" << xmlEscape(j.name) << "\" type=\""
       << (j.type == JointType::Revolute ? "hinge" : "slide") << "\" pos=\"0 0 0\" axis=\"" << vec(j.axis)
-      << "\" limited=\"false\" armature=\"0\" damping=\"0\" frictionloss=\"0\" stiffness=\"0\"/>\n";
+      << "\" limited=\"false\" armature=\""
+      << num(model.armature.size() > i ? model.armature[i] : 0.0)
+      << "\" damping=\"0\" frictionloss=\"0\" stiffness=\"0\"/>\n";
     // Pre-diagonalized CoM inertia (NOTES §9): J_c = V diag(d) V^T with V a rotation (det +1).
     const RigidBodyInertia b = RigidBodyInertia::fromParameters(j.W);
     const Mat3 Jc = 0.5 * (b.inertia_com + b.inertia_com.transpose());

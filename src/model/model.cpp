@@ -1,5 +1,6 @@
 #include "rclrc/model/model.hpp"
 
+#include <cmath>
 #include <stdexcept>
 
 #include "rclrc/model/loaders.hpp"
@@ -51,6 +52,10 @@ void Model::finalize() {
   fill(friction.offset, "friction.offset");
   fill(friction.smoothing, "friction.smoothing");
   fill(home, "home");
+  fill(armature, "armature");
+  for (int i = 0; i < n; ++i)
+    if (!(armature[i] >= 0.0) || !std::isfinite(armature[i]))
+      throw std::invalid_argument("armature[" + std::to_string(i) + "]: must be a finite number >= 0");
   for (auto* v : {&limits.q_min, &limits.q_max, &limits.qd_max, &limits.qdd_max, &limits.tau_max})
     if (v->size() != 0 && v->size() != n) throw std::invalid_argument("limits: expected " + std::to_string(n) + " entries");
   if (link_names.empty())

@@ -109,9 +109,15 @@ std::string someLinkNames(const urdf::ModelInterface& m) {
   return list;
 }
 
+/// Names of the links without children in the subtree of `link`.
+void collectLeaves(const urdf::Link& link, std::vector<std::string>& out) {
+  if (link.child_links.empty()) out.push_back(link.name);
+  for (const auto& c : link.child_links) collectLeaves(*c, out);
+}
+
 }  // namespace
 
-Model parseUrdf(const std::string& text, const std::string& root, const std::string& tip,
+Model parseUrdf(const std::string& text, const std::string& root_in, const std::string& tip_in,
                 const std::string& source) {
   const UrdfReader rd(source);
   urdf::ModelInterfaceSharedPtr urdf_model;
@@ -126,6 +132,20 @@ Model parseUrdf(const std::string& text, const std::string& root, const std::str
       rd.fail("invalid URDF", errors.text().empty() ? "urdfdom could not parse it" : errors.text());
   }
   const urdf::ModelInterface& um = *urdf_model;
+  // Empty root/tip: the tree's root and its only leaf (a branching tree lists the leaves to choose from).
+  const std::string root = root_in.empty() && um.getRoot() ? um.getRoot()->name : root_in;
+  std::string tip = tip_in;
+  if (tip.empty()) {
+    std::vector<std::string> leaves;
+    if (const urdf::LinkConstSharedPtr r = um.getLink(root)) collectLeaves(*r, leaves);
+    if (leaves.size() != 1) {
+      std::string list;
+      for (const auto& l : leaves) list += (list.empty() ? "'" : ", '") + l + "'";
+      rd.fail("tip link", "the tree below '" + root + "' has " + std::to_string(leaves.size()) +
+                              " leaves, choose the tip (candidates: " + list + ")");
+    }
+    tip = leaves[0];
+  }
   const urdf::LinkConstSharedPtr root_link = um.getLink(root), tip_link = um.getLink(tip);
   if (!root_link) rd.fail("root link '" + root + "'", "no such link (links: " + someLinkNames(um) + ")");
   if (!tip_link) rd.fail("tip link '" + tip + "'", "no such link (links: " + someLinkNames(um) + ")");

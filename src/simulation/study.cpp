@@ -50,7 +50,9 @@ void runOne(const Model& plant, const Model& ctrl_model, const StudyTrajectory& 
   AdaptiveController ctrl(ctrl_model, ccfg);
   const VectorX W = ctrl.trueParameters(plant);
   const int m = ctrl.baseParameters().m, N = ctrl.numParameters();
-  const double nl0 = (W.head(m) - ccfg.W0.head(m)).norm(), nf0 = (W.tail(3 * n) - ccfg.W0.tail(3 * n)).norm();
+  const double nl0 = (W.head(m) - ccfg.W0.head(m)).norm();
+  // A plant without friction: the friction error is reported absolute (‖Ŵ_fric‖), not relative.
+  const double nf0_raw = (W.tail(3 * n) - ccfg.W0.tail(3 * n)).norm(), nf0 = nf0_raw > 0.0 ? nf0_raw : 1.0;
   SimulatorOptions so;
   so.dt = ccfg.dt;
   so.substeps = cfg.substeps;
@@ -87,6 +89,15 @@ void runOne(const Model& plant, const Model& ctrl_model, const StudyTrajectory& 
     if (st != Status::Ok) {
       res.finite = false;
       break;
+    }
+    for (int j = 0; j < n; ++j) {  // limits: commanded torque and plant joint position
+      if (plant.limits.hasTorque())
+        res.max_torque_ratio = std::max(res.max_torque_ratio, std::abs(cmd.tau[j]) / plant.limits.tau_max[j]);
+      if (plant.limits.hasPosition() && std::isfinite(plant.limits.q_max[j] - plant.limits.q_min[j])) {
+        const double mid = 0.5 * (plant.limits.q_max[j] + plant.limits.q_min[j]);
+        const double half = 0.5 * (plant.limits.q_max[j] - plant.limits.q_min[j]);
+        res.max_joint_ratio = std::max(res.max_joint_ratio, std::abs(sim.q()[j] - mid) / half);
+      }
     }
     const double e = (qd_ - sim.q()).norm();
     if (t <= t1_end) s1 += e * e, ++c1;
@@ -153,6 +164,8 @@ void writeSummary(const StudyResult& r, const std::string& path) {
                  c.task1_rms_error, c.task2_rms_error, c.task2_max_error);
     std::fprintf(f, "\"identity_residual_max\": %.6g, \"sigma_e\": %.6g, \"ls_link_error_rel\": %.6g,\n   ",
                  c.identity_residual_max, c.sigma_e, c.ls_link_error_rel);
+    std::fprintf(f, "\"max_torque_ratio\": %.6g, \"max_joint_ratio\": %.6g,\n   ", c.max_torque_ratio,
+                 c.max_joint_ratio);
     std::fprintf(f, "\"step_us_median\": %.3f, \"step_us_p99\": %.3f, \"wall_s\": %.3f, \"finite\": %s}",
                  c.step_us_median, c.step_us_p99, c.wall_s, c.finite ? "true" : "false");
   }
@@ -214,8 +227,11 @@ StudyResult runStudy(const Model& robot, const StudyConfig& cfg, const std::stri
 
   std::vector<ControllerConfig> ccfgs;
   for (const std::string& name : cfg.controllers) {
-    ControllerConfig c = cfg.config_path.empty() ? ControllerConfig::paperDefaults(ctrl_model, N)
-                                                 : loadControllerConfig(cfg.config_path, ctrl_model, N);
+    // The paper's defaults, then the robot's own gains (sidecar `controller`), then --config.
+    ControllerConfig c = ControllerConfig::paperDefaults(ctrl_model, N);
+    if (!robot.controller_yaml.empty())
+      c = parseControllerConfig(robot.controller_yaml, ctrl_model, N, robot.name + " sidecar: controller", &c);
+    if (!cfg.config_path.empty()) c = loadControllerConfig(cfg.config_path, ctrl_model, N, &c);
     c.kind = controllerKindFromString(name);
     if (c.kind == ControllerKind::ComputedTorque || c.kind == ControllerKind::Pd)
       throw std::invalid_argument("reproduce: controller '" + name + "' is not adaptive (rclrc, clrc, slotine_li, carc)");

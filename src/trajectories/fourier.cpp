@@ -102,7 +102,9 @@ ExcitationDesign designExcitingTrajectory(const Model& model, const ExcitationOp
   const VectorX& home = model.home;
   VectorX lo(n), hi(n);
   for (int j = 0; j < n; ++j) {
-    const double margin = o.position_margin * (L.q_max[j] - L.q_min[j]);
+    // An unlimited (continuous) joint has an infinite range: no position bound, no margin.
+    const double range = L.q_max[j] - L.q_min[j];
+    const double margin = std::isfinite(range) ? o.position_margin * range : 0.0;
     lo[j] = L.q_min[j] + margin - home[j];  // allowed excursion below home (< 0)
     hi[j] = L.q_max[j] - margin - home[j];
     if (!(lo[j] < 0.0 && hi[j] > 0.0))

@@ -55,8 +55,11 @@ struct ControllerConfig {
 
 /// Reads a YAML config over the paper's defaults; throws LoadError "<file>: <field>: <reason>".
 /// Scalars or per-joint lists for Lambda and K_c; Gamma a scalar, a list of N (diagonal) or an N × N list.
-ControllerConfig loadControllerConfig(const std::string& path, const Model& model, int N);
+ControllerConfig loadControllerConfig(const std::string& path, const Model& model, int N,
+                                      const ControllerConfig* base = nullptr);
+/// `base`: the values the file is read over (nullptr: the paper's defaults).
 ControllerConfig parseControllerConfig(const std::string& yaml, const Model& model, int N,
-                                       const std::string& source = "<string>");
+                                       const std::string& source = "<string>",
+                                       const ControllerConfig* base = nullptr);
 
 }  // namespace rclrc

@@ -3,6 +3,7 @@
 // (e.g. "joints[1].mass") and the reason.
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include "rclrc/model/model.hpp"
 
@@ -38,11 +39,30 @@ Model parseDhYaml(const std::string& yaml_text, const std::string& source = "<st
 /// - Limits from <limit>: lower/upper when lower < upper (equal, e.g. both omitted, = unlimited; continuous
 ///   joints are unlimited), velocity and effort when > 0; qdd_max = +inf. <dynamics damping friction> ->
 ///   viscous and Coulomb friction. Gravity keeps the Model default (URDF has none).
-Model loadUrdf(const std::string& path, const std::string& root, const std::string& tip);
-Model parseUrdf(const std::string& urdf_text, const std::string& root, const std::string& tip,
+/// An empty `root` is the URDF's root link; an empty `tip` is the tree's only leaf (a tree with several
+/// leaves is an error that lists them).
+Model loadUrdf(const std::string& path, const std::string& root = "", const std::string& tip = "");
+Model parseUrdf(const std::string& urdf_text, const std::string& root = "", const std::string& tip = "",
                 const std::string& source = "<string>");
 
-/// MJCF export for MuJoCo (diaginertia + quat, no armature, damping or contacts). Friction is not exported.
+/// Sidecar YAML: what a URDF lacks (schema in README "Robot descriptions"): `urdf` (path relative to the
+/// sidecar), `name`, `root`, `tip`, `gravity`, `home`, `friction` {viscous, coulomb, offset,
+/// coulomb_smoothing} (each a number or one per joint, over the URDF's <dynamics>), `armature` (reflected
+/// rotor inertia per joint [kg m^2]), `limits` {qdd_max} and `controller` (gains for the study, the schema of
+/// loadControllerConfig; kept as text in Model::controller_yaml).
+Model loadSidecar(const std::string& path);
+/// The same from texts; `source` and `urdf_source` name them in messages.
+Model parseSidecar(const std::string& yaml_text, const std::string& urdf_text, const std::string& source,
+                   const std::string& urdf_source);
+
+/// Built-in robot names: panda, ur5e, iiwa14, gen3.
+const std::vector<std::string>& builtinRobotNames();
+/// A robot by name or file: a built-in name, FILE.urdf (with FILE.yaml beside it read as its sidecar when it
+/// exists), FILE.yaml (a sidecar when it has a `urdf` key, else a modified-DH file).
+Model loadRobot(const std::string& name_or_path);
+
+/// MJCF export for MuJoCo (diaginertia + quat, `armature` per joint, no damping or contacts). Friction is not
+/// exported.
 std::string toMjcf(const Model& model);
 
 }  // namespace rclrc

@@ -55,9 +55,17 @@ class Model {
   JointLimits limits;
   FrictionModel friction;
   VectorX home;                           ///< nominal posture (zeros when none)
+  /// Reflected rotor inertia I_a,j per joint [kg m^2 or kg] (zeros when none): τ_j gains I_a,j ζ̇_j, M gains
+  /// diag(I_a) (docs/notation.md).
+  VectorX armature;
+  /// Controller gains for this robot (YAML text in the schema of loadControllerConfig, from a sidecar's
+  /// `controller` key), empty when none: the study reads them over the paper's defaults.
+  std::string controller_yaml;
   std::vector<std::string> link_names;    ///< n names (for messages and exports)
 
   int dof() const { return static_cast<int>(joints.size()); }
+  /// True when some joint has nonzero armature.
+  bool hasArmature() const { return armature.size() > 0 && !armature.isZero(0.0); }
   int numLinkParameters() const { return kParamsPerLink * dof(); }
   /// All link parameters stacked [W_1; ...; W_n] (10n).
   VectorX linkParameters() const;
@@ -75,6 +83,9 @@ class Model {
 
   /// The built-in Franka Emika Panda (same content as models/panda.yaml).
   static Model panda();
+  /// A built-in robot by name: panda, ur5e, iiwa14, gen3 (models/<name>.urdf with its sidecar
+  /// models/<name>.yaml, compiled in). Throws LoadError listing the names for any other.
+  static Model fromName(const std::string& name);
 };
 
 }  // namespace rclrc

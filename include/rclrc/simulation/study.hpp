@@ -28,7 +28,9 @@ struct StudyConfig {
 struct ControllerResult {
   std::string name;
   double link_error_rel[3] = {0, 0, 0};  ///< at 30, 100, 150 s (or the end)
-  double fric_error_rel[3] = {0, 0, 0};
+  double fric_error_rel[3] = {0, 0, 0};  ///< absolute ‖W̃_fric‖ when the plant has no friction
+  double max_torque_ratio = 0;           ///< max_t,j |τ_j| / τ_max,j of the commanded torque (0: no limits)
+  double max_joint_ratio = 0;            ///< max_t,j |q_j − mid_j| / half-range_j (≤ 1: within limits)
   double task1_rms_error = 0, task2_rms_error = 0, task2_max_error = 0;
   double identity_residual_max = 0;  ///< max_t ‖Φ_f W − τ_f‖∞ with the plant's W
   double sigma_e = 0;

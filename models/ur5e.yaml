@@ -1,0 +1,15 @@
+# Sidecar of ur5e.urdf (Universal Robots UR5e): what the URDF does not give. Written for rclrc; the URDF's
+# header gives its source and license. The source gives no friction (damping 0, friction 0) and no
+# acceleration limits ("not publicly available"): qdd_max below is rclrc's choice for trajectory design,
+# not a vendor value.
+urdf: ur5e.urdf
+name: ur5e
+root: base_link
+tip: tool0
+gravity: [0, 0, -9.81]
+home: [0.0, -1.3, 1.5, -1.8, -1.57, 0.0]   # elbow up, wrist away from its singularity (q5 != 0, pi)
+friction: {coulomb_smoothing: 0.01}
+limits: {qdd_max: [8.0, 8.0, 8.0, 12.0, 12.0, 12.0]}
+# Study gains: the paper's Panda gains with K_c scaled to the UR5e's torque limits (150 / 28 N m).
+controller:
+  K_c: [30, 30, 30, 8, 8, 5]
