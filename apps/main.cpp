@@ -5,6 +5,7 @@
 
 #include "rclrc/dynamics/dynamics.hpp"
 #include "rclrc/model/loaders.hpp"
+#include "rclrc/regressors/base_parameters.hpp"
 #include "rclrc/simulation/study.hpp"
 
 #include <cstdlib>
@@ -22,6 +23,18 @@ int runInfo(const std::string& robot_name) {
   std::printf("robot        %s\n", model.name.c_str());
   std::printf("DoF          %d\n", n);
   std::printf("parameters   %d link (10 per link) + %d friction\n", model.numLinkParameters(), 3 * n);
+  const int m_rpna = rclrc::computeBaseParameters(model).m;
+  const int m_qr = rclrc::computeBaseParameters(model, rclrc::BaseParameterMethod::Qr).m;
+  std::printf("base         m = %d (RPNA), %d (QR), N = m + 3n = %d; rank tolerance %g relative\n", m_rpna, m_qr,
+              m_rpna + 3 * n, rclrc::kBaseParameterTolerance);
+  {  // The rank decision: relative singular values of the stacked regressor around the cut.
+    const rclrc::VectorX sv = rclrc::stackedRegressorSingularValues(model);
+    std::printf("sigma/sigma_max of the stacked regressor, indices %d..%d (cut after %d):\n            ",
+                std::max(1, m_rpna - 2), std::min<int>(static_cast<int>(sv.size()), m_rpna + 3), m_rpna);
+    for (int k = std::max(0, m_rpna - 3); k < std::min<int>(static_cast<int>(sv.size()), m_rpna + 3); ++k)
+      std::printf(" %s%.3g", k == m_rpna ? "| " : "", sv[k] / sv[0]);
+    std::printf("\n");
+  }
   if (model.hasArmature()) {
     std::printf("armature    ");
     for (int i = 0; i < n; ++i) std::printf(" %.5g", model.armature[i]);

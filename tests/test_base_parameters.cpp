@@ -35,7 +35,7 @@ MatrixX stackedRegressor(const Model& m, int samples, unsigned seed) {
   return A;
 }
 
-void checkAnnihilation(const Model& m, const BaseParameters& bp, unsigned seed) {
+void checkAnnihilation(const Model& m, const BaseParameters& bp, unsigned seed, double tol = 1e-9) {
   RegressorData rd(m);
   const int n = m.dof();
   std::mt19937 rng(seed);
@@ -44,10 +44,10 @@ void checkAnnihilation(const Model& m, const BaseParameters& bp, unsigned seed) 
     const VectorX q = randomVector(n, rng, 3.0), qd = randomVector(n, rng, 2.0);
     const VectorX z = randomVector(n, rng, 2.0), zd = randomVector(n, rng, 4.0);
     const MatrixX Y = regressor(m, rd, q, qd, z, zd);
-    EXPECT_LT((Y * PmPp - Y).cwiseAbs().maxCoeff(), 1e-9 * std::max(1.0, Y.cwiseAbs().maxCoeff())) << m.name;
+    EXPECT_LT((Y * PmPp - Y).cwiseAbs().maxCoeff(), tol * std::max(1.0, Y.cwiseAbs().maxCoeff())) << m.name;
     momentumRegressors(m, rd, q, qd);
     for (const MatrixX* P : {&rd.Y1, &rd.Y2, &rd.YG})
-      EXPECT_LT((*P * PmPp - *P).cwiseAbs().maxCoeff(), 1e-9 * std::max(1.0, P->cwiseAbs().maxCoeff())) << m.name;
+      EXPECT_LT((*P * PmPp - *P).cwiseAbs().maxCoeff(), tol * std::max(1.0, P->cwiseAbs().maxCoeff())) << m.name;
   }
 }
 
@@ -138,5 +138,48 @@ TEST(BaseParameters, ControlRegressorIsBaseAndFrictionBlocks) {
       const VectorX expect = rnea(m, d, q, qd, z, zd) + frictionTorque(m, d, qd);
       EXPECT_LT(rclrc::test::relErr(VectorX(Y * W), expect), 1e-12) << m.name;
     }
+  }
+}
+
+// The rank tolerance regroups near-dependences: a chain whose joint angles (a roll and a yaw of every joint's
+// tree transform) are perturbed by ±1e-5 rad has the base parameters of the exact chain, up to O(1e-5) in the
+// identities, while a tight tolerance (1e-9) counts the perturbed columns as independent.
+TEST(BaseParameters, ToleranceRegroupsNearDependences) {
+  std::mt19937 rng(12);
+  unsigned seed = 60;
+  for (const Model& exact : {Model::panda(), Model::fromName("ur5e"), Model::fromName("iiwa14")}) {
+    ++seed;
+    Model bent = exact;
+    for (Joint& j : bent.joints) {
+      const double da = (rng() % 2 ? 1e-5 : -1e-5), dz = (rng() % 2 ? 1e-5 : -1e-5);
+      j.X_tree = Transform::fromPose(rotX(da) * j.X_tree.rotation() * rotZ(dz), j.X_tree.translation());
+    }
+    const int m = computeBaseParameters(exact).m;
+    SCOPED_TRACE("seed " + std::to_string(seed) + ", exact m = " + std::to_string(m));
+    const BaseParameters a = computeBaseParameters(bent, BaseParameterMethod::Rpna);
+    const BaseParameters b = computeBaseParameters(bent, BaseParameterMethod::Qr);
+    EXPECT_EQ(a.m, m);
+    EXPECT_EQ(b.m, m);
+    EXPECT_EQ(numericalRank(stackedRegressor(bent, 70, seed), kBaseParameterTolerance), m);
+    EXPECT_GT(computeBaseParameters(bent, BaseParameterMethod::Rpna, 0, 1, 1e-9).m, m);
+    EXPECT_GT(numericalRank(stackedRegressor(bent, 70, seed), 1e-9), m);
+    checkAnnihilation(bent, a, seed, 1e-4);
+    checkAnnihilation(bent, b, seed, 1e-4);
+  }
+}
+
+// Built-in arms: the counts of the exact geometry (7n - 6 for the 7-DoF arms and the UR5e's 36, NOTES §4),
+// also for the Gen3 whose rounded rolls leave two near-dependent columns; a clear gap around the cut.
+TEST(BaseParameters, BuiltinArmsCountsAndGap) {
+  for (auto [name, expect] : {std::pair{"ur5e", 36}, {"iiwa14", 43}, {"gen3", 43}}) {
+    SCOPED_TRACE(name);
+    const Model m = Model::fromName(name);
+    const BaseParameters a = computeBaseParameters(m, BaseParameterMethod::Rpna);
+    EXPECT_EQ(a.m, expect);
+    EXPECT_EQ(computeBaseParameters(m, BaseParameterMethod::Qr).m, expect);
+    const VectorX sv = stackedRegressorSingularValues(m);
+    EXPECT_GT(sv[expect - 1] / sv[0], 1e-2);
+    EXPECT_LT(sv[expect] / sv[0], 1e-5);
+    checkAnnihilation(m, a, 3, 1e-4);
   }
 }

@@ -225,7 +225,8 @@ TEST(KdlOracle, DetectsPerturbedModelAndCoversPrismatic) {
   }
 }
 
-// The number of base parameters equals the numerical rank of a regressor stacked from KDL alone: RNE is linear
+// The number of base parameters equals the numerical rank (relative tolerance kBaseParameterTolerance) of a
+// regressor stacked from KDL alone: RNE is linear
 // in the standard parameters, so column c is τ_KDL(W_ref + e_c) − τ_KDL(W_ref) with W_ref = unit masses (every
 // body stays well defined for KDL).
 TEST(KdlOracle, BaseParameterCountEqualsRankOfStackedKdlRegressor) {
@@ -242,6 +243,11 @@ TEST(KdlOracle, BaseParameterCountEqualsRankOfStackedKdlRegressor) {
   horizontal.joints[0].X_tree = Transform::fromPose(rotX(1.5707963267948966), Vec3(0, 0, 0.2));
   ms.push_back(horizontal);
   ms.push_back(Model::panda());
+  for (const char* arm : {"ur5e", "iiwa14", "gen3"}) {  // Gen3: rounded rolls, near-dependences regrouped
+    Model m = Model::fromName(arm);
+    m.armature.setZero();
+    ms.push_back(m);
+  }
   std::mt19937 rng(31);
   for (const Model& m : ms) {
     const int n = m.dof(), P = 10 * n, samples = std::max(60, 10 * n);
@@ -272,7 +278,7 @@ TEST(KdlOracle, BaseParameterCountEqualsRankOfStackedKdlRegressor) {
     Eigen::JacobiSVD<MatrixX> svd(A);
     const auto& sv = svd.singularValues();
     int rank = 0;
-    while (rank < sv.size() && sv[rank] > 1e-9 * sv[0]) ++rank;
+    while (rank < sv.size() && sv[rank] > kBaseParameterTolerance * sv[0]) ++rank;
     EXPECT_EQ(computeBaseParameters(m, BaseParameterMethod::Rpna).m, rank) << m.name;
     EXPECT_EQ(computeBaseParameters(m, BaseParameterMethod::Qr).m, rank) << m.name;
   }

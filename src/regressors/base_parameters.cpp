@@ -174,7 +174,8 @@ BaseParameters rpna(const Model& model, double tol) {
   return bp;
 }
 
-BaseParameters gautierQr(const Model& model, int samples, unsigned seed, double tol) {
+/// Φ stacked over random states, q ∈ [-3, 3], q̇ ∈ [-2, 2], q̈ ∈ [-5, 5] (samples·n × 10n).
+MatrixX stackedRegressor(const Model& model, int samples, unsigned seed) {
   const int n = model.dof();
   if (samples <= 0) samples = std::max(60, 10 * n);
   RegressorData rd(model);
@@ -190,7 +191,12 @@ BaseParameters gautierQr(const Model& model, int samples, unsigned seed, double 
     }
     A.middleRows(k * n, n) = regressor(model, rd, q, qd, qd, qdd);
   }
-  Eigen::ColPivHouseholderQR<MatrixX> qr(A);
+  return A;
+}
+
+BaseParameters gautierQr(const Model& model, int samples, unsigned seed, double tol) {
+  const int n = model.dof();
+  Eigen::ColPivHouseholderQR<MatrixX> qr(stackedRegressor(model, samples, seed));
   qr.setThreshold(tol);
   const int r = static_cast<int>(qr.rank());
   const MatrixX R = qr.matrixR().topRows(r).template triangularView<Eigen::Upper>();
@@ -226,6 +232,10 @@ BaseParameters computeBaseParameters(const Model& model, BaseParameterMethod met
                                      double tol) {
   if (model.dof() == 0) throw std::invalid_argument("computeBaseParameters: model has no joints");
   return method == BaseParameterMethod::Rpna ? rpna(model, tol) : gautierQr(model, samples, seed, tol);
+}
+
+VectorX stackedRegressorSingularValues(const Model& model, int samples, unsigned seed) {
+  return Eigen::JacobiSVD<MatrixX>(stackedRegressor(model, samples, seed)).singularValues();
 }
 
 void selectColumns(const BaseParameters& bp, const MatrixX& Y, MatrixX& out) {

@@ -28,10 +28,22 @@ struct BaseParameters {
 /// Name of standard parameter column c (0-based) of the n × 10n layout, e.g. "m3", "mcx3", "J3xy".
 std::string standardParameterName(int column);
 
+/// Relative rank tolerance of the base-parameter decisions (RPNA's subspace SVDs: singular values ≤ tol ·
+/// max(1, σ_max) are zero; QR: pivots ≤ tol · |R_00|). Large enough to regroup near-dependences left by
+/// rounded geometry (the Gen3's rolls 1.5708 and 3.1416, 3.7e-6 and 7.3e-6 rad off π/2 and π, leave stacked
+/// regressor singular values of 2e-6 σ_max), small against the genuine ones (≥ 1e-2 σ_max on the built-in
+/// arms). `rclrc info` prints the singular values around the cut. Regrouped near-dependences hold Φ P_m P_p = Φ
+/// only to about their size (1e-5 relative on the Gen3).
+inline constexpr double kBaseParameterTolerance = 1e-4;
+
 /// Base parameters of a model. Throws std::invalid_argument for unsupported input.
 /// `samples` and `seed` are used by the QR method only; `tol` is the rank tolerance (relative).
 BaseParameters computeBaseParameters(const Model& model, BaseParameterMethod method = BaseParameterMethod::Rpna,
-                                     int samples = 0, unsigned seed = 1, double tol = 1e-9);
+                                     int samples = 0, unsigned seed = 1, double tol = kBaseParameterTolerance);
+
+/// Singular values (descending) of the link regressor Φ(q, q̇, q̇, q̈) stacked over `samples` random states
+/// (0: max(60, 10n)), the matrix of Gautier's QR method: its numerical rank with kBaseParameterTolerance is m.
+VectorX stackedRegressorSingularValues(const Model& model, int samples = 0, unsigned seed = 1);
 
 /// Apply P_m without a matrix product: out(:, 0..m-1) = Y(:, selected) (out has ≥ m columns).
 void selectColumns(const BaseParameters& bp, const MatrixX& Y, MatrixX& out);
