@@ -233,6 +233,9 @@ PYBIND11_MODULE(rclrc, m) {
           "J_xz,\n"
           "J_yz] in frame i about its origin.")
       .def(
+          "inertial_parameters", [](const Robot& r) { return r.model().inertialParameters(); },
+          "The link regressors' parameters: [W_1; ...; W_n] then, when the model has armature, I_a (n).")
+      .def(
           "friction_parameters", [](const Robot& r) { return r.model().frictionParameters(); },
           "Friction parameters [f_v; f_c; f_o] (3n): all viscous, then all Coulomb, then all offsets.")
       .def("rnea", &Robot::rnea, py::arg("q"), py::arg("qd"), py::arg("zeta"), py::arg("zetad"),

@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/SVD>
+#include <algorithm>
 
 #include "rclrc/dynamics/dynamics.hpp"
 #include "rclrc/regressors/base_parameters.hpp"
@@ -27,7 +28,7 @@ MatrixX stackedRegressor(const Model& m, int samples, unsigned seed) {
   RegressorData rd(m);
   const int n = m.dof();
   std::mt19937 rng(seed);
-  MatrixX A(samples * n, 10 * n);
+  MatrixX A(samples * n, m.numInertialParameters());
   for (int k = 0; k < samples; ++k) {
     const VectorX q = randomVector(n, rng, 3.0), qd = randomVector(n, rng, 2.0), qdd = randomVector(n, rng, 5.0);
     A.middleRows(k * n, n) = regressor(m, rd, q, qd, qd, qdd);
@@ -168,10 +169,10 @@ TEST(BaseParameters, ToleranceRegroupsNearDependences) {
   }
 }
 
-// Built-in arms: the counts of the exact geometry (7n - 6 for the 7-DoF arms and the UR5e's 36, NOTES §4),
-// also for the Gen3 whose rounded rolls leave two near-dependent columns; a clear gap around the cut.
+// Built-in arms: the counts of the exact geometry (7n - 6 for the 7-DoF arms and the UR5e's 36, NOTES §4; the
+// iiwa's armature adds 5), also for the Gen3 whose rounded rolls leave two near-dependent columns; a clear gap around the cut.
 TEST(BaseParameters, BuiltinArmsCountsAndGap) {
-  for (auto [name, expect] : {std::pair{"ur5e", 36}, {"iiwa14", 43}, {"gen3", 43}}) {
+  for (auto [name, expect] : {std::pair{"ur5e", 36}, {"iiwa14", 43 + 5}, {"gen3", 43}}) {
     SCOPED_TRACE(name);
     const Model m = Model::fromName(name);
     const BaseParameters a = computeBaseParameters(m, BaseParameterMethod::Rpna);
@@ -182,4 +183,45 @@ TEST(BaseParameters, BuiltinArmsCountsAndGap) {
     EXPECT_LT(sv[expect] / sv[0], 1e-5);
     checkAnnihilation(m, a, 3, 1e-4);
   }
+}
+
+// Armature: one more column per joint, kept where identifiable and regrouped otherwise (joint 1's with link 1's
+// inertia about the fixed first axis); counts equal the stacked rank, regressors annihilate Z, and a model
+// without armature keeps its columns and count (Panda: 43, N = 64).
+TEST(BaseParameters, ArmatureColumnsKeptOrRegrouped) {
+  Model zero = Model::fromName("iiwa14");
+  zero.armature.setZero();
+  const int m0 = computeBaseParameters(zero).m;
+  for (Model m : {Model::fromName("iiwa14"), randomChain(6, 140, true), randomChain(5, 141, false)}) {
+    SCOPED_TRACE(m.name);
+    if (!m.hasArmature()) m.armature = VectorX::Constant(m.dof(), 0.25);
+    const int n = m.dof();
+    const BaseParameters a = computeBaseParameters(m, BaseParameterMethod::Rpna);
+    const BaseParameters b = computeBaseParameters(m, BaseParameterMethod::Qr);
+    const int rank = numericalRank(stackedRegressor(m, std::max(60, 10 * n), 7), kBaseParameterTolerance);
+    EXPECT_EQ(a.m, rank);
+    EXPECT_EQ(b.m, rank);
+    EXPECT_EQ(a.P_m.rows(), 11 * n);
+    checkAnnihilation(m, a, 21);
+    checkAnnihilation(m, b, 21);
+    Model none = m;
+    none.armature.setZero();
+    EXPECT_GT(a.m, computeBaseParameters(none).m);
+    EXPECT_LE(a.m, computeBaseParameters(none).m + n);
+    // W_base reproduces the torque with the armature.
+    RegressorData rd(m);
+    Data d(m);
+    std::mt19937 rng(5);
+    const VectorX q = randomVector(n, rng, 2.0), qd = randomVector(n, rng), zd = randomVector(n, rng, 3.0);
+    MatrixX Yb(n, a.m);
+    selectColumns(a, regressor(m, rd, q, qd, qd, zd), Yb);
+    EXPECT_LT((Yb * a.project(m.inertialParameters()) - rnea(m, d, q, qd, qd, zd)).cwiseAbs().maxCoeff(), 1e-9);
+  }
+  // iiwa (vertical first axis, second axis through it): I_a,1 regroups with J1zz, I_a,2 with J2zz; the other
+  // five are identifiable.
+  const BaseParameters iiwa = computeBaseParameters(Model::fromName("iiwa14"));
+  EXPECT_EQ(iiwa.m, m0 + 5);
+  EXPECT_EQ(std::count_if(iiwa.selected.begin(), iiwa.selected.end(), [](int c) { return c >= 70; }), 5);
+  EXPECT_EQ(iiwa.names[0], "J1zz + J2yy + Ia1");
+  EXPECT_EQ(computeBaseParameters(Model::panda()).P_m.rows(), 70);
 }

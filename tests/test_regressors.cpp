@@ -12,7 +12,12 @@ using rclrc::test::relErr;
 
 namespace {
 std::vector<Model> models() {
-  return test::pandaAndChains({1, 2, 4, 7, 9, 12}, 101, [](int n) { return n % 2 == 0; });
+  std::vector<Model> ms = test::pandaAndChains({1, 2, 4, 7, 9, 12}, 101, [](int n) { return n % 2 == 0; });
+  for (const char* arm : {"ur5e", "iiwa14", "gen3"}) ms.push_back(Model::fromName(arm));  // iiwa: armature
+  Model rotor = randomChain(6, 131, true);  // armature on revolute and prismatic joints
+  rotor.armature = (VectorX(6) << 0.4, 0.0, 1.5, 0.02, 0.3, 0.7).finished();
+  ms.push_back(rotor);
+  return ms;
 }
 }  // namespace
 
@@ -21,7 +26,7 @@ TEST(Regressors, SlotineLiMomentumCoriolisGravityFriction) {
     Data d(m);
     RegressorData rd(m);
     const int n = m.dof();
-    const VectorX W = m.linkParameters();
+    const VectorX W = m.inertialParameters();
     std::mt19937 rng(7);
     for (int k = 0; k < 5; ++k) {
       const VectorX q = randomVector(n, rng, 3.0), qd = randomVector(n, rng, 2.0);
@@ -58,6 +63,6 @@ TEST(Regressors, CoriolisTransposeRegressorIsMdotMinusC) {
     const MatrixX Mp = crba(m, d, q + h * qd), Mm = crba(m, d, q - h * qd);
     const VectorX expect = (Mp - Mm) / (2 * h) * qd - coriolisMatrix(m, d, q, qd) * qd;
     momentumRegressors(m, rd, q, qd);
-    EXPECT_LT(relErr(VectorX(rd.Y2 * m.linkParameters()), expect), 1e-6) << m.name;
+    EXPECT_LT(relErr(VectorX(rd.Y2 * m.inertialParameters()), expect), 1e-6) << m.name;
   }
 }

@@ -97,7 +97,7 @@ const VectorX& AdaptiveController::filteredTorque() const noexcept {
 
 VectorX AdaptiveController::trueParameters(const Model& plant) const {
   VectorX W(N_);
-  W << bp_.P_p * plant.linkParameters(), plant.frictionParameters();
+  W << bp_.P_p * plant.inertialParameters(), plant.frictionParameters();
   return W;
 }
 

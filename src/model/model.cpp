@@ -14,6 +14,13 @@ VectorX Model::linkParameters() const {
   return W;
 }
 
+VectorX Model::inertialParameters() const {
+  VectorX W(numInertialParameters());
+  W.head(numLinkParameters()) = linkParameters();
+  W.tail(numArmatureParameters()) = armature.head(numArmatureParameters());
+  return W;
+}
+
 void Model::setLinkParameters(const VectorX& W) {
   if (W.size() != numLinkParameters())
     throw std::invalid_argument("setLinkParameters: expected " + std::to_string(numLinkParameters()) + ", got " +

@@ -67,7 +67,7 @@ MatrixX nullBasis(const MatrixX& A, int cols, double tol) {
   return svd.matrixV().rightCols(cols - r);
 }
 
-void finish(BaseParameters& bp, int n10, const MatrixX& Z) {
+void finish(BaseParameters& bp, int n10, const MatrixX& Z, int dof) {
   std::sort(bp.selected.begin(), bp.selected.end());
   bp.m = static_cast<int>(bp.selected.size());
   bp.P_m = MatrixX::Zero(n10, bp.m);
@@ -85,16 +85,47 @@ void finish(BaseParameters& bp, int n10, const MatrixX& Z) {
   bp.names.clear();
   for (int k = 0; k < bp.m; ++k) {
     std::ostringstream s;
-    s << standardParameterName(bp.selected[k]);
+    s << standardParameterName(bp.selected[k], dof);
     for (int j = 0; j < n10; ++j) {
       const double c = bp.P_p(k, j);
       if (j == bp.selected[k] || std::abs(c) < 1e-10) continue;
       s << (c < 0 ? " - " : " + ");
       if (std::abs(std::abs(c) - 1.0) > 1e-10) s << std::abs(c) << " ";
-      s << standardParameterName(j);
+      s << standardParameterName(j, dof);
     }
     bp.names.push_back(s.str());
   }
+}
+
+MatrixX stackedRegressor(const Model& model, int samples, unsigned seed);
+
+/// Armature columns after RPNA's link result: column 10n + j (ζ̇_j in row j) is kept when the stacked regressor
+/// of the base columns kept so far does not reproduce it (relative residual > tol); otherwise it regroups, and
+/// Z gains e_{10n+j} − P_m y with y its least-squares combination (e.g. I_a,1 with link 1's inertia about the
+/// fixed first axis).
+void addArmature(const Model& model, BaseParameters& bp, MatrixX& Z, double tol) {
+  const int n = model.dof(), L = 10 * n, P = model.numInertialParameters();
+  if (P == L) return;
+  const MatrixX A = stackedRegressor(model, 0, 1);
+  MatrixX Zx = MatrixX::Zero(P, Z.cols());
+  Zx.topRows(L) = Z;
+  for (int j = 0; j < n; ++j) {
+    std::vector<int> kept = bp.selected;
+    MatrixX B(A.rows(), static_cast<int>(kept.size()));
+    for (std::size_t c = 0; c < kept.size(); ++c) B.col(static_cast<int>(c)) = A.col(kept[c]);
+    const VectorX a = A.col(L + j);
+    const VectorX y = B.colPivHouseholderQr().solve(a);
+    if ((B * y - a).norm() > tol * a.norm()) {
+      bp.selected.push_back(L + j);
+      continue;
+    }
+    VectorX z = VectorX::Zero(P);
+    z[L + j] = 1.0;
+    for (std::size_t c = 0; c < kept.size(); ++c) z[kept[c]] -= y[static_cast<int>(c)];
+    Zx.conservativeResize(P, Zx.cols() + 1);
+    Zx.rightCols(1) = z;
+  }
+  Z = Zx;
 }
 
 BaseParameters rpna(const Model& model, double tol) {
@@ -170,7 +201,8 @@ BaseParameters rpna(const Model& model, double tol) {
     if (i > 0) Z.block(10 * (i - 1), c, 10, k) = -transferMap(model.joints[i].X_tree) * nulls[i];
     c += k;
   }
-  finish(bp, 10 * n, Z);
+  addArmature(model, bp, Z, tol);
+  finish(bp, model.numInertialParameters(), Z, n);
   return bp;
 }
 
@@ -179,7 +211,7 @@ MatrixX stackedRegressor(const Model& model, int samples, unsigned seed) {
   const int n = model.dof();
   if (samples <= 0) samples = std::max(60, 10 * n);
   RegressorData rd(model);
-  MatrixX A(samples * n, 10 * n);
+  MatrixX A(samples * n, model.numInertialParameters());
   std::mt19937 rng(seed);
   std::uniform_real_distribution<double> U(-1.0, 1.0);
   VectorX q(n), qd(n), qdd(n);
@@ -195,30 +227,32 @@ MatrixX stackedRegressor(const Model& model, int samples, unsigned seed) {
 }
 
 BaseParameters gautierQr(const Model& model, int samples, unsigned seed, double tol) {
-  const int n = model.dof();
+  const int n = model.dof(), P = model.numInertialParameters();
   Eigen::ColPivHouseholderQR<MatrixX> qr(stackedRegressor(model, samples, seed));
   qr.setThreshold(tol);
   const int r = static_cast<int>(qr.rank());
   const MatrixX R = qr.matrixR().topRows(r).template triangularView<Eigen::Upper>();
-  const MatrixX R11 = R.leftCols(r), R12 = R.rightCols(10 * n - r);
+  const MatrixX R11 = R.leftCols(r), R12 = R.rightCols(P - r);
   const MatrixX B = R11.triangularView<Eigen::Upper>().solve(R12);  // W_base = W_1 + B W_2
   BaseParameters bp;
   bp.method = BaseParameterMethod::Qr;
   const auto& perm = qr.colsPermutation().indices();
   for (int k = 0; k < r; ++k) bp.selected.push_back(perm[k]);
-  MatrixX Z = MatrixX::Zero(10 * n, 10 * n - r);
-  for (int k = 0; k < 10 * n - r; ++k) {
+  MatrixX Z = MatrixX::Zero(P, P - r);
+  for (int k = 0; k < P - r; ++k) {
     for (int j = 0; j < r; ++j) Z(perm[j], k) = -B(j, k);
     Z(perm[r + k], k) = 1.0;
   }
-  finish(bp, 10 * n, Z);
+  finish(bp, P, Z, n);
   return bp;
 }
 
 }  // namespace
 
-std::string standardParameterName(int column) {
-  // m3, mcx3, ..., J3xx, ..., J3yz: link number after the mass moments, between J and the axes for inertias.
+std::string standardParameterName(int column, int dof) {
+  // m3, mcx3, ..., J3xx, ..., J3yz: link number after the mass moments, between J and the axes for inertias;
+  // Ia3: armature of joint 3 (columns from 10n on).
+  if (dof > 0 && column >= 10 * dof) return "Ia" + std::to_string(column - 10 * dof + 1);
   static const char* kMass[4] = {"m", "mcx", "mcy", "mcz"};
   static const char* kAxes[6] = {"xx", "yy", "zz", "xy", "xz", "yz"};
   const int link = column / 10 + 1, l = column % 10;

@@ -8,10 +8,11 @@ namespace rclrc {
 
 RegressorData::RegressorData(const Model& model)
     : n(model.dof()),
-      Y(MatrixX::Zero(n, 10 * n)),
-      Y1(MatrixX::Zero(n, 10 * n)),
-      Y2(MatrixX::Zero(n, 10 * n)),
-      YG(MatrixX::Zero(n, 10 * n)),
+      n_a(model.numArmatureParameters()),
+      Y(MatrixX::Zero(n, 10 * n + n_a)),
+      Y1(MatrixX::Zero(n, 10 * n + n_a)),
+      Y2(MatrixX::Zero(n, 10 * n + n_a)),
+      YG(MatrixX::Zero(n, 10 * n + n_a)),
       Yfric(MatrixX::Zero(n, 3 * n)),
       X_up(n),
       S(n),
@@ -60,6 +61,7 @@ const MatrixX& regressor(const Model& model, RegressorData& rd, const VecIn& q, 
                                                                          inertiaRegressorRow(crossMotion(u, z), v));
     }
   }
+  for (int j = 0; j < rd.n_a; ++j) rd.Y(j, 10 * n + j) = zetad[j];  // rotor: I_a,j ζ̇_j
   return rd.Y;
 }
 
@@ -90,6 +92,7 @@ void momentumRegressors(const Model& model, RegressorData& rd, const VecIn& q, c
       rd.YG.block<1, 10>(k, 10 * i) = inertiaRegressorRow(rd.Sk[k], rd.ag[i]);
     }
   }
+  for (int j = 0; j < rd.n_a; ++j) rd.Y1(j, 10 * n + j) = qd[j];  // rotor momentum I_a,j q̇_j; Φ2, Φ_G: 0
 }
 
 const MatrixX& gravityRegressor(const Model& model, RegressorData& rd, const VecIn& q) {

@@ -66,6 +66,13 @@ class Model {
   int dof() const { return static_cast<int>(joints.size()); }
   /// True when some joint has nonzero armature.
   bool hasArmature() const { return armature.size() > 0 && !armature.isZero(0.0); }
+  /// n when the model has armature (one regressor column per joint), else 0: models without armature keep
+  /// their parameter count.
+  int numArmatureParameters() const { return hasArmature() ? dof() : 0; }
+  /// Columns of the link regressors: 10n link parameters, then the armature ones.
+  int numInertialParameters() const { return numLinkParameters() + numArmatureParameters(); }
+  /// [W_link; I_a] (I_a only when the model has armature), the parameters of the link regressors.
+  VectorX inertialParameters() const;
   int numLinkParameters() const { return kParamsPerLink * dof(); }
   /// All link parameters stacked [W_1; ...; W_n] (10n).
   VectorX linkParameters() const;

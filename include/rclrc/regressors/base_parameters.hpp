@@ -15,18 +15,19 @@ enum class BaseParameterMethod {
 struct BaseParameters {
   int m = 0;                     ///< number of base parameters
   std::vector<int> selected;     ///< the m standard-parameter columns kept (P_m = I(:, selected)), ascending
-  MatrixX P_m;                   ///< 10n × m selection
-  MatrixX P_p;                   ///< m × 10n, P_p P_m = I, P_p Z = 0
-  MatrixX Z;                     ///< 10n × (10n − m) nullspace basis (regressors annihilate it)
+  MatrixX P_m;                   ///< P × m selection (P = 10n, + n with armature: numInertialParameters)
+  MatrixX P_p;                   ///< m × P, P_p P_m = I, P_p Z = 0
+  MatrixX Z;                     ///< P × (P − m) nullspace basis (regressors annihilate it)
   std::vector<std::string> names;  ///< e.g. "J2xx - J2yy + J3yy + 0.0999 m3 + ..." (m strings)
   BaseParameterMethod method = BaseParameterMethod::Rpna;
 
-  /// W_base = P_p W_link.
+  /// W_base = P_p W (W = Model::inertialParameters()).
   VectorX project(const VectorX& W_link) const { return P_p * W_link; }
 };
 
-/// Name of standard parameter column c (0-based) of the n × 10n layout, e.g. "m3", "mcx3", "J3xy".
-std::string standardParameterName(int column);
+/// Name of standard parameter column c (0-based) of the n × 10n layout, e.g. "m3", "mcx3", "J3xy"; with the
+/// model's dof, the armature columns 10n + j are "Ia<j+1>".
+std::string standardParameterName(int column, int dof = 0);
 
 /// Relative rank tolerance of the base-parameter decisions (RPNA's subspace SVDs: singular values ≤ tol ·
 /// max(1, σ_max) are zero; QR: pivots ≤ tol · |R_00|). Large enough to regroup near-dependences left by

@@ -1,6 +1,7 @@
 #pragma once
 // Linear-in-parameter regressors, computed recursively in O(n²) (NOTES §3). Layout: n × 10n, column
-// 10(i-1)+l holds parameter l of W_i (docs/notation.md). Results go to RegressorData; nothing allocates after
+// 10(i-1)+l holds parameter l of W_i (docs/notation.md); a model with armature has n more columns, 10n + j
+// for I_a,j (Φ: ζ̇_j in row j, Φ1: q̇_j, Φ2 and Φ_G: zero), P = Model::numInertialParameters() in all. Results go to RegressorData; nothing allocates after
 // RegressorData(model).
 #include <vector>
 
@@ -12,6 +13,7 @@ struct RegressorData {
   explicit RegressorData(const Model& model);
 
   int n = 0;
+  int n_a = 0;       ///< armature columns (n or 0), after the 10n link columns
   MatrixX Y;         ///< Slotine–Li regressor Φ(q, q̇, ζ, ζ̇): Φ W = M ζ̇ + C ζ + G (n × 10n)
   MatrixX Y1;        ///< momentum regressor Φ1(q, q̇): Φ1 W = M q̇ (n × 10n)
   MatrixX Y2;        ///< Φ2(q, q̇): Φ2 W = Cᵀ q̇ (n × 10n)
