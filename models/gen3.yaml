@@ -12,5 +12,6 @@ friction: {coulomb_smoothing: 0.01}
 limits: {qdd_max: [6.0, 6.0, 6.0, 6.0, 8.0, 8.0, 8.0]}
 # Study gains: K_c scaled to the Gen3's torque limits (39 / 9 N m) and kept below M_jj / T at home (joint 7:
 # M_77 = 6.7e-4 kg m^2, so K_c,7 T / M_77 = 0.75 at T = 1 ms; the paper's Panda has about 1 on joint 7).
+# The study is not stable on the Gen3 yet (README).
 controller:
   K_c: [10, 10, 10, 10, 3, 3, 0.5]

@@ -36,3 +36,8 @@ set_tests_properties(install_and_example PROPERTIES TIMEOUT 600 LABELS install)
 # A short run of the main job: CSV/JSON schema, figures, identity residuals.
 add_test(NAME reproduce_short COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/reproduce_test.py $<TARGET_FILE:rclrc_cli>)
 set_tests_properties(reproduce_short PROPERTIES TIMEOUT 600)
+
+# A short run on each built-in arm whose study is stable (see README "The study on the other arms").
+add_test(NAME reproduce_iiwa14 COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/reproduce_arm_test.py
+  $<TARGET_FILE:rclrc_cli> iiwa14 7 69)
+set_tests_properties(reproduce_iiwa14 PROPERTIES TIMEOUT 600)
