@@ -30,6 +30,7 @@ def main(out):
     first = logs[names[0]]
     n = sum(1 for k in first if k.startswith("q_d"))
     t = first["t"]
+    label = "%s: n = %d, N = %d (m = %d)" % (summary.get("robot", "?"), n, summary.get("N", 0), summary.get("m", 0))
 
     # Fig. 2: desired joint trajectories, and the flange path of Task 2 is shown through the joint references.
     fig, ax = plt.subplots(1, 2, figsize=(12, 4.2))
@@ -49,6 +50,7 @@ def main(out):
         ax[1].set_title("Task 2: flange path FK(q_d) in the X-Y plane")
         ax[1].axis("equal")
         ax[1].grid(alpha=0.3)
+    fig.suptitle(label)
     fig.tight_layout()
     fig.savefig(os.path.join(out, "fig2_trajectories.png"), dpi=120)
     plt.close(fig)
@@ -71,6 +73,7 @@ def main(out):
         a.set_xlabel("t [s]")
         a.grid(alpha=0.3, which="both")
         a.legend()
+    fig.suptitle(label)
     fig.tight_layout()
     fig.savefig(os.path.join(out, "fig3_comparison.png"), dpi=120)
     plt.close(fig)
