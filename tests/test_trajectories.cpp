@@ -342,3 +342,42 @@ TEST(StudyTrajectory, FullScheduleWithDesignedTask1) {
   EXPECT_LT(qd.norm(), 1e-9);
   EXPECT_LT(qdd.norm(), 1e-9);
 }
+
+// Task 1 from each built-in arm's limits (the Gen3's continuous joints bounded by velocity and acceleration
+// only), and the whole schedule of the iiwa (Task 2 around its home) inside the joint limits.
+TEST(ExcitationDesign, BuiltinArmsWithinTheirLimits) {
+  for (const char* arm : {"ur5e", "iiwa14", "gen3"}) {
+    SCOPED_TRACE(arm);
+    const Model m = Model::fromName(arm);
+    const int n = m.dof();
+    ExcitationOptions o;
+    o.candidates = 5;
+    const ExcitationDesign d = designExcitingTrajectory(m, o);
+    const LimitUsage u = measureLimitUsage(m, asFunction(d.trajectory), 0.0, 30.0, 1e-3);
+    EXPECT_LE(u.max_velocity_ratio, 0.5);
+    EXPECT_LE(u.max_acceleration_ratio, 0.4);
+    VectorX q(n), qd(n), qdd(n);
+    double worst = 0.0, moved = 0.0;
+    for (int k = 0; k <= 30000; ++k) {
+      d.trajectory.evaluate(k * 1e-3, q, qd, qdd);
+      for (int j = 0; j < n; ++j) {
+        moved = std::max(moved, std::abs(q[j] - m.home[j]));
+        const double r = m.limits.q_max[j] - m.limits.q_min[j];
+        if (!std::isfinite(r)) continue;  // continuous joint
+        worst = std::max(worst, std::abs(q[j] - 0.5 * (m.limits.q_max[j] + m.limits.q_min[j])) / (0.5 * r));
+      }
+    }
+    EXPECT_LE(worst, 0.8 + 1e-6);  // inside the limits shrunk by 10 % of the range on each side
+    EXPECT_GT(moved, 0.1);
+    if (std::string(arm) != "iiwa14") continue;
+    const StudyTrajectory S(m, d.trajectory);
+    double worst_study = 0.0;
+    for (int k = 0; k <= 150000; k += 2) {
+      S.evaluate(k * 1e-3, q, qd, qdd);
+      for (int j = 0; j < n; ++j)
+        worst_study = std::max(worst_study, std::abs(q[j]) / m.limits.q_max[j]);  // symmetric limits
+    }
+    std::printf("iiwa14 study: max |q_j| / q_max,j = %.3f\n", worst_study);
+    EXPECT_LT(worst_study, 1.0);
+  }
+}

@@ -323,3 +323,27 @@ def test_to_mjcf(robot):
     W = robot.parameters()
     masses = [float(b.find("inertial").get("mass")) for b in bodies]
     assert_close(masses, W[0::10], 1e-15)
+
+
+# ---------------------------------------------------------------------------------------------------------------
+# Built-in arms by name
+
+
+@pytest.mark.parametrize("name,dof,m", [("panda", 7, 43), ("ur5e", 6, 36), ("iiwa14", 7, 48), ("gen3", 7, 43)])
+def test_from_name_builtin_arms(name, dof, m):
+    r = rclrc.Robot.from_name(name)
+    assert r.name == name and r.dof == dof
+    assert len(r.base_parameters().names) == m
+    # The file forms give the same model: the sidecar, and the URDF with its sidecar beside it.
+    if name != "panda":
+        models = pathlib.Path(__file__).resolve().parents[2] / "models"
+        for path in (models / (name + ".yaml"), models / (name + ".urdf")):
+            f = rclrc.Robot.from_name(str(path))
+            assert np.array_equal(f.parameters(), r.parameters()) and np.array_equal(f.home, r.home)
+    # Regressor identity with the armature column block (iiwa) or without it.
+    q, qd, qdd = r.home, np.linspace(-0.5, 0.5, dof), np.linspace(1.0, -1.0, dof)
+    W = r.inertial_parameters()
+    assert W.size == (11 if r.armature.any() else 10) * dof
+    assert_close(r.regressor(q, qd, qd, qdd) @ W, r.rnea(q, qd, qd, qdd), 1e-12)
+    with pytest.raises(rclrc.LoadError, match="not a built-in robot"):
+        rclrc.Robot.from_name("ur10")
