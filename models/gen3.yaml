@@ -10,8 +10,12 @@ gravity: [0, 0, -9.81]
 home: [0.0, 0.4, 0.0, -1.8, 0.0, -1.0, 0.0]
 friction: {coulomb_smoothing: 0.01}
 limits: {qdd_max: [6.0, 6.0, 6.0, 6.0, 8.0, 8.0, 8.0]}
-# Study gains: K_c scaled to the Gen3's torque limits (39 / 9 N m) and kept below M_jj / T at home (joint 7:
-# M_77 = 6.7e-4 kg m^2, so K_c,7 T / M_77 = 0.75 at T = 1 ms; the paper's Panda has about 1 on joint 7).
-# The study is not stable on the Gen3 yet (README).
+# Study gains: K_c scaled to the Gen3's torque limits (39 / 9 N m) and to its light links: the period-T loop
+# of K_c alone needs the eigenvalues of T M(q)^-1 K_c well below 2 over the postures Task 1 visits; with the
+# axial joints 1, 3 near the folded arm's small inertia the earlier K_c = [10, 10, 10, 10, 3, 3, 0.5] reached
+# 10 (the run diverged at 6 s), these reach 1.1 (3000 random postures within +-1.5 rad of home). Task 1's
+# excitation is weak (lambda_min(Theta) 0.13, Panda 0.53): Gamma = 2, kappa = 10 as for the iiwa.
 controller:
-  K_c: [10, 10, 10, 10, 3, 3, 0.5]
+  K_c: [1, 10, 1, 5, 0.5, 1, 0.1]
+  Gamma: 2
+  kappa: 10

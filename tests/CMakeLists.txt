@@ -41,3 +41,6 @@ set_tests_properties(reproduce_short PROPERTIES TIMEOUT 600)
 add_test(NAME reproduce_iiwa14 COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/reproduce_arm_test.py
   $<TARGET_FILE:rclrc_cli> iiwa14 7 69)
 set_tests_properties(reproduce_iiwa14 PROPERTIES TIMEOUT 600)
+add_test(NAME reproduce_gen3 COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/reproduce_arm_test.py
+  $<TARGET_FILE:rclrc_cli> gen3 7 64)
+set_tests_properties(reproduce_gen3 PROPERTIES TIMEOUT 600)
