@@ -179,7 +179,7 @@ void addLogCommands(CLI::App& app, LogCommands& c) {
   LogCommandArgs& a = c.args;
   auto common = [&a](CLI::App* s) {
     s->add_option("LOG", a.log, "CSV log: t, q1..qn, qd1..qn, tau1..taun (docs/identification.md)")->required();
-    s->add_option("--robot", a.robot, "panda or a modified-DH YAML file")->capture_default_str();
+    s->add_option("--robot", a.robot, "panda, ur5e, iiwa14, gen3, FILE.yaml or FILE.urdf")->capture_default_str();
     s->add_option("--out", a.out, "output directory")->capture_default_str();
     s->add_option("--skip", a.id.skip, "start-up left out of both ranges [s]")->capture_default_str();
     s->add_option("--train", a.train, "training range a:b, fractions of the log after the skip")->capture_default_str();

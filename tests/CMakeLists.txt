@@ -49,3 +49,10 @@ set_tests_properties(identify_sim PROPERTIES TIMEOUT 600)
 add_test(NAME identify_real COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/identify_real_test.py
   $<TARGET_FILE:rclrc_cli> ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR}/python)
 set_tests_properties(identify_real PROPERTIES TIMEOUT 600 SKIP_RETURN_CODE 77)
+# A short run on each built-in arm whose study is stable (see README "The study on the other arms").
+add_test(NAME reproduce_iiwa14 COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/reproduce_arm_test.py
+  $<TARGET_FILE:rclrc_cli> iiwa14 7 69)
+set_tests_properties(reproduce_iiwa14 PROPERTIES TIMEOUT 600)
+add_test(NAME reproduce_gen3 COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/reproduce_arm_test.py
+  $<TARGET_FILE:rclrc_cli> gen3 7 64)
+set_tests_properties(reproduce_gen3 PROPERTIES TIMEOUT 600)

@@ -1,5 +1,6 @@
 #include "rclrc/model/model.hpp"
 
+#include <cmath>
 #include <stdexcept>
 
 #include "rclrc/model/loaders.hpp"
@@ -10,6 +11,13 @@ namespace rclrc {
 VectorX Model::linkParameters() const {
   VectorX W(numLinkParameters());
   for (int i = 0; i < dof(); ++i) W.segment<kParamsPerLink>(kParamsPerLink * i) = joints[i].W;
+  return W;
+}
+
+VectorX Model::inertialParameters() const {
+  VectorX W(numInertialParameters());
+  W.head(numLinkParameters()) = linkParameters();
+  W.tail(numArmatureParameters()) = armature.head(numArmatureParameters());
   return W;
 }
 
@@ -55,6 +63,10 @@ void Model::finalize() {
   if (friction.stribeck.size() != 0 && !(friction.stribeck_velocity > 0.0))
     throw std::invalid_argument("friction.stribeck_velocity: must be > 0");
   fill(home, "home");
+  fill(armature, "armature");
+  for (int i = 0; i < n; ++i)
+    if (!(armature[i] >= 0.0) || !std::isfinite(armature[i]))
+      throw std::invalid_argument("armature[" + std::to_string(i) + "]: must be a finite number >= 0");
   for (auto* v : {&limits.q_min, &limits.q_max, &limits.qd_max, &limits.qdd_max, &limits.tau_max})
     if (v->size() != 0 && v->size() != n) throw std::invalid_argument("limits: expected " + std::to_string(n) + " entries");
   if (link_names.empty())

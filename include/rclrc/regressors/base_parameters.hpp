@@ -15,23 +15,36 @@ enum class BaseParameterMethod {
 struct BaseParameters {
   int m = 0;                     ///< number of base parameters
   std::vector<int> selected;     ///< the m standard-parameter columns kept (P_m = I(:, selected)), ascending
-  MatrixX P_m;                   ///< 10n × m selection
-  MatrixX P_p;                   ///< m × 10n, P_p P_m = I, P_p Z = 0
-  MatrixX Z;                     ///< 10n × (10n − m) nullspace basis (regressors annihilate it)
+  MatrixX P_m;                   ///< P × m selection (P = 10n, + n with armature: numInertialParameters)
+  MatrixX P_p;                   ///< m × P, P_p P_m = I, P_p Z = 0
+  MatrixX Z;                     ///< P × (P − m) nullspace basis (regressors annihilate it)
   std::vector<std::string> names;  ///< e.g. "J2xx - J2yy + J3yy + 0.0999 m3 + ..." (m strings)
   BaseParameterMethod method = BaseParameterMethod::Rpna;
 
-  /// W_base = P_p W_link.
+  /// W_base = P_p W (W = Model::inertialParameters()).
   VectorX project(const VectorX& W_link) const { return P_p * W_link; }
 };
 
-/// Name of standard parameter column c (0-based) of the n × 10n layout, e.g. "m3", "mcx3", "J3xy".
-std::string standardParameterName(int column);
+/// Name of standard parameter column c (0-based) of the n × 10n layout, e.g. "m3", "mcx3", "J3xy"; with the
+/// model's dof, the armature columns 10n + j are "Ia<j+1>".
+std::string standardParameterName(int column, int dof = 0);
+
+/// Relative rank tolerance of the base-parameter decisions (RPNA's subspace SVDs: singular values ≤ tol ·
+/// max(1, σ_max) are zero; QR: pivots ≤ tol · |R_00|). Large enough to regroup near-dependences left by
+/// rounded geometry (the Gen3's rolls 1.5708 and 3.1416, 3.7e-6 and 7.3e-6 rad off π/2 and π, leave stacked
+/// regressor singular values of 2e-6 σ_max), small against the genuine ones (≥ 1e-2 σ_max on the built-in
+/// arms). `rclrc info` prints the singular values around the cut. Regrouped near-dependences hold Φ P_m P_p = Φ
+/// only to about their size (1e-5 relative on the Gen3).
+inline constexpr double kBaseParameterTolerance = 1e-4;
 
 /// Base parameters of a model. Throws std::invalid_argument for unsupported input.
 /// `samples` and `seed` are used by the QR method only; `tol` is the rank tolerance (relative).
 BaseParameters computeBaseParameters(const Model& model, BaseParameterMethod method = BaseParameterMethod::Rpna,
-                                     int samples = 0, unsigned seed = 1, double tol = 1e-9);
+                                     int samples = 0, unsigned seed = 1, double tol = kBaseParameterTolerance);
+
+/// Singular values (descending) of the link regressor Φ(q, q̇, q̇, q̈) stacked over `samples` random states
+/// (0: max(60, 10n)), the matrix of Gautier's QR method: its numerical rank with kBaseParameterTolerance is m.
+VectorX stackedRegressorSingularValues(const Model& model, int samples = 0, unsigned seed = 1);
 
 /// Apply P_m without a matrix product: out(:, 0..m-1) = Y(:, selected) (out has ≥ m columns).
 void selectColumns(const BaseParameters& bp, const MatrixX& Y, MatrixX& out);
