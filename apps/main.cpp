@@ -6,13 +6,16 @@
 #include "rclrc/dynamics/dynamics.hpp"
 #include "rclrc/model/loaders.hpp"
 #include "rclrc/simulation/study.hpp"
+#include "run_process.hpp"
 
-#include <cstdlib>
 #include <filesystem>
 #include <sstream>
 #include <unistd.h>
 
 namespace {
+
+// Exit status of `rclrc reproduce` when the study ran and its outputs are written but the figures failed.
+constexpr int kExitPlotFailed = 3;
 
 rclrc::Model loadRobot(const std::string& robot) {
   if (robot == "panda") return rclrc::Model::panda();
@@ -76,9 +79,15 @@ int runReproduce(const std::string& robot_name, rclrc::StudyConfig cfg, const st
     if (script.empty()) {
       std::printf("plot script not found: figures skipped\n");
     } else {
-      const std::string cmd = "/usr/bin/python3 '" + script + "' '" + out + "'";
-      if (std::system(cmd.c_str()) != 0) std::printf("plotting failed (needs /usr/bin/python3 with matplotlib)\n");
-      else std::printf("figures: %s/fig2_trajectories.png, %s/fig3_comparison.png\n", out.c_str(), out.c_str());
+      // No shell: --out reaches the script as one argument, whatever it contains.
+      std::fflush(stdout);
+      const int status = rclrc_cli::runProcess({"/usr/bin/python3", script, out});
+      if (status != 0) {
+        std::fprintf(stderr, "rclrc: plotting failed (%s exited with status %d; it needs /usr/bin/python3 with "
+                     "matplotlib): no figures made\n", script.c_str(), status);
+        return kExitPlotFailed;
+      }
+      std::printf("figures: %s/fig2_trajectories.png, %s/fig3_comparison.png\n", out.c_str(), out.c_str());
     }
   }
   return 0;

@@ -24,6 +24,9 @@ if(TARGET test_kdl_oracle)
   target_include_directories(test_kdl_oracle SYSTEM PRIVATE ${orocos_kdl_INCLUDE_DIRS})
   target_link_libraries(test_kdl_oracle PRIVATE ${orocos_kdl_LIBRARIES})
 endif()
+# The CLI's process helper is compiled into its test directly (the CLI is an executable, not a library).
+target_sources(test_run_process PRIVATE ${PROJECT_SOURCE_DIR}/apps/run_process.cpp)
+target_include_directories(test_run_process PRIVATE ${PROJECT_SOURCE_DIR}/apps)
 if(TARGET test_mujoco_oracle)
   target_link_libraries(test_mujoco_oracle PRIVATE mujoco::mujoco)
 endif()
@@ -36,3 +39,6 @@ set_tests_properties(install_and_example PROPERTIES TIMEOUT 600 LABELS install)
 # A short run of the main job: CSV/JSON schema, figures, identity residuals.
 add_test(NAME reproduce_short COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/reproduce_test.py $<TARGET_FILE:rclrc_cli>)
 set_tests_properties(reproduce_short PROPERTIES TIMEOUT 600)
+# Bad and hostile command lines (issue 13): options, outputs, exit codes, the plot child.
+add_test(NAME cli_cases COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.py $<TARGET_FILE:rclrc_cli>)
+set_tests_properties(cli_cases PROPERTIES TIMEOUT 600)
