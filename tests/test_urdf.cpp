@@ -316,7 +316,7 @@ TEST(UrdfErrors, FileErrorsNameThePath) {
     loadUrdf("/nonexistent/robot.urdf", "a", "b");
     ADD_FAILURE() << "no LoadError";
   } catch (const LoadError& e) {
-    EXPECT_EQ(std::string(e.what()), "/nonexistent/robot.urdf: cannot open file");
+    EXPECT_EQ(std::string(e.what()), "/nonexistent/robot.urdf: cannot open file (No such file or directory)");
   }
   try {
     loadUrdf(kPandaUrdf, "panda_link0", "panda_link9");

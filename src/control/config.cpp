@@ -7,8 +7,10 @@
 #include <set>
 #include <stdexcept>
 #include <tuple>
+#include <vector>
 
 #include "rclrc/model/loaders.hpp"
+#include "../yaml_document.hpp"
 
 namespace rclrc {
 
@@ -72,6 +74,14 @@ void ControllerConfig::validate(int n, int N) const {
   if (iterations_per_step < 0) bad("iterations_per_step", "must be >= 0");
   if (max_iterations < 1) bad("max_iterations", "must be >= 1");
   if (tau_d < dt * block_steps) bad("tau_d", "must cover at least one block (block_steps * dt)");
+  // The excitation memory stores one packed N x N block per block_steps * dt of the window: check its size
+  // before it is allocated (dt: 1e-7 or tau_d: 1e5 gave a bare std::bad_alloc).
+  const double blocks = tau_d / (dt * block_steps);
+  const double bytes = blocks * (0.5 * N * (N + 1.0) + N) * sizeof(double);
+  constexpr double kMaxMemoryBytes = 1 << 30;
+  if (!(bytes <= kMaxMemoryBytes))
+    bad("tau_d", "the excitation window tau_d / (block_steps * dt) = " + std::to_string(blocks) +
+                     " blocks would need " + std::to_string(bytes / (1 << 30)) + " GiB (the limit is 1 GiB): raise block_steps or dt, or shorten tau_d");
   auto vec = [&](const VectorX& v, const char* field, int size) {
     if (v.size() != size)
       bad(field, "expected " + std::to_string(size) + " entries, got " + std::to_string(v.size()));
@@ -108,6 +118,11 @@ double number(const YAML::Node& node, const std::string& src, const std::string&
   return x;
 }
 
+std::string scalarText(const YAML::Node& node, const std::string& src, const std::string& field) {
+  if (!node.IsScalar()) throw LoadError(src + ": " + field + ": expected a string");
+  return node.Scalar();
+}
+
 VectorX perJoint(const YAML::Node& node, int size, const std::string& src, const std::string& field) {
   if (node.IsScalar()) return VectorX::Constant(size, number(node, src, field));
   if (!node.IsSequence() || static_cast<int>(node.size()) != size)
@@ -120,14 +135,10 @@ VectorX perJoint(const YAML::Node& node, int size, const std::string& src, const
 
 }  // namespace
 
-ControllerConfig parseControllerConfig(const std::string& text, const Model& model, int N,
-                                       const std::string& src) {
-  YAML::Node root;
-  try {
-    root = YAML::Load(text);
-  } catch (const YAML::Exception& e) {
-    throw LoadError(src + ": invalid YAML: " + e.what());
-  }
+namespace {
+
+ControllerConfig parseImpl(const std::string& text, const Model& model, int N, const std::string& src) {
+  const YAML::Node root = detail::loadSingleYamlDocument(text, src);
   ControllerConfig c = ControllerConfig::paperDefaults(model, N);
   if (!root || root.IsNull()) return c;
   if (!root.IsMap()) throw LoadError(src + ": document: expected a mapping");
@@ -151,13 +162,17 @@ ControllerConfig parseControllerConfig(const std::string& text, const Model& mod
                                    "spread_steps",
                                    "iterations_per_step",
                                    "max_iterations"};
+  std::set<std::string> seen;
   for (const auto& kv : root) {
-    const std::string key = kv.first.as<std::string>();
+    if (!kv.first.IsScalar()) throw LoadError(src + ": document: keys must be plain names");
+    const std::string key = kv.first.Scalar();
     if (!keys.count(key)) throw LoadError(src + ": " + key + ": unknown key");
+    // yaml-cpp keeps the first of repeated keys; the model loader already refuses them.
+    if (!seen.insert(key).second) throw LoadError(src + ": " + key + ": duplicate key");
   }
   const int n = model.dof();
   try {
-    if (root["controller"]) c.kind = controllerKindFromString(root["controller"].as<std::string>());
+    if (root["controller"]) c.kind = controllerKindFromString(scalarText(root["controller"], src, "controller"));
   } catch (const std::invalid_argument& e) {
     throw LoadError(src + ": controller: " + e.what());
   }
@@ -198,13 +213,13 @@ ControllerConfig parseControllerConfig(const std::string& text, const Model& mod
     }
   }
   if (root["update"]) {
-    const std::string u = root["update"].as<std::string>();
+    const std::string u = scalarText(root["update"], src, "update");
     if (u != "semi_implicit" && u != "explicit")
       throw LoadError(src + ": update: expected semi_implicit or explicit, got '" + u + "'");
     c.explicit_update = u == "explicit";
   }
   if (root["base_parameters"]) {
-    const std::string b = root["base_parameters"].as<std::string>();
+    const std::string b = scalarText(root["base_parameters"], src, "base_parameters");
     if (b != "rpna" && b != "qr")
       throw LoadError(src + ": base_parameters: expected rpna or qr, got '" + b + "'");
     c.base_method = b == "qr" ? BaseParameterMethod::Qr : BaseParameterMethod::Rpna;
@@ -215,6 +230,18 @@ ControllerConfig parseControllerConfig(const std::string& text, const Model& mod
     throw LoadError(src + ": " + e.what());
   }
   return c;
+}
+
+}  // namespace
+
+ControllerConfig parseControllerConfig(const std::string& text, const Model& model, int N,
+                                       const std::string& src) {
+  try {
+    return parseImpl(text, model, N, src);
+  } catch (const YAML::Exception& e) {
+    // Safety net: no yaml-cpp exception ("bad conversion") leaves without the file's name.
+    throw LoadError(src + ": " + e.what());
+  }
 }
 
 ControllerConfig loadControllerConfig(const std::string& path, const Model& model, int N) {

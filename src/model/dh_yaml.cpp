@@ -5,8 +5,10 @@
 #include <cmath>
 #include <limits>
 #include <set>
+#include <vector>
 
 #include "rclrc/model/loaders.hpp"
+#include "../yaml_document.hpp"
 
 namespace rclrc {
 namespace {
@@ -93,12 +95,7 @@ namespace {
 
 Model parseDhYamlImpl(const std::string& text, const std::string& source) {
   const Reader rd(source);
-  YAML::Node root;
-  try {
-    root = YAML::Load(text);
-  } catch (const YAML::Exception& e) {
-    throw LoadError(source + ": invalid YAML: " + e.what());
-  }
+  const YAML::Node root = detail::loadSingleYamlDocument(text, source);
   if (!root || !root.IsMap()) rd.fail("document", "expected a mapping with a 'joints' list");
   rd.onlyKeys(root, "", {"name", "gravity", "joints", "flange", "home"});
 
@@ -186,6 +183,7 @@ Model parseDhYamlImpl(const std::string& text, const std::string& source) {
   } catch (const std::invalid_argument& e) {
     throw LoadError(source + ": " + e.what());
   }
+  validateModel(model, source);
   return model;
 }
 

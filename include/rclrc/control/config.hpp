@@ -49,7 +49,8 @@ struct ControllerConfig {
   /// The paper's defaults for a model whose estimate has N = m + 3n entries.
   static ControllerConfig paperDefaults(const Model& model, int N,
                                         ControllerKind kind = ControllerKind::Rclrc);
-  /// Throws std::invalid_argument naming the field and the reason (sizes, positivity, finiteness, Γ SPD).
+  /// Throws std::invalid_argument naming the field and the reason (sizes, positivity, finiteness, Γ SPD, an
+  /// excitation memory of more than 1 GiB: tau_d / (block_steps dt) blocks of N(N+1)/2 + N doubles).
   void validate(int n, int N) const;
 };
 

@@ -1,6 +1,7 @@
 #pragma once
 // Model loaders. Every load error throws rclrc::LoadError whose message names the file, the field or element
 // (e.g. "joints[1].mass") and the reason.
+#include <functional>
 #include <stdexcept>
 #include <string>
 
@@ -13,9 +14,20 @@ class LoadError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
-/// The whole text of a file, for the loaders; throws LoadError "<path>: cannot open file" (or read, or "is a
-/// directory").
+/// Largest file readTextFile accepts [bytes] (64 MiB; tests/data/panda.urdf is 6 kB).
+constexpr long long kMaxTextFileBytes = 64LL << 20;
+
+/// The whole text of a file, for the loaders. Only regular files up to kMaxTextFileBytes (a FIFO or a device
+/// such as /dev/zero has no usable end); throws LoadError "<path>: cannot open file (reason)", "cannot read
+/// file (is a directory | not a regular file | reason)" or "file too large (...)".
 std::string readTextFile(const std::string& path);
+
+/// The checks every loader applies to the model it built (a finite file can still give nonsense): finite
+/// gravity, link parameters, origins and friction; home within the position limits;
+/// M(home) finite and positive definite (cond < 1e12); G(home) finite. Throws LoadError "<source>: <field>:
+/// <reason>"; joint_field(i) names joint i as the file does (default "joints[i]").
+void validateModel(const Model& model, const std::string& source,
+                   const std::function<std::string(int)>& joint_field = {});
 
 /// Modified-DH (Craig) YAML file (schema in docs/notation.md and README).
 Model loadDhYaml(const std::string& path);
@@ -36,8 +48,15 @@ Model parseDhYaml(const std::string& yaml_text, const std::string& source = "<st
 /// pass
 ///   RigidBodyInertia::isPhysicallyValid; the chain must carry some mass.
 /// - Limits from <limit>: lower/upper when lower < upper (equal, e.g. both omitted, = unlimited; continuous
-///   joints are unlimited), velocity and effort when > 0; qdd_max = +inf. <dynamics damping friction> ->
-///   viscous and Coulomb friction. Gravity keeps the Model default (URDF has none).
+///   joints are unlimited), velocity and effort when > 0 (0 = unlimited, negative = error); qdd_max = +inf.
+///   <dynamics damping friction> (each >= 0) -> viscous and Coulomb friction. Gravity keeps the Model default
+///   (URDF has none); home = the point of the position limits nearest to 0.
+/// - Refused before urdfdom parses them: texts over kMaxTextFileBytes and XML nested deeper than
+///   kMaxUrdfXmlDepth. An error urdfdom logs (e.g. <mass value="abc"/>, which it drops) is a LoadError. Joint
+///   cycles are errors; the walks are iterative and linear in the number of links. The last moving link must
+///   carry mass; then validateModel.
+/// Deepest XML element nesting a URDF may have (a URDF needs 5: robot/link/visual/geometry/mesh).
+constexpr int kMaxUrdfXmlDepth = 64;
 Model loadUrdf(const std::string& path, const std::string& root, const std::string& tip);
 Model parseUrdf(const std::string& urdf_text, const std::string& root, const std::string& tip,
                 const std::string& source = "<string>");
