@@ -9,6 +9,7 @@
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
+#include <cmath>
 #include <memory>
 #include <string>
 
@@ -64,9 +65,17 @@ rclrc::MatrixX gammaFrom(py::handle h, int N) {
   return scalarOrVector(h, "Gamma", N).asDiagonal();
 }
 
+// True or False only: a string such as "yes" would otherwise be pybind11's bare "Unable to cast".
+bool toBool(py::handle h, const std::string& name) {
+  if (!py::isinstance<py::bool_>(h))
+    throw py::value_error(name + ": expected True or False, got " + std::string(py::repr(h)));
+  return h.cast<bool>();
+}
+
 int toInt(py::handle h, const std::string& name, int lo = 1) {
   const double x = toDouble(h, name);
-  if (x != static_cast<double>(static_cast<long long>(x)) || x < lo || x > 1e9)
+  // Range and integrality before any cast: casting NaN, Inf or 1e20 to an integer is undefined behaviour.
+  if (!(x >= lo && x <= 1e9) || x != std::floor(x))
     throw py::value_error(name + ": expected an integer >= " + std::to_string(lo));
   return static_cast<int>(x);
 }
@@ -130,7 +139,7 @@ class PyController {
       else if (key == "max_iterations")
         c.max_iterations = toInt(value, key);
       else if (key == "explicit_update")
-        c.explicit_update = value.cast<bool>();
+        c.explicit_update = toBool(value, key);
       else if (key == "base_parameters") {
         const std::string b = py::str(value);
         if (b != "rpna" && b != "qr")
@@ -139,6 +148,8 @@ class PyController {
       } else
         throw py::value_error(key + ": unknown gain");
     }
+    // Before the controller allocates its excitation memory (tau_d = 1e5 was a bare MemoryError).
+    c.validate(n, N);
     return std::make_unique<PyController>(model, c);  // std::invalid_argument (bad gains) -> ValueError
   }
 

@@ -160,7 +160,19 @@ PYBIND11_MODULE(rclrc, m) {
       "entries raise ValueError naming the argument.";
   m.attr("__version__") = RCLRC_VERSION;
 
-  py::register_exception<rclrc::LoadError>(m, "LoadError", PyExc_RuntimeError);
+  static py::exception<rclrc::LoadError> load_error(m, "LoadError", PyExc_RuntimeError);
+  // The message quotes the file, which need not be UTF-8: decode with backslash escapes (pybind11's default
+  // translation gave an empty message).
+  py::register_exception_translator([](std::exception_ptr p) {
+    try {
+      if (p) std::rethrow_exception(p);
+    } catch (const rclrc::LoadError& e) {
+      const std::string what = e.what();
+      PyObject* msg = PyUnicode_DecodeUTF8(what.data(), static_cast<Py_ssize_t>(what.size()), "backslashreplace");
+      PyErr_SetObject(load_error.ptr(), msg);
+      Py_XDECREF(msg);
+    }
+  });
   m.attr("LoadError").attr("__doc__") =
       "Raised when a model file cannot be loaded; the message names the file, the field and the reason.";
 

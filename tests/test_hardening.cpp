@@ -11,6 +11,7 @@
 #include <string>
 
 #include "rclrc/control/controller.hpp"
+#include "rclrc/dynamics/data.hpp"
 #include "rclrc/model/loaders.hpp"
 #include "test_helpers.hpp"
 
@@ -50,6 +51,17 @@ double secondsOf(const std::function<void()>& f) {
   const auto t0 = std::chrono::steady_clock::now();
   f();
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+// Item 1: a model of another joint count was multiplied by P_p out of bounds (heap overflow at 9 joints).
+TEST(Hardening, TrueParametersChecksTheJointCount) {
+  const Model panda = Model::panda();
+  const int N = computeBaseParameters(panda).m + 3 * panda.dof();
+  const AdaptiveController ctrl(panda, ControllerConfig::paperDefaults(panda, N));
+  EXPECT_EQ(ctrl.trueParameters(panda).size(), N);
+  for (int n : {9, 3})
+    expectThrowWith<std::invalid_argument>([&] { ctrl.trueParameters(test::randomChain(n, 5)); },
+                                           {"trueParameters", "expected 7 joints, got " + std::to_string(n)});
 }
 
 // Item 4: a FIFO blocked the loaders forever and /dev/zero grew until bad_alloc.
@@ -184,6 +196,17 @@ TEST(Hardening, ControllerConfigErrorsNameFileAndField) {
   // The model loader too: a second document is not silently dropped.
   expectThrowWith<LoadError>([] { parseDhYaml("name: x\n---\nname: y\n", "m.yaml"); },
                              {"m.yaml: document: a second YAML document"});
+}
+
+// Item 5: LLT(n) left ComputationInfo uninitialized and copying Data read it (UBSan: invalid enum load).
+TEST(Hardening, DataIsCopyableFromConstruction) {
+  const Model panda = Model::panda();
+  Data a(panda);
+  EXPECT_EQ(a.M_llt.info(), Eigen::Success);
+  const Data b = a;
+  Data c = std::move(a);
+  EXPECT_EQ(b.M_llt.info(), Eigen::Success);
+  EXPECT_EQ(c.M_llt.info(), Eigen::Success);
 }
 
 }  // namespace

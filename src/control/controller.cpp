@@ -1,6 +1,7 @@
 #include "rclrc/control/controller.hpp"
 
 #include <stdexcept>
+#include <string>
 
 #include "rclrc/dynamics/dynamics.hpp"
 
@@ -96,6 +97,10 @@ const VectorX& AdaptiveController::filteredTorque() const noexcept {
 }
 
 VectorX AdaptiveController::trueParameters(const Model& plant) const {
+  // P_p is m x 10n: a model with another joint count would be multiplied out of bounds.
+  if (plant.dof() != n_)
+    throw std::invalid_argument("trueParameters: expected " + std::to_string(n_) + " joints, got " +
+                                std::to_string(plant.dof()));
   VectorX W(N_);
   W << bp_.P_p * plant.linkParameters(), plant.frictionParameters();
   return W;

@@ -24,6 +24,9 @@ Data::Data(const Model& model)
       unit_n(VectorX::Zero(n)) {
   for (int i = 0; i < n; ++i) S[i] = model.joints[i].motionAxis();
   J.setZero();
+  // LLT(n) only reserves storage and leaves its ComputationInfo uninitialized, which copying or moving Data
+  // then reads (UBSan: invalid enum load). Factoring I gives it a defined state.
+  M_llt.compute(MatrixX::Identity(n, n));
 }
 
 }  // namespace rclrc
