@@ -1,5 +1,6 @@
 // rclrc command-line tool.
 #include <CLI/CLI.hpp>
+#include <cmath>
 #include <cstdio>
 #include <iostream>
 
@@ -14,8 +15,18 @@
 
 namespace {
 
-// Exit status of `rclrc reproduce` when the study ran and its outputs are written but the figures failed.
-constexpr int kExitPlotFailed = 3;
+// Exit statuses of `rclrc reproduce` after the outputs are written (1: an error, nothing trustworthy written).
+constexpr int kExitDiverged = 2;    // a controller's run diverged
+constexpr int kExitPlotFailed = 3;  // the figures failed
+
+// A table cell: "-" for a value not reached or not finite (NaN in ControllerResult, null in the JSON).
+std::string cell(double x, bool microseconds = false) {
+  if (!std::isfinite(x)) return "-";
+  char buf[32];
+  if (microseconds) std::snprintf(buf, sizeof buf, "%.2fus", x);
+  else std::snprintf(buf, sizeof buf, "%.3g", x);
+  return buf;
+}
 
 rclrc::Model loadRobot(const std::string& robot) {
   if (robot == "panda") return rclrc::Model::panda();
@@ -67,13 +78,23 @@ int runReproduce(const std::string& robot_name, rclrc::StudyConfig cfg, const st
   std::printf("%-11s %10s %10s %10s %10s %10s %10s %11s %9s %9s\n", "controller", "link@30", "link@100",
               "link@150", "fric@100", "rms T1", "rms T2", "resid max", "step med", "step p99");
   for (const auto& c : r.controllers)
-    std::printf("%-11s %10.3g %10.3g %10.3g %10.3g %10.3g %10.3g %11.3g %7.2fus %7.2fus\n", c.name.c_str(),
-                c.link_error_rel[0], c.link_error_rel[1], c.link_error_rel[2], c.fric_error_rel[1],
-                c.task1_rms_error, c.task2_rms_error, c.identity_residual_max, c.step_us_median, c.step_us_p99);
+    std::printf("%-11s %10s %10s %10s %10s %10s %10s %11s %9s %9s\n", c.name.c_str(), cell(c.link_error_rel[0]).c_str(),
+                cell(c.link_error_rel[1]).c_str(), cell(c.link_error_rel[2]).c_str(), cell(c.fric_error_rel[1]).c_str(),
+                cell(c.task1_rms_error).c_str(), cell(c.task2_rms_error).c_str(),
+                cell(c.identity_residual_max).c_str(), cell(c.step_us_median, true).c_str(),
+                cell(c.step_us_p99, true).c_str());
   for (const auto& c : r.controllers)
     std::printf("%-11s simulated %.0f s in %.1f s wall: real-time factor %.1f\n", c.name.c_str(), cfg.duration,
                 c.wall_s, c.wall_s > 0 ? cfg.duration / c.wall_s : 0.0);
   std::printf("wall %.1f s; wrote %s/summary.json and %s/<controller>.csv\n", r.wall_s, out.c_str(), out.c_str());
+  bool diverged = false;
+  for (const auto& c : r.controllers)
+    if (!c.finite) {
+      std::fprintf(stderr, "rclrc: %s diverged at t = %.3f s (non-finite status, torque or estimate); its numbers "
+                   "after that are null in summary.json\n", c.name.c_str(), c.diverged_at);
+      diverged = true;
+    }
+  if (diverged) return kExitDiverged;  // no figures of a diverged run
   if (plots) {
     const std::string script = plotScript();
     if (script.empty()) {
@@ -107,13 +128,13 @@ int main(int argc, char** argv) {
   bool no_plots = false;
   rep->add_option("--out", out, "output directory")->capture_default_str();
   rep->add_option("--controllers", controllers, "comma-separated: rclrc, clrc, slotine_li, carc")->capture_default_str();
-  rep->add_option("--duration", cfg.duration, "simulated time [s]")->capture_default_str()->check(CLI::PositiveNumber);
+  rep->add_option("--duration", cfg.duration, "simulated time [s]")->capture_default_str();  // ranges: validateStudyConfig
   rep->add_option("--robot", robot, "panda or a modified-DH YAML file")->capture_default_str();
   rep->add_option("--config", cfg.config_path, "controller YAML (over the paper's defaults)");
   rep->add_option("--seed", cfg.seed, "seed of the Task 1 design and of the noise")->capture_default_str();
   rep->add_option("--plant", cfg.plant, "rk4 (rclrc's RK4 plant) or mujoco (MuJoCo 2.2)")->capture_default_str();
-  rep->add_option("--substeps", cfg.substeps, "RK4 sub-steps per 1 ms")->capture_default_str()->check(CLI::PositiveNumber);
-  rep->add_option("--coulomb-smoothing", cfg.coulomb_smoothing, "plant Coulomb tanh width [rad/s] (0: sign)")->capture_default_str();
+  rep->add_option("--substeps", cfg.substeps, "RK4 sub-steps per 1 ms")->capture_default_str();  // ranges: validateStudyConfig
+  rep->add_option("--coulomb-smoothing", cfg.coulomb_smoothing, "plant Coulomb tanh width [rad/s], >= 0 (0: exact sign)")->capture_default_str();
   rep->add_flag("--regressor-exact-sign", cfg.regressor_exact_sign, "variant: controllers use sign(qd) in the regressor");
   rep->add_option("--noise-qd", cfg.noise_qd, "std dev of velocity measurement noise [rad/s]");
   rep->add_option("--noise-q", cfg.noise_q, "std dev of position measurement noise [rad]");

@@ -3,10 +3,14 @@
 
 usage: cli_test.py RCLRC_BINARY
 """
+import fcntl
+import json
 import os
+import signal
 import subprocess
 import sys
 import tempfile
+import time
 
 rclrc = sys.argv[1]
 SHORT = ["--duration", "1", "--candidates", "2", "--controllers", "rclrc"]
@@ -40,6 +44,92 @@ def case_failed_plot_is_reported():
     assert proc.returncode == 3, proc.returncode
     assert "plotting failed" in proc.stderr and "no figures made" in proc.stderr, proc.stderr
     assert "figures:" not in proc.stdout
+
+
+def strict_json(path):
+    def no_constants(name):
+        raise AssertionError("not JSON: %s in %s" % (name, path))
+    with open(path) as f:
+        return json.load(f, parse_constant=no_constants)
+
+
+def case_bad_options_are_rejected():
+    # Item 13: --csv-decimation 0 was SIGFPE, nan and negative values passed, "" ran nothing and exited 0,
+    # 1e9 s allocated until bad_alloc; item 12: a repeated controller wrote one CSV from two threads.
+    out = tempfile.mkdtemp(prefix="rclrc_cli_opts_")
+    for args, needle in [(["--csv-decimation", "0"], "--csv-decimation: must be >= 1"),
+                         (["--duration", "nan"], "--duration: must be a finite number"),
+                         (["--duration", "1e9"], "--duration: must be a finite number in (0, 1e5] s"),
+                         (["--noise-qd", "nan"], "--noise-qd: must be a finite number >= 0"),
+                         (["--noise-q", "-1"], "--noise-q: must be a finite number >= 0"),
+                         (["--coulomb-smoothing", "-1"], "--coulomb-smoothing: must be a finite number >= 0"),
+                         (["--controllers", ""], "--controllers: no controller given"),
+                         (["--controllers", "rclrc,rclrc"], "--controllers: 'rclrc' given twice"),
+                         (["--substeps", "100000"], "--substeps: must be in [1, 1000]")]:
+        base = {"--duration": "1", "--candidates": "2", "--controllers": "rclrc"}
+        base.update(dict(zip(args[::2], args[1::2])))
+        proc = run("--out", out, "--no-plots", *[x for kv in base.items() for x in kv])
+        assert proc.returncode == 1, (args, proc.returncode)
+        assert needle in proc.stderr, (args, proc.stderr)
+    assert not os.path.exists(os.path.join(out, "summary.json"))
+
+
+def case_summary_is_json_with_nulls():
+    # Item 11: marks not reached were 0 (like perfect convergence) and NaN was written as -nan.
+    out = tempfile.mkdtemp(prefix="rclrc_cli_json_")
+    proc = run("--out", out, "--no-plots", *SHORT)
+    assert proc.returncode == 0, proc.returncode
+    c = strict_json(os.path.join(out, "summary.json"))["controllers"]["rclrc"]
+    assert c["link_error_rel"]["30"] is None and c["link_error_rel"]["100"] is None
+    assert c["link_error_rel"]["150"] > 0 and c["task1_rms_error"] > 0
+    assert c["task2_rms_error"] is None and c["task2_max_error"] is None  # Task 2 starts at 100 s
+    assert c["finite"] is True and c["diverged_at_s"] is None
+    # Item 12: complete files only under their names, no temporary left behind.
+    assert sorted(f for f in os.listdir(out) if not f.startswith(".")) == [
+        "rclrc.csv", "summary.json", "task2_path.csv"], os.listdir(out)
+
+
+def case_diverged_run_fails():
+    # Item 11: a diverged run exited 0 with a table of zeros.
+    out = tempfile.mkdtemp(prefix="rclrc_cli_diverge_")
+    cfg = os.path.join(out, "explicit.yaml")
+    with open(cfg, "w") as f:
+        f.write("update: explicit\nGamma: 1.0e6\n")
+    proc = run("--out", out, "--config", cfg, *SHORT)
+    assert proc.returncode == 2, proc.returncode
+    assert "rclrc: rclrc diverged at t = " in proc.stderr, proc.stderr
+    assert "figures:" not in proc.stdout
+    c = strict_json(os.path.join(out, "summary.json"))["controllers"]["rclrc"]
+    assert c["finite"] is False and c["diverged_at_s"] >= 0, c
+    assert c["link_error_rel"]["150"] is None
+
+
+def case_locked_output_directory():
+    # Item 12: two runs into one --out interleaved silently.
+    out = tempfile.mkdtemp(prefix="rclrc_cli_lock_")
+    with open(os.path.join(out, ".rclrc.lock"), "w") as lock:
+        fcntl.flock(lock, fcntl.LOCK_EX | fcntl.LOCK_NB)  # stands in for a run in progress
+        proc = run("--out", out, "--no-plots", *SHORT)
+    assert proc.returncode == 1, proc.returncode
+    assert "is in use by another run" in proc.stderr, proc.stderr
+    assert not os.path.exists(os.path.join(out, "summary.json"))
+
+
+def case_interrupted_run_leaves_no_truncated_output():
+    # Item 12: SIGTERM left CSVs truncated mid-row under their real names.
+    out = tempfile.mkdtemp(prefix="rclrc_cli_kill_")
+    proc = subprocess.Popen([rclrc, "reproduce", "--out", out, "--duration", "60", "--candidates", "2",
+                             "--controllers", "rclrc", "--no-plots"], stdout=subprocess.DEVNULL,
+                            stderr=subprocess.DEVNULL)
+    deadline = time.time() + 60
+    while not os.path.exists(os.path.join(out, "rclrc.csv.tmp")) and time.time() < deadline:
+        time.sleep(0.05)
+    time.sleep(0.3)
+    proc.send_signal(signal.SIGTERM)
+    proc.wait(timeout=60)
+    assert proc.returncode != 0
+    for name in ["rclrc.csv", "summary.json", "task2_path.csv"]:
+        assert not os.path.exists(os.path.join(out, name)), name
 
 
 CASES = [v for k, v in sorted(globals().items()) if k.startswith("case_")]

@@ -1,13 +1,21 @@
 #include "rclrc/simulation/study.hpp"
 
+#include <fcntl.h>
+#include <sys/file.h>
+#include <unistd.h>
+
 #include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <atomic>
 #include <chrono>
+#include <cerrno>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <memory>
+#include <random>
 #include <stdexcept>
 #include <thread>
 
@@ -66,7 +74,10 @@ void runOne(const Model& plant, const Model& ctrl_model, const StudyTrajectory& 
   sim.reset(qd_, VectorX::Zero(n));
   Command cmd(n);
   const long steps = std::lround(cfg.duration / ccfg.dt);
-  std::vector<float> step_us(static_cast<std::size_t>(steps));
+  // Step times: streamed into a bounded reservoir instead of one float per step of the run (1e5 s was 0.4 GB).
+  std::vector<float> step_us;
+  step_us.reserve(static_cast<std::size_t>(std::min(steps, kStepTimeReservoir)));
+  std::mt19937_64 reservoir_rng(0x5eed);
   std::FILE* csv = std::fopen(csv_path.c_str(), "w");
   if (!csv) throw std::runtime_error(csv_path + ": cannot write");
   std::fprintf(csv, "t");
@@ -83,9 +94,16 @@ void runOne(const Model& plant, const Model& ctrl_model, const StudyTrajectory& 
     sim.measure(qm, qdm);
     const auto c0 = Clock::now();
     const Status st = ctrl.step({qm, qdm}, {qd_, qdd_, qddd_}, cmd);
-    step_us[static_cast<std::size_t>(k)] = static_cast<float>(seconds(c0, Clock::now()) * 1e6);
+    const float us = static_cast<float>(seconds(c0, Clock::now()) * 1e6);
+    if (k < kStepTimeReservoir) {
+      step_us.push_back(us);
+    } else {  // Algorithm R: step k replaces a random entry with probability kStepTimeReservoir / (k + 1)
+      const auto r = static_cast<long>(reservoir_rng() % static_cast<std::uint64_t>(k + 1));
+      if (r < kStepTimeReservoir) step_us[static_cast<std::size_t>(r)] = us;
+    }
     if (st != Status::Ok) {
       res.finite = false;
+      res.diverged_at = t;
       break;
     }
     const double e = (qd_ - sim.q()).norm();
@@ -110,22 +128,23 @@ void runOne(const Model& plant, const Model& ctrl_model, const StudyTrajectory& 
     }
     if (!cmd.tau.allFinite() || !Wh.allFinite()) {
       res.finite = false;
+      res.diverged_at = t;
       break;
     }
     sim.step(cmd.tau);
     if ((k & 1023) == 0) shared.done.fetch_add(1024, std::memory_order_relaxed);
   }
-  std::fclose(csv);
-  res.task1_rms_error = c1 ? std::sqrt(s1 / static_cast<double>(c1)) : 0.0;
-  res.task2_rms_error = c2 ? std::sqrt(s2 / static_cast<double>(c2)) : 0.0;
-  res.task2_max_error = emax2;
+  if (std::fclose(csv) != 0) throw std::runtime_error(csv_path + ": cannot write");
+  // Not reached stays NaN (null in the JSON), unlike 0, which would read as perfect tracking.
+  if (c1) res.task1_rms_error = std::sqrt(s1 / static_cast<double>(c1));
+  if (c2) res.task2_rms_error = std::sqrt(s2 / static_cast<double>(c2)), res.task2_max_error = emax2;
   res.sigma_e = ctrl.memory().sigmaE();
   if (ctrl.memory().selectionVersion() > 0) {
     VectorX ls(N);
     ctrl.memory().leastSquaresEstimate(ls, 1e-12);
     res.ls_link_error_rel = (ls.head(m) - W.head(m)).norm() / W.head(m).norm();
   }
-  std::vector<float> sorted(step_us.begin(), step_us.end());
+  std::vector<float>& sorted = step_us;
   std::sort(sorted.begin(), sorted.end());
   if (!sorted.empty()) {
     res.step_us_median = sorted[sorted.size() / 2];
@@ -134,41 +153,106 @@ void runOne(const Model& plant, const Model& ctrl_model, const StudyTrajectory& 
   res.wall_s = seconds(wall0, Clock::now());
 }
 
+/// A JSON number, or null when not finite (printf's "nan"/"-nan" is not JSON) or not reached.
+/// 6 significant digits, or 3 decimals with `fixed3`.
+std::string num(double x, bool fixed3 = false) {
+  if (!std::isfinite(x)) return "null";
+  char buf[64];
+  if (fixed3) std::snprintf(buf, sizeof buf, "%.3f", x);
+  else std::snprintf(buf, sizeof buf, "%.6g", x);
+  return buf;
+}
+
 void writeSummary(const StudyResult& r, const std::string& path) {
   std::FILE* f = std::fopen(path.c_str(), "w");
   if (!f) throw std::runtime_error(path + ": cannot write");
-  std::fprintf(f, "{\"robot\": \"%s\", \"N\": %d, \"m\": %d, \"dt\": %g, \"wall_s\": %.3f, \"plant\": \"%s\",\n",
-               r.robot.c_str(), r.N, r.m, r.dt, r.wall_s, r.plant.c_str());
-  std::fprintf(f, " \"task1\": {\"lambda_min\": %.6g, \"cond\": %.6g, \"design_s\": %.3f},\n", r.task1_lambda_min,
-               r.task1_cond, r.design_s);
+  std::fprintf(f, "{\"robot\": \"%s\", \"N\": %d, \"m\": %d, \"dt\": %s, \"wall_s\": %s, \"plant\": \"%s\",\n",
+               r.robot.c_str(), r.N, r.m, num(r.dt).c_str(), num(r.wall_s, true).c_str(), r.plant.c_str());
+  std::fprintf(f, " \"task1\": {\"lambda_min\": %s, \"cond\": %s, \"design_s\": %s},\n",
+               num(r.task1_lambda_min).c_str(), num(r.task1_cond).c_str(), num(r.design_s, true).c_str());
   std::fprintf(f, " \"controllers\": {");
   for (std::size_t i = 0; i < r.controllers.size(); ++i) {
     const ControllerResult& c = r.controllers[i];
     std::fprintf(f, "%s\n  \"%s\": {", i ? "," : "", c.name.c_str());
-    std::fprintf(f, "\"link_error_rel\": {\"30\": %.6g, \"100\": %.6g, \"150\": %.6g}, ", c.link_error_rel[0],
-                 c.link_error_rel[1], c.link_error_rel[2]);
-    std::fprintf(f, "\"fric_error_rel\": {\"30\": %.6g, \"100\": %.6g, \"150\": %.6g},\n   ", c.fric_error_rel[0],
-                 c.fric_error_rel[1], c.fric_error_rel[2]);
-    std::fprintf(f, "\"task1_rms_error\": %.6g, \"task2_rms_error\": %.6g, \"task2_max_error\": %.6g, ",
-                 c.task1_rms_error, c.task2_rms_error, c.task2_max_error);
-    std::fprintf(f, "\"identity_residual_max\": %.6g, \"sigma_e\": %.6g, \"ls_link_error_rel\": %.6g,\n   ",
-                 c.identity_residual_max, c.sigma_e, c.ls_link_error_rel);
-    std::fprintf(f, "\"step_us_median\": %.3f, \"step_us_p99\": %.3f, \"wall_s\": %.3f, \"finite\": %s}",
-                 c.step_us_median, c.step_us_p99, c.wall_s, c.finite ? "true" : "false");
+    std::fprintf(f, "\"link_error_rel\": {\"30\": %s, \"100\": %s, \"150\": %s}, ", num(c.link_error_rel[0]).c_str(),
+                 num(c.link_error_rel[1]).c_str(), num(c.link_error_rel[2]).c_str());
+    std::fprintf(f, "\"fric_error_rel\": {\"30\": %s, \"100\": %s, \"150\": %s},\n   ", num(c.fric_error_rel[0]).c_str(),
+                 num(c.fric_error_rel[1]).c_str(), num(c.fric_error_rel[2]).c_str());
+    std::fprintf(f, "\"task1_rms_error\": %s, \"task2_rms_error\": %s, \"task2_max_error\": %s, ",
+                 num(c.task1_rms_error).c_str(), num(c.task2_rms_error).c_str(), num(c.task2_max_error).c_str());
+    std::fprintf(f, "\"identity_residual_max\": %s, \"sigma_e\": %s, \"ls_link_error_rel\": %s,\n   ",
+                 num(c.identity_residual_max).c_str(), num(c.sigma_e).c_str(), num(c.ls_link_error_rel).c_str());
+    std::fprintf(f, "\"step_us_median\": %s, \"step_us_p99\": %s, \"wall_s\": %s, \"finite\": %s, "
+                 "\"diverged_at_s\": %s}",
+                 num(c.step_us_median, true).c_str(), num(c.step_us_p99, true).c_str(),
+                 num(c.wall_s, true).c_str(), c.finite ? "true" : "false", num(c.diverged_at, true).c_str());
   }
   std::fprintf(f, "}}\n");
-  std::fclose(f);
+  if (std::fclose(f) != 0) throw std::runtime_error(path + ": cannot write");
+}
+
+/// flock on DIR/.rclrc.lock for the life of the object: a second run into DIR fails instead of interleaving.
+class DirLock {
+ public:
+  explicit DirLock(const std::string& dir) : path_(dir + "/.rclrc.lock") {
+    fd_ = ::open(path_.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+    if (fd_ < 0) throw std::runtime_error(path_ + ": cannot create the lock file: " + std::strerror(errno));
+    if (::flock(fd_, LOCK_EX | LOCK_NB) != 0) {
+      ::close(fd_);
+      throw std::runtime_error("reproduce: " + dir + " is in use by another run (" + path_ +
+                               " is locked); use another --out");
+    }
+  }
+  ~DirLock() { ::close(fd_); }  // closing releases the lock
+  DirLock(const DirLock&) = delete;
+  DirLock& operator=(const DirLock&) = delete;
+
+ private:
+  std::string path_;
+  int fd_ = -1;
+};
+
+void renameInto(const std::string& tmp, const std::string& path) {
+  std::error_code ec;
+  std::filesystem::rename(tmp, path, ec);
+  if (ec) throw std::runtime_error(path + ": cannot rename " + tmp + ": " + ec.message());
 }
 
 }  // namespace
 
+void validateStudyConfig(const StudyConfig& cfg) {
+  auto bad = [](const std::string& option, const std::string& why) {
+    throw std::invalid_argument("reproduce: " + option + ": " + why);
+  };
+  auto g = [](double x) { return std::to_string(x); };
+  if (!(cfg.duration > 0.0 && cfg.duration <= kMaxStudyDuration))  // also NaN
+    bad("--duration", "must be a finite number in (0, 1e5] s, got " + g(cfg.duration));
+  static_assert(kMaxStudyDuration == 1e5, "the message above states the bound");
+  if (!(cfg.coulomb_smoothing >= 0.0) || !std::isfinite(cfg.coulomb_smoothing))
+    bad("--coulomb-smoothing", "must be a finite number >= 0 (0: exact sign), got " + g(cfg.coulomb_smoothing));
+  if (!(cfg.noise_q >= 0.0) || !std::isfinite(cfg.noise_q))
+    bad("--noise-q", "must be a finite number >= 0, got " + g(cfg.noise_q));
+  if (!(cfg.noise_qd >= 0.0) || !std::isfinite(cfg.noise_qd))
+    bad("--noise-qd", "must be a finite number >= 0, got " + g(cfg.noise_qd));
+  if (cfg.substeps < 1 || cfg.substeps > 1000)
+    bad("--substeps", "must be in [1, 1000], got " + std::to_string(cfg.substeps));
+  if (cfg.candidates < 1 || cfg.candidates > 100000)
+    bad("--candidates", "must be in [1, 100000], got " + std::to_string(cfg.candidates));
+  if (cfg.csv_decimation < 1) bad("--csv-decimation", "must be >= 1, got " + std::to_string(cfg.csv_decimation));
+  if (cfg.plant != "rk4" && cfg.plant != "mujoco") bad("--plant", "'" + cfg.plant + "' (expected rk4 or mujoco)");
+  if (cfg.controllers.empty()) bad("--controllers", "no controller given");
+  for (std::size_t i = 0; i < cfg.controllers.size(); ++i)
+    for (std::size_t j = 0; j < i; ++j)  // two threads would write one CSV
+      if (cfg.controllers[i] == cfg.controllers[j]) bad("--controllers", "'" + cfg.controllers[i] + "' given twice");
+}
+
 StudyResult runStudy(const Model& robot, const StudyConfig& cfg, const std::string& out_dir) {
   const auto wall0 = Clock::now();
-  if (cfg.plant != "rk4" && cfg.plant != "mujoco")
-    throw std::invalid_argument("reproduce: plant '" + cfg.plant + "' (expected rk4 or mujoco)");
+  validateStudyConfig(cfg);
   std::filesystem::create_directories(out_dir);
+  const DirLock lock(out_dir);
   Model plant = robot;
-  if (cfg.coulomb_smoothing > 0.0) plant.friction.smoothing.setConstant(cfg.coulomb_smoothing);
+  plant.friction.smoothing.setConstant(cfg.coulomb_smoothing);  // 0: exact sign
   Model ctrl_model = plant;
   if (cfg.regressor_exact_sign) ctrl_model.friction.smoothing.setZero();
   const BaseParameters bp = computeBaseParameters(ctrl_model);
@@ -189,8 +273,8 @@ StudyResult runStudy(const Model& robot, const StudyConfig& cfg, const std::stri
                       .eigenvalues();
   const StudyTrajectory traj(plant, design.trajectory);
   {  // Task 2 flange path FK(q_d(t)) for Fig. 2.
-    std::FILE* f = std::fopen((out_dir + "/task2_path.csv").c_str(), "w");
-    if (!f) throw std::runtime_error(out_dir + "/task2_path.csv: cannot write");
+    std::FILE* f = std::fopen((out_dir + "/task2_path.csv.tmp").c_str(), "w");
+    if (!f) throw std::runtime_error(out_dir + "/task2_path.csv.tmp: cannot write");
     std::fprintf(f, "t,x,y,z\n");
     Data data(plant);
     VectorX q(n), qd(n), qdd(n);
@@ -200,7 +284,7 @@ StudyResult runStudy(const Model& robot, const StudyConfig& cfg, const std::stri
       const Vec3 p = data.X_0f.translation();
       std::fprintf(f, "%.3f,%.9g,%.9g,%.9g\n", t, p.x(), p.y(), p.z());
     }
-    std::fclose(f);
+    if (std::fclose(f) != 0) throw std::runtime_error(out_dir + "/task2_path.csv.tmp: cannot write");
   }
 
   StudyResult result;
@@ -230,7 +314,7 @@ StudyResult runStudy(const Model& robot, const StudyConfig& cfg, const std::stri
     result.controllers[i].name = cfg.controllers[i];
     threads.emplace_back([&, i] {
       try {
-        runOne(plant, ctrl_model, traj, cfg, ccfgs[i], out_dir + "/" + cfg.controllers[i] + ".csv",
+        runOne(plant, ctrl_model, traj, cfg, ccfgs[i], out_dir + "/" + cfg.controllers[i] + ".csv.tmp",
                result.controllers[i], shared);
       } catch (...) {
         errors[i] = std::current_exception();
@@ -251,10 +335,19 @@ StudyResult runStudy(const Model& robot, const StudyConfig& cfg, const std::stri
     std::fprintf(stderr, "\r%60s\r", "");
   }
   for (auto& t : threads) t.join();
+  std::vector<std::string> outputs{"task2_path.csv"};
+  for (const std::string& name : cfg.controllers) outputs.push_back(name + ".csv");
   for (auto& e : errors)
-    if (e) std::rethrow_exception(e);
+    if (e) {
+      for (const std::string& o : outputs) std::filesystem::remove(out_dir + "/" + o + ".tmp");
+      std::rethrow_exception(e);
+    }
   result.wall_s = seconds(wall0, Clock::now());
-  writeSummary(result, out_dir + "/summary.json");
+  writeSummary(result, out_dir + "/summary.json.tmp");
+  // Complete files replace the old ones only now, summary.json last: an interrupted run leaves the previous
+  // run's set intact (and *.tmp files), never a truncated CSV under the real name.
+  outputs.push_back("summary.json");
+  for (const std::string& o : outputs) renameInto(out_dir + "/" + o + ".tmp", out_dir + "/" + o);
   return result;
 }
 

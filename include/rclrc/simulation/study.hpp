@@ -2,6 +2,7 @@
 // The paper's simulation study (section VI): the plant = the robot model with a smooth Coulomb term, Task 1
 // (exciting Fourier trajectory, designed for λ_min of Θ), hold, Task 2 (∞ loops by CLIK), each controller run
 // in closed loop at 1 kHz; CSV logs and a JSON summary.
+#include <cmath>
 #include <string>
 #include <vector>
 
@@ -10,32 +11,41 @@
 
 namespace rclrc {
 
+/// Checked by validateStudyConfig (runStudy calls it): every field's range is stated with it.
 struct StudyConfig {
-  std::vector<std::string> controllers{"rclrc", "clrc"};
-  double duration = 150.0;         ///< simulated time [s]
-  double coulomb_smoothing = 0.01;  ///< ε of tanh(q̇/ε) in the plant [rad/s] (NOTES §10)
+  std::vector<std::string> controllers{"rclrc", "clrc"};  ///< non-empty, adaptive kinds, no repeats
+  double duration = 150.0;         ///< simulated time [s], finite, in (0, kMaxStudyDuration]
+  double coulomb_smoothing = 0.01;  ///< ε of tanh(q̇/ε) in the plant [rad/s] (NOTES §10), >= 0; 0 = exact sign
   bool regressor_exact_sign = false;  ///< variant: the controllers' regressor uses sign(q̇) instead
   std::string plant = "rk4";       ///< "rk4": rclrc's Simulator; "mujoco": MuJoCo 2.2's dynamics and RK4
-  int substeps = 10;               ///< RK4 sub-steps per 1 ms period
-  double noise_q = 0.0, noise_qd = 0.0;
+  int substeps = 10;               ///< RK4 sub-steps per 1 ms period, in [1, 1000]
+  double noise_q = 0.0, noise_qd = 0.0;  ///< std dev of the measurement noise, finite, >= 0
   unsigned seed = 1;               ///< excitation design and noise seed
-  int candidates = 200;            ///< Task 1 candidates
-  int csv_decimation = 10;         ///< one CSV row every this many control steps
+  int candidates = 200;            ///< Task 1 candidates, in [1, 100000]
+  int csv_decimation = 10;         ///< one CSV row every this many control steps, >= 1
   std::string config_path;         ///< optional controller YAML (over the paper's defaults)
   bool progress = false;           ///< progress bar on stderr
 };
 
+/// Longest `duration` runStudy accepts [s] (28 h simulated: hours of wall time).
+constexpr double kMaxStudyDuration = 1e5;
+/// Step times kept for the percentiles: all of them up to this many steps (1000 s at 1 kHz), beyond that a
+/// uniform reservoir sample of this size (fixed seed), so memory does not grow with the run.
+constexpr long kStepTimeReservoir = 1L << 20;
+
+/// A value not reached (e.g. the 100 s mark of a 50 s run) or not finite is NaN here and null in summary.json.
 struct ControllerResult {
   std::string name;
-  double link_error_rel[3] = {0, 0, 0};  ///< at 30, 100, 150 s (or the end)
-  double fric_error_rel[3] = {0, 0, 0};
-  double task1_rms_error = 0, task2_rms_error = 0, task2_max_error = 0;
+  double link_error_rel[3] = {NAN, NAN, NAN};  ///< at 30, 100, 150 s (or the end)
+  double fric_error_rel[3] = {NAN, NAN, NAN};
+  double task1_rms_error = NAN, task2_rms_error = NAN, task2_max_error = NAN;
   double identity_residual_max = 0;  ///< max_t ‖Φ_f W − τ_f‖∞ with the plant's W
   double sigma_e = 0;
-  double ls_link_error_rel = 0;      ///< ‖P(Θ_e⁻¹N_e) − W‖/‖W‖, link part (the data floor, NOTES §10)
-  double step_us_median = 0, step_us_p99 = 0;
+  double ls_link_error_rel = NAN;    ///< ‖P(Θ_e⁻¹N_e) − W‖/‖W‖, link part (the data floor, NOTES §10)
+  double step_us_median = NAN, step_us_p99 = NAN;
   double wall_s = 0;
   bool finite = true;
+  double diverged_at = NAN;  ///< time [s] of the step whose status, torque or estimate was not finite
 };
 
 struct StudyResult {
@@ -48,7 +58,12 @@ struct StudyResult {
   std::vector<ControllerResult> controllers;
 };
 
+/// Throws std::invalid_argument naming the option (as `rclrc reproduce` spells it) and the reason.
+void validateStudyConfig(const StudyConfig& config);
+
 /// Runs the study and writes DIR/<controller>.csv and DIR/summary.json. Controllers run in parallel threads.
+/// Each output is written under a temporary name (NAME.tmp) and renamed when complete, summary.json last; DIR
+/// is locked (flock on DIR/.rclrc.lock) for the run, so a second run into DIR fails at once.
 StudyResult runStudy(const Model& robot, const StudyConfig& config, const std::string& out_dir);
 
 }  // namespace rclrc
