@@ -1,5 +1,6 @@
 cmake_minimum_required(VERSION 3.22)
-project(rclrc VERSION 0.1.0 LANGUAGES CXX)
+project(rclrc VERSION 0.1.0 LANGUAGES CXX
+  DESCRIPTION "Recursive composite learning robot control (BSD-3-Clause, see LICENSE)")
 
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
@@ -78,6 +79,8 @@ endif()
 # Install: headers, library, exported package (find_package(rclrc) -> rclrc::rclrc), models.
 install(DIRECTORY include/rclrc DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 install(FILES models/panda.yaml DESTINATION ${CMAKE_INSTALL_DATADIR}/rclrc/models)
+# BSD-3-Clause: the license travels with every install (share/doc/rclrc/LICENSE).
+install(FILES LICENSE DESTINATION ${CMAKE_INSTALL_DOCDIR})
 install(PROGRAMS scripts/plot_study.py DESTINATION ${CMAKE_INSTALL_DATADIR}/rclrc)
 install(TARGETS rclrc EXPORT rclrcTargets
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}

@@ -9,6 +9,8 @@ tmp=$(mktemp -d "${TMPDIR:-/tmp}/rclrc_install.XXXXXX")
 trap 'rm -rf "$tmp"' EXIT
 
 "$cmake_cmd" --install "$build_dir" --prefix "$tmp/prefix" > "$tmp/install.log"
+# The package carries its license.
+grep -q "BSD 3-Clause License" "$tmp/prefix/share/doc/rclrc/LICENSE" || { echo "LICENSE not installed"; exit 1; }
 "$cmake_cmd" -S "$source_dir/examples" -B "$tmp/build" -DCMAKE_BUILD_TYPE=Release \
   -DCMAKE_PREFIX_PATH="$tmp/prefix" > "$tmp/configure.log"
 "$cmake_cmd" --build "$tmp/build" > "$tmp/build.log"
