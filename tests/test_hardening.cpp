@@ -6,6 +6,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <algorithm>
 #include <chrono>
 #include <functional>
 #include <string>
@@ -90,23 +91,32 @@ TEST(Hardening, ReadTextFileOnlyRegularFilesOfBoundedSize) {
 // Item 3: recursion over 20 000 fixed links overflowed the stack; 20 000 fixed children of one link took 5 s
 // (quadratic); a joint cycle looped forever; 100 000 nested elements crashed TinyXML.
 TEST(Hardening, UrdfWalksAreIterativeLinearAndEndOnCycles) {
-  const int k = 20000;
-  std::string chain = "<link name=\"a\"/>" + massLink("b") + joint("j", "revolute", "a", "b", kLimit);
-  std::string fan = chain;
-  for (int i = 0; i < k; ++i) {
-    // std::string(...).append: GCC 12 warns -Wrestrict (falsely) on "f" + std::to_string(i).
-    const std::string parent = i ? std::string("f").append(std::to_string(i - 1)) : "b";
-    const std::string child = std::string("f").append(std::to_string(i));
-    const std::string name = std::string("x").append(std::to_string(i));
-    chain += massLink(child, "0.001") + joint(name, "fixed", parent, child);
-    fan += massLink(child, "0.001") + joint(name, "fixed", "b", child);
-  }
-  for (const std::string& text : {chain, fan}) {
-    Model m;
-    const double s = secondsOf([&] { m = parseUrdf(robot(text), "a", "b", "t.urdf"); });
-    ASSERT_EQ(m.dof(), 1);
-    EXPECT_NEAR(m.joints[0].W[0], 1.0 + 0.001 * k, 1e-9);  // every fixed link merged into b
-    EXPECT_LT(s, 4.0);  // urdfdom's own parse dominates; the merge was 5 s alone for the fan
+  // A chain of k fixed links below b, or k fixed children of b.
+  auto build = [](int k, bool fan) {
+    std::string text = "<link name=\"a\"/>" + massLink("b") + joint("j", "revolute", "a", "b", kLimit);
+    for (int i = 0; i < k; ++i) {
+      // std::string(...).append: GCC 12 warns -Wrestrict (falsely) on "f" + std::to_string(i).
+      const std::string parent = fan || i == 0 ? "b" : std::string("f").append(std::to_string(i - 1));
+      const std::string child = std::string("f").append(std::to_string(i));
+      text += massLink(child, "0.001") + joint(std::string("x").append(std::to_string(i)), "fixed", parent, child);
+    }
+    return robot(text);
+  };
+  auto loadTime = [&](int k, bool fan) {  // the faster of two loads: less noise from a busy machine
+    const std::string text = build(k, fan);
+    double best = 1e300;
+    for (int rep = 0; rep < 2; ++rep) {
+      Model m;
+      best = std::min(best, secondsOf([&] { m = parseUrdf(text, "a", "b", "t.urdf"); }));
+      EXPECT_EQ(m.dof(), 1);
+      EXPECT_NEAR(m.joints[0].W[0], 1.0 + 0.001 * k, 1e-9);  // every fixed link merged into b
+    }
+    return best;
+  };
+  for (bool fan : {false, true}) {
+    const double small = loadTime(5000, fan), large = loadTime(20000, fan);
+    // 4x the links: ~4x the time when linear, 16x when quadratic (the fan took 5 s at 20 000).
+    EXPECT_LT(large, 10.0 * small + 0.05) << (fan ? "fan" : "chain") << ": " << small << " s -> " << large << " s";
   }
   // b -> c -> b: urdfdom accepts a cycle apart from its root a; the walk up from the tip looped.
   const std::string cycle = "<link name=\"a\"/>" + massLink("b") + massLink("c") + massLink("d") +
