@@ -2,6 +2,7 @@
 // Heap-allocation counter for "does not allocate" tests (NoAlloc).
 //
 // Include this header in exactly ONE translation unit of a test executable (the test's .cpp): it defines
+// (except under AddressSanitizer, see below)
 // replacements of the global operator new/delete and, on glibc, of malloc/calloc/realloc/free and the aligned
 // variants. Eigen allocates with malloc, not operator new, so both must be counted; operator new forwards to
 // malloc and is counted there once. The replacements are visible to every shared library of the process,
@@ -48,6 +49,18 @@ class AllocGuard {
 
 }  // namespace rclrc::test
 
+#if defined(__SANITIZE_ADDRESS__)
+// Under AddressSanitizer the allocator must stay ASan's (replacing malloc would hide every heap error), so
+// allocations are counted through its hook instead; it sees malloc, operator new and the aligned variants.
+// Declared here: GCC 12 on Debian does not ship <sanitizer/allocator_interface.h>; libasan defines it.
+extern "C" int __sanitizer_install_malloc_and_free_hooks(void (*malloc_hook)(const volatile void*, std::size_t),
+                                                         void (*free_hook)(const volatile void*));
+namespace rclrc::test::detail {
+inline void asanMallocHook(const volatile void*, std::size_t) { noteAllocation(); }
+inline void asanFreeHook(const volatile void*) {}
+static const int kAsanHooksInstalled = __sanitizer_install_malloc_and_free_hooks(asanMallocHook, asanFreeHook);
+}  // namespace rclrc::test::detail
+#else
 #if defined(__GLIBC__)
 extern "C" {
 void* __libc_malloc(std::size_t);
@@ -167,3 +180,4 @@ void operator delete(void* p, std::size_t, std::align_val_t) noexcept {
 void operator delete[](void* p, std::size_t, std::align_val_t) noexcept {
   std::free(p);
 }
+#endif  // __SANITIZE_ADDRESS__
