@@ -192,6 +192,14 @@ Model parseUrdf(const std::string& text, const std::string& root, const std::str
     // <inertial>, leaving a massless link): a logged error is an error.
     if (!errors.text().empty()) rd.fail("invalid URDF", errors.text());
   }
+  // A joint cycle is a cycle of shared_ptrs in urdfdom's tree (child_links), which would leak (LeakSanitizer):
+  // cut the child lists on every way out, errors included. Nothing below needs them after the walks.
+  struct CutChildLists {
+    urdf::ModelInterface& m;
+    ~CutChildLists() {
+      for (auto& [name, link] : m.links_) link->child_links.clear();
+    }
+  } cut{*urdf_model};
   const urdf::ModelInterface& um = *urdf_model;
   const urdf::LinkConstSharedPtr root_link = um.getLink(root), tip_link = um.getLink(tip);
   if (!root_link) rd.fail("root link '" + root + "'", "no such link (links: " + someLinkNames(um) + ")");
