@@ -1,5 +1,6 @@
 cmake_minimum_required(VERSION 3.22)
-project(rclrc VERSION 0.1.0 LANGUAGES CXX)
+project(rclrc VERSION 0.1.0 LANGUAGES CXX
+  DESCRIPTION "Recursive composite learning robot control (BSD-3-Clause, see LICENSE)")
 
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
@@ -88,6 +89,8 @@ endif()
 install(DIRECTORY include/rclrc DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 install(FILES models/panda.yaml models/ur5e.urdf models/ur5e.yaml models/iiwa14.urdf models/iiwa14.yaml
   models/gen3.urdf models/gen3.yaml DESTINATION ${CMAKE_INSTALL_DATADIR}/rclrc/models)
+# BSD-3-Clause: the license travels with every install (share/doc/rclrc/LICENSE).
+install(FILES LICENSE DESTINATION ${CMAKE_INSTALL_DOCDIR})
 install(PROGRAMS scripts/plot_study.py scripts/plot_identify.py scripts/plot_sweep.py DESTINATION ${CMAKE_INSTALL_DATADIR}/rclrc)
 install(TARGETS rclrc EXPORT rclrcTargets
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}

@@ -96,7 +96,11 @@ with open(os.path.join(out2, "sweep.csv")) as f:
     rows = list(csv.reader(f))
 assert len(rows) == 3 and len(rows[0]) == 4 + 2 * len(METRICS), rows
 ok, bad = rows[1], rows[2]
-assert ok[:4] == ["plant=rk4", "rk4", "0", "ok"] and all(ok[4:]), ok
+# A 1 s run reaches no 30 s / 100 s mark and no Task 2: those are null in its summary, empty here; the end
+# values ("150" = the end of a shorter run) and the identity residual are there.
+assert ok[:4] == ["plant=rk4", "rk4", "0", "ok"], ok
+filled = [h for h, v in zip(rows[0], ok) if v]
+assert all(any(h.endswith(k) for h in filled) for k in ("link_error_rel.150", "identity_residual_max")), ok
 assert bad[0] == "plant=no-such-plant" and bad[2] != "0" and bad[3] == "exit " + bad[2], bad
 assert not any(bad[4:]), bad
 with open(os.path.join(out2, "sweep.json")) as f:

@@ -5,9 +5,11 @@
 #include <cmath>
 #include <limits>
 #include <set>
+#include <vector>
 
 #include "rclrc/model/loaders.hpp"
 #include "yaml_reader.hpp"
+#include "../yaml_document.hpp"
 
 namespace rclrc {
 using detail::Reader;
@@ -26,12 +28,7 @@ namespace {
 
 Model parseDhYamlImpl(const std::string& text, const std::string& source) {
   const Reader rd(source);
-  YAML::Node root;
-  try {
-    root = YAML::Load(text);
-  } catch (const YAML::Exception& e) {
-    throw LoadError(source + ": invalid YAML: " + e.what());
-  }
+  const YAML::Node root = detail::loadSingleYamlDocument(text, source);
   if (!root || !root.IsMap()) rd.fail("document", "expected a mapping with a 'joints' list");
   rd.onlyKeys(root, "", {"name", "gravity", "joints", "flange", "home"});
 

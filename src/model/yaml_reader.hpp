@@ -87,6 +87,7 @@ inline Model finalizeLoaded(Model model, const std::string& source) {
   } catch (const std::invalid_argument& e) {
     throw LoadError(source + ": " + e.what());
   }
+  validateModel(model, source);
   return model;
 }
 
