@@ -44,14 +44,16 @@ set_tests_properties(reproduce_short PROPERTIES TIMEOUT 600)
 add_test(NAME sweep_tiny COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/sweep_test.py $<TARGET_FILE:rclrc_cli>)
 set_tests_properties(sweep_tiny PROPERTIES TIMEOUT 300)
 
-# Identification from logs: on the study's own simulated log (always), and on the real Panda log (skipped by
-# ctest, exit 77, when ../shared/data/real/ or $RCLRC_REAL_LOG does not have it).
-add_test(NAME identify_sim COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/identify_sim_test.py
-  $<TARGET_FILE:rclrc_cli> ${PROJECT_BINARY_DIR}/python)
-set_tests_properties(identify_sim PROPERTIES TIMEOUT 600)
-add_test(NAME identify_real COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/identify_real_test.py
-  $<TARGET_FILE:rclrc_cli> ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR}/python)
-set_tests_properties(identify_real PROPERTIES TIMEOUT 600 SKIP_RETURN_CODE 77)
+if(RCLRC_BUILD_PYTHON)  # both also check through the Python module
+  # Identification from logs: on the study's own simulated log (always), and on the real Panda log (skipped by
+  # ctest, exit 77, when ../shared/data/real/ or $RCLRC_REAL_LOG does not have it).
+  add_test(NAME identify_sim COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/identify_sim_test.py
+    $<TARGET_FILE:rclrc_cli> ${PROJECT_BINARY_DIR}/python)
+  set_tests_properties(identify_sim PROPERTIES TIMEOUT 600)
+  add_test(NAME identify_real COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/identify_real_test.py
+    $<TARGET_FILE:rclrc_cli> ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR}/python)
+  set_tests_properties(identify_real PROPERTIES TIMEOUT 600 SKIP_RETURN_CODE 77)
+endif()
 # A short run on each built-in arm whose study is stable (see README "The study on the other arms").
 add_test(NAME reproduce_iiwa14 COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/reproduce_arm_test.py
   $<TARGET_FILE:rclrc_cli> iiwa14 7 69)
