@@ -101,7 +101,10 @@ Model parseDhYamlImpl(const std::string& text, const std::string& source) {
     model.joints.push_back(joint);
     model.link_names.push_back("link" + std::to_string(i + 1));
   }
-  model.friction = {fv, fc, fo, eps};
+  model.friction.viscous = fv;
+  model.friction.coulomb = fc;
+  model.friction.offset = fo;
+  model.friction.smoothing = eps;
   if (any_limits) model.limits = {qmin, qmax, qdmax, qddmax, taumax};
 
   if (const YAML::Node fl = root["flange"]) {
