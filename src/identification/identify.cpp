@@ -35,6 +35,12 @@ const char* toString(TorqueHold hold) {
   return hold == TorqueHold::Previous ? "previous" : "trapezoid";
 }
 
+void heldTorque(const MatrixX& tau, int k, TorqueHold hold, VectorX& out) {
+  if (k == 0) out = tau.row(0).transpose();
+  else if (hold == TorqueHold::Previous) out = tau.row(k - 1).transpose();
+  else out = 0.5 * (tau.row(k - 1) + tau.row(k)).transpose();
+}
+
 TorqueHold torqueHoldFromString(const std::string& name) {
   if (name == "previous") return TorqueHold::Previous;
   if (name == "trapezoid") return TorqueHold::Trapezoid;
@@ -132,9 +138,7 @@ void filteredLeastSquares(const Model& model, const BaseParameters& bp, const Jo
     q = log.q.row(k).transpose();
     qd = log.qd.row(k).transpose();
     const double step = k > 0 ? log.t[k] - log.t[k - 1] : nominal;
-    if (k == 0) tau = log.tau.row(0).transpose();
-    else if (o.tau_hold == TorqueHold::Previous) tau = log.tau.row(k - 1).transpose();
-    else tau = 0.5 * (log.tau.row(k - 1) + log.tau.row(k)).transpose();
+    heldTorque(log.tau, k, o.tau_hold, tau);
     f->update(q, qd, tau, step);
     if (k == 0 || !range.contains(log.t[k])) continue;
     // Θ += Δt Φ_fᵀΦ_f (lower triangle), N += Δt Φ_fᵀτ_f: the time integral over irregular samples.

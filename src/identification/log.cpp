@@ -164,6 +164,8 @@ JointLog parseJointLog(const std::string& text, const std::string& source, int e
   return log;
 }
 
+// Not readTextFile: its size limit is for model and config files (64 MiB), and a long 1 kHz log exceeds it
+// (about 0.25 MB per second of a 7-joint log).
 JointLog loadJointLog(const std::string& path, int expected_dof) {
   std::error_code ec;
   const auto st = std::filesystem::status(path, ec);

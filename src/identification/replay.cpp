@@ -24,9 +24,7 @@ ReplayResult replayLog(const Model& model, const JointLog& log, const Controller
     if (t >= split.train.end) break;
     q = u.q.row(i).transpose();
     qd = u.qd.row(i).transpose();
-    if (i == 0) tau = u.tau.row(0).transpose();
-    else if (o.tau_hold == TorqueHold::Previous) tau = u.tau.row(i - 1).transpose();
-    else tau = 0.5 * (u.tau.row(i - 1) + u.tau.row(i)).transpose();
+    heldTorque(u.tau, i, o.tau_hold, tau);
     const bool learning = split.train.contains(t);
     const Status st = ctrl.learn({q, qd}, tau,
                                  learning ? AdaptiveController::LearnMode::Full

@@ -32,6 +32,9 @@ enum class TorqueHold {
   Trapezoid,  ///< ½(τ_k−1 + τ_k) (samples of a continuous torque, e.g. a robot's joint-torque sensors)
 };
 const char* toString(TorqueHold hold);  ///< "previous", "trapezoid"
+/// The torque over [t_k−1, t_k] from the samples (rows) of `tau` as `hold` says; row 0 for k = 0 (the filters
+/// ignore it there). One definition for the batch methods and the replay.
+void heldTorque(const MatrixX& tau, int k, TorqueHold hold, VectorX& out);
 TorqueHold torqueHoldFromString(const std::string& name);
 
 struct IdentificationOptions {
