@@ -144,6 +144,10 @@ class PyController {
         c.saturate = value.cast<bool>();
       else if (key == "torque_rate_limit")
         c.torque_rate_limit = scalarOrVector(value, key, n);
+      else if (key == "qd_bound")
+        c.qd_bound = scalarOrVector(value, key, n);
+      else if (key == "projection_scale")
+        c.projection_scale = toDouble(value, key);
       else if (key == "explicit_update")
         c.explicit_update = toBool(value, key);
       else if (key == "base_parameters") {
@@ -220,7 +224,7 @@ void bindController(py::module_& m, ModelGetter model_of) {
       "Gains: alpha, tau_d, kappa, lambda_d, sigma, accept_min_speed, selection_margin (numbers);\n"
       "Lambda, K_c (number or n); Gamma (number, N or N x N); W0 (N); check_every, block_steps,\n"
       "spread_steps, iterations_per_step, max_iterations, filter_order (int); explicit_update, saturate (bool);\n"
-      "torque_rate_limit (number or n, N m/s);\n"
+      "torque_rate_limit, qd_bound (number or n); projection_scale (number, 0: off);\n"
       "base_parameters ('rpna' or 'qr'). Bad gains raise ValueError naming the field.")
       .def(py::init(&PyController::make), py::arg("robot"), py::arg("kind") = "rclrc", py::arg("dt") = 1e-3)
       .def_static(
@@ -249,6 +253,18 @@ void bindController(py::module_& m, ModelGetter model_of) {
       .def_property_readonly(
           "estimate", [](const PyController& p) { return rclrc::VectorX(p.c().estimate()); },
           "Estimate [P_p W_link; f_v; f_c; f_o] (N).")
+      .def_property_readonly(
+          "projection_center", [](const PyController& p) { return rclrc::VectorX(p.c().projectionCenter()); },
+          "Center W_nom of the projection ball (the model's own parameters, N).")
+      .def_property_readonly(
+          "projection_radius", [](const PyController& p) { return p.c().projectionRadius(); },
+          "Radius of the projection ball in the Gamma^-1 metric (0: projection off).")
+      .def_property_readonly(
+          "projection_distance", [](const PyController& p) { return p.c().projectionDistance(); },
+          "||estimate - W_nom|| in the Gamma^-1 metric.")
+      .def_property_readonly(
+          "projections", [](const PyController& p) { return p.c().projections(); },
+          "Updates whose result was projected back onto the ball.")
       .def_property_readonly(
           "filtered_regressor",
           [](const PyController& p) { return rclrc::MatrixX(p.c().filteredRegressor()); },

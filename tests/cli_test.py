@@ -94,7 +94,7 @@ def case_diverged_run_fails():
     out = tempfile.mkdtemp(prefix="rclrc_cli_diverge_")
     cfg = os.path.join(out, "explicit.yaml")
     with open(cfg, "w") as f:
-        f.write("update: explicit\nGamma: 1.0e6\n")
+        f.write("update: explicit\nGamma: 1.0e6\nprojection_scale: 0\n")  # the projection would bound it
     proc = run("--out", out, "--config", cfg, *SHORT)
     assert proc.returncode == 2, proc.returncode
     assert "rclrc: rclrc diverged at t = " in proc.stderr, proc.stderr

@@ -2,11 +2,13 @@
 // Lyapunov function of NOTES §7, the explicit-vs-semi-implicit law, configuration parsing, data selection.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
 #include <limits>
+#include <random>
 #include <string>
 #include <vector>
 
@@ -94,16 +96,25 @@ TEST_P(AdaptiveKinds, NoAllocAfterWarmUp) {
   }
   const std::int64_t adopted0 = ctrl.adoptedSelection(), certified0 = ctrl.memory().certified();
   long allocations = 0;
-  bool ok = true;
+  bool ok = true, rejected = true;
+  VectorX fast_qd = r.qd, huge_qdd = r.qdd_d;
   {
     test::AllocGuard guard;
     for (; k < 13000; ++k) {
       r.at(k);
       ok = ok && stepWith(ctrl, r, cmd) == Status::Ok;
+      if (k % 997 == 0) {  // the rejection paths allocate nothing either
+        fast_qd = r.qd;
+        fast_qd[1] = 1e6;
+        huge_qdd.setConstant(1.7e308);
+        rejected = rejected && stepWith(ctrl, r.q, fast_qd, r.q_d, r.qd_d, r.qdd_d, cmd) == Status::OutOfRange &&
+                   stepWith(ctrl, r.q, r.qd, r.q_d, r.qd_d, huge_qdd, cmd) == Status::NonFiniteResult;
+      }
     }
     allocations = guard.count();
   }
   EXPECT_TRUE(ok);
+  EXPECT_TRUE(rejected);
   EXPECT_EQ(allocations, 0) << toString(GetParam());
   EXPECT_TRUE(ctrl.estimate().allFinite());
   if (GetParam() == ControllerKind::Rclrc || GetParam() == ControllerKind::Clrc) {
@@ -203,35 +214,50 @@ TEST_P(AdaptiveKinds, BadInputLeavesStateUnchanged) {
   };
   valid(1500);
   const double nan = std::numeric_limits<double>::quiet_NaN(), inf = std::numeric_limits<double>::infinity();
+  // Bad inputs: NaN, -Inf, a wrong size in each of the five inputs; and finite but implausible or overflowing
+  // ones (issue #13): a measured speed beyond qd_bound, refused before anything changes (OutOfRange), and a
+  // reference acceleration that overflows the torque, caught by the step's own checks (NonFiniteResult).
+  struct Case {
+    int which, bad;
+    Status expected;
+  };
+  std::vector<Case> bad_cases;
+  for (int which = 0; which < 5; ++which)
+    for (int bad = 0; bad < 3; ++bad) bad_cases.push_back({which, bad, bad == 2 ? Status::BadSize : Status::NonFinite});
+  for (int j : {0, 3, n - 1}) bad_cases.push_back({j, 3, Status::OutOfRange});
+  for (int j : {0, 3, n - 1}) bad_cases.push_back({j, 4, Status::NonFiniteResult});
   int cases = 0, mid_check = 0;
-  for (int which = 0; which < 5; ++which) {
-    for (int bad = 0; bad < 3; ++bad) {  // NaN, -Inf, wrong size
-      // Every other case lands inside a running spread check (rclrc, clrc), when there is one.
-      for (int i = 0; i < 60 && cases % 2 == 0 && !a.memory().evaluating(); ++i) valid(1);
-      r.at(k);
-      VectorX v[5] = {r.q, r.qd, r.q_d, r.qd_d, r.qdd_d};
-      if (bad == 0) v[which][which % n] = nan;
-      if (bad == 1) v[which][(which + 3) % n] = -inf;
-      if (bad == 2) v[which].resize(n - 1);
-      const VectorX W = a.estimate(), tf = a.filteredTorque(), last = ca.tau;
-      const MatrixX Pf = a.filteredRegressor(), Th = a.memory().theta(), The = a.memory().thetaE();
-      const double se = a.memory().sigmaE();
-      const auto pushes = a.memory().pushes();
-      mid_check += a.memory().evaluating() ? 1 : 0;  // a spread check in progress must survive it too
-      const Status st = stepWith(a, v[0], v[1], v[2], v[3], v[4], ca);
-      EXPECT_EQ(st, bad == 2 ? Status::BadSize : Status::NonFinite) << which << "/" << bad;
-      EXPECT_TRUE(bitEqual(ca.tau, last));
-      EXPECT_TRUE(bitEqual(a.estimate(), W));
-      EXPECT_TRUE(bitEqual(a.filteredRegressor(), Pf));
-      EXPECT_TRUE(bitEqual(a.filteredTorque(), tf));
-      EXPECT_TRUE(bitEqual(a.memory().theta(), Th));
-      EXPECT_TRUE(bitEqual(a.memory().thetaE(), The));
-      const double se2 = a.memory().sigmaE();
-      EXPECT_EQ(std::memcmp(&se, &se2, sizeof(double)), 0);
-      EXPECT_EQ(a.memory().pushes(), pushes);
-      ++cases;
-      valid(37);  // the next valid steps equal those of a controller that never saw the bad input
-    }
+  for (const Case& c : bad_cases) {
+    // Every other case lands inside a running spread check (rclrc, clrc), when there is one.
+    for (int i = 0; i < 60 && cases % 2 == 0 && !a.memory().evaluating(); ++i) valid(1);
+    r.at(k);
+    VectorX v[5] = {r.q, r.qd, r.q_d, r.qd_d, r.qdd_d};
+    if (c.bad == 0) v[c.which][c.which % n] = nan;
+    if (c.bad == 1) v[c.which][(c.which + 3) % n] = -inf;
+    if (c.bad == 2) v[c.which].resize(n - 1);
+    if (c.bad == 3) v[1][c.which] = (c.which % 2 ? -1.0 : 1.0) * 1e6;  // the issue's q̇ = 1e6
+    if (c.bad == 4) v[4].setConstant(1.7e308);
+    const VectorX W = a.estimate(), tf = a.filteredTorque(), last = ca.tau, es = a.slidingError();
+    const MatrixX Pf = a.filteredRegressor(), Th = a.memory().theta(), The = a.memory().thetaE();
+    const MatrixX Y = a.regressorMatrix();
+    const double se = a.memory().sigmaE();
+    const auto pushes = a.memory().pushes();
+    mid_check += a.memory().evaluating() ? 1 : 0;  // a spread check in progress must survive it too
+    const Status st = stepWith(a, v[0], v[1], v[2], v[3], v[4], ca);
+    EXPECT_EQ(st, c.expected) << c.which << "/" << c.bad;
+    EXPECT_TRUE(bitEqual(ca.tau, last));
+    EXPECT_TRUE(bitEqual(a.estimate(), W));
+    EXPECT_TRUE(bitEqual(a.filteredRegressor(), Pf));
+    EXPECT_TRUE(bitEqual(a.filteredTorque(), tf));
+    EXPECT_TRUE(bitEqual(a.memory().theta(), Th));
+    EXPECT_TRUE(bitEqual(a.memory().thetaE(), The));
+    EXPECT_TRUE(bitEqual(a.slidingError(), es));
+    EXPECT_TRUE(bitEqual(a.regressorMatrix(), Y));
+    const double se2 = a.memory().sigmaE();
+    EXPECT_EQ(std::memcmp(&se, &se2, sizeof(double)), 0);
+    EXPECT_EQ(a.memory().pushes(), pushes);
+    ++cases;
+    valid(37);  // the next valid steps equal those of a controller that never saw the bad input
   }
   // cmd.tau of the wrong size: error, and it is left untouched.
   Command small(n - 2);
@@ -240,7 +266,7 @@ TEST_P(AdaptiveKinds, BadInputLeavesStateUnchanged) {
   EXPECT_EQ(stepWith(a, r, small), Status::BadSize);
   EXPECT_TRUE((small.tau.array() == 3.0).all());
   valid(20);
-  EXPECT_EQ(cases, 15);
+  EXPECT_EQ(cases, 21);
   if (GetParam() == ControllerKind::Rclrc || GetParam() == ControllerKind::Clrc) {
     EXPECT_GT(mid_check, 0);
   }
@@ -339,13 +365,21 @@ TEST(AdaptiveController, ExplicitEulerDivergesSemiImplicitStaysBounded) {
   cfg.check_every = 10;
   ControllerConfig ex = cfg;
   ex.explicit_update = true;
+  ex.projection_scale = 0.0;  // the paper's law, without the safeguard
+  ControllerConfig exp = ex;
+  exp.projection_scale = cfg.projection_scale;
   const double duration = 20.0;
   const ClosedLoop e = runClosedLoop(plant, ex, duration, 5, 0.5, 1e6);
+  const ClosedLoop ep = runClosedLoop(plant, exp, duration, 5, 0.5, 1e6);
   const ClosedLoop s = runClosedLoop(plant, cfg, duration, 5, 0.5, 1e6);
   std::printf(
-      "explicit: max |W| %.3e (stopped at t = %.2f s); semi-implicit: max |W| %.3e, final tracking %.3e\n",
-      e.max_W, e.t.back(), s.max_W, s.track.back());
+      "explicit: max |W| %.3e (stopped at t = %.2f s); with the projection: max |W| %.3e; semi-implicit: max "
+      "|W| %.3e, final tracking %.3e\n",
+      e.max_W, e.t.back(), ep.max_W, s.max_W, s.track.back());
   EXPECT_TRUE(!e.finite || e.max_W > 1e6);
+  // The projection keeps even the divergent explicit law's estimate in its ball (docs/safeguards.md).
+  EXPECT_TRUE(ep.finite);
+  EXPECT_LT(ep.max_W, 1e3);
   EXPECT_TRUE(s.finite);
   EXPECT_LT(s.max_W, 1e3);
   EXPECT_LT(s.track.back(), 0.05);
@@ -377,6 +411,19 @@ TEST(ControllerConfig, BadGainsNameTheField) {
   expectError("spread_steps: 2.5", "spread_steps");
   expectError("iterations_per_step: -1", "iterations_per_step");
   expectError("max_iterations: 0", "max_iterations");
+  // Numerical ranges (issue #13: these were accepted and gave NaN torques with Status::Ok).
+  expectError("Lambda: 1e9", "Lambda[0]");
+  expectError("Gamma: 1e300", "Gamma");
+  expectError("Gamma: 1e-12", "Gamma");
+  expectError("kappa: 1e300", "kappa");
+  expectError("K_c: 1e9", "K_c[0]");
+  expectError("W0: 1e300", "W0");
+  expectError("qd_bound: -1", "qd_bound");
+  expectError("qd_bound: [1, 2]", "qd_bound");
+  expectError("projection_scale: -1", "projection_scale");
+  expectError("projection_scale: .nan", "projection_scale");
+  EXPECT_EQ(parseControllerConfig("projection_scale: 0", m, N).projection_scale, 0.0);
+  EXPECT_EQ(parseControllerConfig("qd_bound: 3", m, N).qd_bound[6], 3.0);
   EXPECT_EQ(parseControllerConfig("spread_steps: 6\niterations_per_step: 0", m, N).spread_steps, 6);
   EXPECT_EQ(parseControllerConfig("iterations_per_step: 0", m, N).iterations_per_step, 0);
 
@@ -436,6 +483,143 @@ TEST(AdaptiveController, NoSelectionAtStandStill) {
   EXPECT_EQ(gated.first, 0);
   EXPECT_EQ(gated.second, 0.0);
   EXPECT_GT(ungated.first, 0);
+}
+
+}  // namespace
+}  // namespace rclrc
+
+namespace rclrc {
+namespace {
+
+// The AdaptiveController validates before it allocates: dt = 1e-7 was a bare std::bad_alloc from the
+// excitation memory; a W0 outside the projection ball is refused.
+TEST(AdaptiveController, ConfigErrorsBeforeAllocation) {
+  const Model m = Model::panda();
+  ControllerConfig c = configFor(m, ControllerKind::Rclrc);
+  c.dt = 1e-7;
+  c.tau_d = 30.0;
+  try {
+    AdaptiveController a(m, c);
+    ADD_FAILURE() << "no error";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("tau_d"), std::string::npos) << e.what();
+  }
+  c = configFor(m, ControllerKind::Rclrc);
+  AdaptiveController a(m, c);
+  c.W0 = a.projectionCenter() * (1.0 + 1.01 * c.projection_scale);  // outside the ball by 1 %
+  EXPECT_THROW(AdaptiveController(m, c), std::invalid_argument);
+  c.projection_scale = 0.0;
+  EXPECT_NO_THROW(AdaptiveController(m, c));
+  // The default speed bound: 10 × the Panda's velocity limits.
+  EXPECT_TRUE(a.speedBound().isApprox(10.0 * m.limits.qd_max));
+}
+
+// learn() (logs): a sample whose filtered regressor overflows is refused by the filter check before the
+// memory sees it (qd_bound raised so that the speed check lets it through).
+TEST(AdaptiveController, OverflowingSampleRefusedBeforeTheMemory) {
+  const Model m = pandaSmooth();
+  const int n = m.dof();
+  ControllerConfig c = configFor(m, ControllerKind::Rclrc);
+  c.qd_bound = VectorX::Constant(n, 1e300);
+  AdaptiveController a(m, c), twin(m, c);
+  Replay r(m);
+  const VectorX tau = VectorX::Constant(n, 1.0);
+  for (int k = 0; k < 800; ++k) {
+    r.at(k);
+    ASSERT_EQ(a.learn({r.q, r.qd}, tau), Status::Ok);
+    ASSERT_EQ(twin.learn({r.q, r.qd}, tau), Status::Ok);
+  }
+  for (const double v : {1e160, -1e200}) {
+    VectorX qd = r.qd;
+    qd[2] = v;  // Φ2 ~ q̇²: Inf
+    const auto pushes = a.memory().pushes();
+    EXPECT_EQ(a.learn({r.q, qd}, tau), Status::NonFiniteResult);
+    EXPECT_EQ(a.learn({r.q, qd}, tau, AdaptiveController::LearnMode::FiltersOnly), Status::NonFiniteResult);
+    EXPECT_EQ(a.memory().pushes(), pushes);
+    EXPECT_TRUE(bitEqual(a.filteredRegressor(), twin.filteredRegressor()));
+  }
+  for (int k = 800; k < 900; ++k) {  // and then learns on exactly as the twin that never saw them
+    r.at(k);
+    ASSERT_EQ(a.learn({r.q, r.qd}, tau), Status::Ok);
+    ASSERT_EQ(twin.learn({r.q, r.qd}, tau), Status::Ok);
+    ASSERT_TRUE(bitEqual(a.estimate(), twin.estimate())) << k;
+  }
+}
+
+// The safeguard (issue #13, item 7): measurements with a constant 0.5 rad error — finite, but no plant
+// could produce them — make the estimate drift; projection keeps it in its ball at every step, while
+// without it (projection_scale 0, the paper's law) carc leaves the ball.
+TEST(AdaptiveController, ProjectionKeepsTheEstimateInItsBall) {
+  const Model m = pandaSmooth();
+  const int n = m.dof();
+  double max_free = 0.0;
+  for (const ControllerKind kind : {ControllerKind::Rclrc, ControllerKind::Carc}) {
+    for (const double scale : {5.0, 0.0}) {
+      ControllerConfig c = configFor(m, kind);
+      c.projection_scale = scale;
+      AdaptiveController a(m, c);
+      const double R = AdaptiveController(m, configFor(m, kind)).projectionRadius();  // the default ball
+      Replay r(m);
+      Command cmd(n);
+      double worst = 0.0;
+      const int steps = 80000;  // 80 s
+      for (int k = 0; k < steps; ++k) {
+        r.at(k);
+        const VectorX q = r.q_d.array() - 0.5;
+        ASSERT_EQ(stepWith(a, q, r.qd_d, r.q_d, r.qd_d, r.qdd_d, cmd), Status::Ok) << k;
+        worst = std::max(worst, a.projectionDistance());
+      }
+      std::printf("%s, projection_scale %.0f: max ||W - W_nom||_Gamma^-1 = %.4g (ball radius %.4g), %lld projections\n",
+                  toString(kind), scale, worst, R, static_cast<long long>(a.projections()));
+      if (scale > 0) {
+        EXPECT_LE(worst, R * (1.0 + 1e-9));
+        EXPECT_GT(a.projections(), 0);
+        EXPECT_TRUE(a.estimate().allFinite());
+      } else {
+        EXPECT_EQ(a.projections(), 0);
+        if (kind == ControllerKind::Carc) max_free = worst / R;
+      }
+    }
+  }
+  EXPECT_GT(max_free, 1.0);  // without the safeguard, carc's estimate leaves the ball
+}
+
+// Issue #13, item 8: whatever the (valid) gains and the finite inputs, every command is finite and within
+// ±tau_max, whether the step succeeds or rejects its input.
+TEST(AdaptiveController, CommandsStayWithinTheLimits) {
+  const Model m = pandaSmooth();
+  const int n = m.dof();
+  std::mt19937 rng(1234);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  int ok = 0, rejected = 0;
+  for (const ControllerKind kind : {ControllerKind::Rclrc, ControllerKind::Clrc, ControllerKind::SlotineLi,
+                                    ControllerKind::Carc}) {
+    ControllerConfig c = configFor(m, kind);
+    c.K_c.setConstant(1e6);  // the largest accepted gains
+    c.Lambda.setConstant(1.0 / c.dt);
+    c.Gamma *= 1e6 / c.Gamma(0, 0);
+    c.kappa = 1e6;
+    AdaptiveController a(m, c);
+    Command cmd(n);
+    VectorX q(n), qd(n), q_d(n), qd_d(n), qdd_d(n);
+    for (int k = 0; k < 3000; ++k) {
+      const double scale = std::pow(10.0, 6.0 * (u(rng) + 1.0) - 3.0);  // 1e-3 … 1e9
+      for (int j = 0; j < n; ++j) {
+        q[j] = m.home[j] + scale * 1e-3 * u(rng);
+        qd[j] = std::min(scale, 100.0) * u(rng);  // beyond qd_bound at times
+        q_d[j] = m.home[j] + u(rng);
+        qd_d[j] = scale * u(rng);
+        qdd_d[j] = scale * scale * u(rng);
+      }
+      const Status st = stepWith(a, q, qd, q_d, qd_d, qdd_d, cmd);
+      (st == Status::Ok ? ok : rejected) += 1;
+      ASSERT_TRUE(cmd.tau.allFinite()) << toString(kind) << " step " << k;
+      ASSERT_TRUE((cmd.tau.array().abs() <= m.limits.tau_max.array()).all()) << toString(kind) << " step " << k;
+      ASSERT_TRUE(a.estimate().allFinite());
+    }
+  }
+  std::printf("%d steps accepted, %d rejected\n", ok, rejected);
+  EXPECT_GT(ok, 0);
 }
 
 }  // namespace

@@ -64,6 +64,35 @@ def test_bad_input_leaves_state_unchanged(robot, kind):
     assert np.array_equal(a.estimate, b.estimate)
 
 
+def test_safeguards(robot):
+    """Issue #13: an implausible speed is refused with the state unchanged; the estimate stays in its ball."""
+    a = rclrc.Controller(robot, "carc")
+    b = rclrc.Controller(robot, "carc")
+    run(a, robot, 200)
+    run(b, robot, 200)
+    assert a.projection_radius > 0 and a.projection_center.shape == (a.N,)
+    W = a.estimate
+    q_d, qd_d, qdd_d = ref(robot, 0.2)
+    qd = qd_d.copy()
+    qd[1] = 1e6
+    with pytest.raises(ValueError, match="qd_bound"):
+        a.step(q_d, qd, q_d, qd_d, qdd_d)
+    assert np.array_equal(a.estimate, W)
+    assert np.array_equal(run(a, robot, 20, 0.2), run(b, robot, 20, 0.2))
+    # A constant 0.5 rad measurement error (no plant gives it): the estimate is held in the ball.
+    for k in range(3000):
+        q_d, qd_d, qdd_d = ref(robot, 1e-3 * k)
+        a.step(q_d - 0.5, qd_d, q_d, qd_d, qdd_d)
+        assert a.projection_distance <= a.projection_radius * (1 + 1e-9)
+    off = rclrc.Controller(robot, "carc", projection_scale=0.0)
+    assert off.projection_radius == 0.0
+    rclrc.Controller(robot, qd_bound=3.0)
+    for kwargs in ({"projection_scale": -1.0}, {"qd_bound": -1.0}, {"Lambda": 1e9}, {"kappa": 1e300},
+                   {"Gamma": 1e300}):
+        with pytest.raises(ValueError):
+            rclrc.Controller(robot, **kwargs)
+
+
 def test_gains(robot):
     N = rclrc.Controller(robot).N
     c = rclrc.Controller(robot, "clrc", Gamma=np.full(N, 0.3), Lambda=[5] * robot.dof, K_c=10.0, alpha=4.0,

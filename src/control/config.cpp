@@ -3,6 +3,8 @@
 #include <yaml-cpp/yaml.h>
 
 #include <Eigen/Cholesky>
+#include <Eigen/Eigenvalues>
+#include <cstdio>
 #include <cmath>
 #include <set>
 #include <stdexcept>
@@ -51,6 +53,14 @@ ControllerConfig ControllerConfig::paperDefaults(const Model& model, int N, Cont
   c.W0 = VectorX::Zero(N);
   return c;
 }
+
+namespace {
+std::string num(double x) {  // %g: 1e+09, not std::to_string's 1000000000.000000
+  char b[32];
+  std::snprintf(b, sizeof b, "%g", x);
+  return b;
+}
+}  // namespace
 
 void ControllerConfig::validate(int n, int N) const {
   auto bad = [](const std::string& field, const std::string& why) {
@@ -105,6 +115,27 @@ void ControllerConfig::validate(int n, int N) const {
   if (W0.size() != N)
     bad("W0", "expected " + std::to_string(N) + " entries, got " + std::to_string(W0.size()));
   if (!W0.allFinite()) bad("W0", "non-finite entry");
+  if (qd_bound.size() != 0) vec(qd_bound, "qd_bound", n);
+  if (!std::isfinite(projection_scale) || projection_scale < 0.0)
+    bad("projection_scale", "must be a finite number >= 0 (0: no projection)");
+
+  // Numerical ranges (issue #13): beyond them the step's arithmetic can overflow or lose Γ⁻¹ to rounding, so
+  // the step would have to reject every sample; they are far outside any tuning that works.
+  auto most = [&](double x, double hi, const std::string& field, const std::string& what) {
+    if (!(x <= hi)) bad(field, what + " must be <= " + num(hi) + ", got " + num(x));
+  };
+  for (int j = 0; j < n; ++j) {
+    // The sliding surface e_s = ė + Λe asks for error dynamics at rate Λ: above the sampling rate 1/T no
+    // sampled loop can follow it.
+    most(Lambda[j] * dt, 1.0, "Lambda[" + std::to_string(j) + "]", "Lambda * dt");
+    most(K_c[j], 1e6, "K_c[" + std::to_string(j) + "]", "K_c");
+  }
+  most(kappa, 1e6, "kappa", "kappa");
+  const Eigen::SelfAdjointEigenSolver<MatrixX> eig(Gamma, Eigen::EigenvaluesOnly);
+  most(eig.eigenvalues().maxCoeff(), 1e6, "Gamma", "the largest eigenvalue of Gamma");
+  if (!(eig.eigenvalues().minCoeff() >= 1e-9))
+    bad("Gamma", "the smallest eigenvalue of Gamma must be >= 1e-9, got " + num(eig.eigenvalues().minCoeff()));
+  most(W0.cwiseAbs().maxCoeff(), 1e12, "W0", "|W0|");
 }
 
 namespace {
@@ -168,7 +199,9 @@ ControllerConfig parseImpl(const std::string& text, const Model& model, int N, c
                                    "max_iterations",
                                    "filter_order",
                                    "saturate",
-                                   "torque_rate_limit"};
+                                   "torque_rate_limit",
+                                   "qd_bound",
+                                   "projection_scale"};
   std::set<std::string> seen;
   for (const auto& kv : root) {
     if (!kv.first.IsScalar()) throw LoadError(src + ": document: keys must be plain names");
@@ -190,7 +223,8 @@ ControllerConfig parseImpl(const std::string& text, const Model& model, int N, c
                           {"lambda_d", &c.lambda_d},
                           {"sigma", &c.sigma},
                           {"accept_min_speed", &c.accept_min_speed},
-                          {"selection_margin", &c.selection_margin}})
+                          {"selection_margin", &c.selection_margin},
+                          {"projection_scale", &c.projection_scale}})
     if (root[key]) *dst = number(root[key], src, key);
   for (auto [key, dst, lo] : {std::tuple{"block_steps", &c.block_steps, 1},
                               {"check_every", &c.check_every, 1},
@@ -208,6 +242,7 @@ ControllerConfig parseImpl(const std::string& text, const Model& model, int N, c
   if (root["K_c"]) c.K_c = perJoint(root["K_c"], n, src, "K_c");
   if (root["W0"]) c.W0 = perJoint(root["W0"], N, src, "W0");
   if (root["torque_rate_limit"]) c.torque_rate_limit = perJoint(root["torque_rate_limit"], n, src, "torque_rate_limit");
+  if (root["qd_bound"]) c.qd_bound = perJoint(root["qd_bound"], n, src, "qd_bound");
   if (const YAML::Node sat = root["saturate"]) {
     if (!sat.IsScalar() || (sat.Scalar() != "true" && sat.Scalar() != "false"))
       throw LoadError(src + ": saturate: expected true or false");

@@ -15,6 +15,11 @@ const char* toString(Status s) {
       return "bad size: an input does not have n entries (or cmd.tau is not sized n)";
     case Status::NonFinite:
       return "non-finite input (NaN or Inf)";
+    case Status::OutOfRange:
+      return "measured joint speed above qd_bound (a sensor fault?); the state is unchanged";
+    case Status::NonFiniteResult:
+      return "the step computed a non-finite torque, filtered sample or estimate; the last valid command is "
+             "returned";
   }
   return "?";
 }
@@ -47,6 +52,37 @@ void applyActuatorLimits(const Model& model, const ControllerConfig& c, const Ve
 }
 
 namespace {
+// The default measured-speed bound: 10 × the joint's velocity limit, 100 where the model has none.
+VectorX speedBoundOf(const Model& model, const ControllerConfig& c) {
+  if (c.qd_bound.size() == model.dof()) return c.qd_bound;
+  VectorX b = VectorX::Constant(model.dof(), 100.0);
+  if (model.limits.hasVelocity())
+    for (int j = 0; j < model.dof(); ++j) {
+      const double v = model.limits.qd_max[j];
+      if (std::isfinite(v) && v > 0.0) b[j] = 10.0 * v;
+    }
+  return b;
+}
+
+bool withinBound(const VecIn& qd, const VectorX& bound) noexcept {
+  for (Eigen::Index j = 0; j < qd.size(); ++j)
+    if (!(std::abs(qd[j]) <= bound[j])) return false;
+  return true;
+}
+
+// Finite and at most kMaxFilteredMagnitude (a NaN fails the comparison).
+bool boundedSample(const MatrixX& phi, const VectorX& tau) noexcept {
+  return (phi.array().abs() <= kMaxFilteredMagnitude).all() && (tau.array().abs() <= kMaxFilteredMagnitude).all();
+}
+
+// The config, validated before any member allocates (dt: 1e-7 gave a bare std::bad_alloc from the memory).
+const ControllerConfig& checked(const ControllerConfig& c, int n, int N) {
+  if (c.kind == ControllerKind::ComputedTorque || c.kind == ControllerKind::Pd)
+    throw std::invalid_argument("AdaptiveController: kind must be rclrc, clrc, slotine_li or carc");
+  c.validate(n, N);
+  return c;
+}
+
 ExcitationMemory::Options memoryOptions(const ControllerConfig& c) {
   ExcitationMemory::Options o;
   o.dt = c.dt;
@@ -68,15 +104,13 @@ AdaptiveController::AdaptiveController(const Model& model, const ControllerConfi
       n_(model.dof()),
       bp_(computeBaseParameters(model, config.base_method)),
       rd_(model),
-      memory_(model.dof(), bp_.m + 3 * model.dof(), memoryOptions(config)),
+      memory_(model.dof(), bp_.m + 3 * model.dof(),
+              memoryOptions(checked(config, model.dof(), bp_.m + 3 * model.dof()))),
       // Same stage plan for both: they trade places on adoption (finish() runs every stage of active_).
       active_(bp_.m + 3 * model.dof(), config.spread_steps >= 1 ? config.spread_steps : 1),
       pending_(bp_.m + 3 * model.dof(), config.spread_steps >= 1 ? config.spread_steps : 1) {
   m_ = bp_.m;
-  N_ = m_ + 3 * n_;
-  if (cfg_.kind == ControllerKind::ComputedTorque || cfg_.kind == ControllerKind::Pd)
-    throw std::invalid_argument("AdaptiveController: kind must be rclrc, clrc, slotine_li or carc");
-  cfg_.validate(n_, N_);
+  N_ = m_ + 3 * n_;  // cfg_ was validated in memory_'s initializer
   if (cfg_.kind == ControllerKind::Clrc)
     filt_ = std::make_unique<DdfFilteredRegressor>(model_, bp_, cfg_.alpha, cfg_.lambda_d, cfg_.dt);
   else
@@ -84,19 +118,56 @@ AdaptiveController::AdaptiveController(const Model& model, const ControllerConfi
   if (cfg_.filter_order == 2)
     filt_ = std::make_unique<SecondOrderFilteredRegressor>(std::move(filt_), model_, bp_, cfg_.alpha, cfg_.dt);
   W_ = cfg_.W0;
-  rhs_ = xi_ = tmpN_ = b_e_ = pending_b_ = VectorX::Zero(N_);
-  Y_ = MatrixX::Zero(n_, N_);
+  rhs_ = xi_ = tmpN_ = b_e_ = pending_b_ = W_next_ = gW_next_ = dW_ = VectorX::Zero(N_);
+  Y_ = Y_next_ = MatrixX::Zero(n_, N_);
   Ginv_ = cfg_.Gamma.llt().solve(MatrixX::Identity(N_, N_));
   Ginv_ = 0.5 * (Ginv_ + Ginv_.transpose()).eval();
+  gW_ = Ginv_ * W_;
   A_ = Ginv_;
   factorNow();
-  e_ = ed_ = es_ = qr_d_ = qr_dd_ = tau_ = tau_prev_ = eps_ = VectorX::Zero(n_);
+  e_ = ed_ = es_ = es_next_ = qr_d_ = qr_dd_ = tau_ = tau_prev_ = eps_ = VectorX::Zero(n_);
+  qd_bound_ = speedBoundOf(model_, cfg_);
+  // Projection ball around the model's own parameters (docs/safeguards.md).
+  W_nom_ = trueParameters(model_);
+  g_nom_ = Ginv_ * W_nom_;
+  if (cfg_.projection_scale > 0.0) {
+    R2_ = cfg_.projection_scale * cfg_.projection_scale * W_nom_.dot(g_nom_);
+    if (!(R2_ > 0.0) || !std::isfinite(R2_))
+      throw std::invalid_argument("projection_scale: the model's parameters give no projection ball (radius " +
+                                  std::to_string(std::sqrt(R2_)) + "); set projection_scale: 0");
+    dW_ = W_ - W_nom_;
+    if (dW_.dot(gW_ - g_nom_) > R2_)
+      throw std::invalid_argument("W0: outside the projection ball ||W0 - W_nom||_Gamma^-1 <= projection_scale * "
+                                  "||W_nom||_Gamma^-1 (raise projection_scale or set it to 0)");
+  }
+}
+
+double AdaptiveController::projectionDistance() const noexcept {
+  return std::sqrt(std::max(0.0, (W_ - W_nom_).dot(gW_ - g_nom_)));
+}
+
+void AdaptiveController::project(VectorX& W, VectorX& gW) noexcept {
+  if (R2_ <= 0.0) return;
+  dW_ = W - W_nom_;
+  const double d2 = dW_.dot(gW - g_nom_);  // ‖W − W_nom‖²_Γ⁻¹ from the Γ⁻¹W the law needs anyway
+  if (!(d2 > R2_)) return;
+  // The Γ⁻¹-metric projection onto a ball centred at W_nom is the radial one.
+  W = W_nom_;
+  W.noalias() += std::sqrt(R2_ / d2) * dW_;
+  gW.noalias() = Ginv_ * W;
+  ++projections_;
+}
+
+bool AdaptiveController::speedInBounds(const VecIn& qd) const noexcept {
+  return withinBound(qd, qd_bound_);
 }
 
 void AdaptiveController::reset() noexcept {
   filt_->reset();
   memory_.reset();
   W_ = cfg_.W0;
+  gW_.noalias() = Ginv_ * W_;
+  projections_ = 0;
   tau_prev_.setZero();
   A_ = Ginv_;
   factorNow();
@@ -104,9 +175,10 @@ void AdaptiveController::reset() noexcept {
   factored_excited_ = false;
 }
 
-void AdaptiveController::factorNow() noexcept {
+bool AdaptiveController::factorNow() noexcept {
   active_.start(A_);
-  active_.finish();  // Γ⁻¹ + TκQ is SPD (Γ⁻¹ > 0, Q ⪰ 0), so this succeeds
+  // Γ⁻¹ + TκQ is SPD (Γ⁻¹ > 0, Q ⪰ 0); in floating point it can fail only if TκQ swamps Γ⁻¹ by ~1e16.
+  return active_.finish() == StagedCholesky::State::Ready;
 }
 
 const MatrixX& AdaptiveController::filteredRegressor() const noexcept {
@@ -127,7 +199,8 @@ VectorX AdaptiveController::trueParameters(const Model& plant) const {
 }
 
 Status AdaptiveController::step(const Measurement& meas, const Reference& ref, Command& cmd) noexcept {
-  const Status st = validateInput(n_, meas, ref, cmd);
+  Status st = validateInput(n_, meas, ref, cmd);
+  if (st == Status::Ok && !speedInBounds(meas.qd)) st = Status::OutOfRange;
   if (st != Status::Ok) {
     if (cmd.tau.size() == n_) cmd.tau = tau_prev_;
     return st;
@@ -135,15 +208,22 @@ Status AdaptiveController::step(const Measurement& meas, const Reference& ref, C
   const auto& L = cfg_.Lambda;
   e_ = ref.q_d - meas.q;
   ed_ = ref.qd_d - meas.qd;
-  es_ = ed_ + L.cwiseProduct(e_);
+  es_next_ = ed_ + L.cwiseProduct(e_);
   qr_d_ = ref.qd_d + L.cwiseProduct(e_);
   qr_dd_ = ref.qdd_d + L.cwiseProduct(ed_);
   // Control law (10) with [Φ(q, q̇, q̇_r, q̈_r) P_m, Φ_fric(q̇)].
-  controlRegressor(model_, rd_, bp_, meas.q, meas.qd, qr_d_, qr_dd_, Y_);
-  tau_ = cfg_.K_c.cwiseProduct(es_);
-  tau_.noalias() += Y_ * W_;
-  tmpN_.noalias() = Y_.transpose() * es_;  // Φᵀ e_s
-  adapt(meas, tau_prev_);  // learns from the torque applied over the last period: the limited command
+  controlRegressor(model_, rd_, bp_, meas.q, meas.qd, qr_d_, qr_dd_, Y_next_);
+  tau_ = cfg_.K_c.cwiseProduct(es_next_);
+  tau_.noalias() += Y_next_ * W_;
+  tmpN_.noalias() = Y_next_.transpose() * es_next_;  // Φᵀ e_s
+  // Learns from the torque applied over the last period (the limited command); nothing is committed unless
+  // the torque and everything adapt() computes are finite.
+  if (!tau_.allFinite() || !tmpN_.allFinite() || !adapt(meas, tau_prev_)) {
+    cmd.tau = tau_prev_;
+    return Status::NonFiniteResult;
+  }
+  es_.swap(es_next_);
+  Y_.swap(Y_next_);
   applyActuatorLimits(model_, cfg_, tau_prev_, tau_, cmd.saturated, cmd.rate_limited);
   tau_prev_ = tau_;
   cmd.tau = tau_;
@@ -154,34 +234,50 @@ Status AdaptiveController::learn(const Measurement& meas, const Eigen::Ref<const
                                  LearnMode mode) noexcept {
   if (meas.q.size() != n_ || meas.qd.size() != n_ || tau_applied.size() != n_) return Status::BadSize;
   if (!meas.q.allFinite() || !meas.qd.allFinite() || !tau_applied.allFinite()) return Status::NonFinite;
+  if (!speedInBounds(meas.qd)) return Status::OutOfRange;
   if (mode == LearnMode::FiltersOnly) {
-    if (cfg_.kind != ControllerKind::SlotineLi) filt_->update(meas.q, meas.qd, tau_applied);
+    if (cfg_.kind != ControllerKind::SlotineLi) {
+      filt_->prepare(meas.q, meas.qd, tau_applied, cfg_.dt);
+      if (!boundedSample(filt_->candidatePhiF(), filt_->candidateTauF())) return Status::NonFiniteResult;
+      filt_->commit();
+    }
     return Status::Ok;
   }
   tmpN_.setZero();  // no reference: the tracking term is off
-  adapt(meas, tau_applied);
-  return Status::Ok;
+  return adapt(meas, tau_applied) ? Status::Ok : Status::NonFiniteResult;
 }
 
-void AdaptiveController::adapt(const Measurement& meas, const Eigen::Ref<const VectorX>& tau_applied) noexcept {
-  // Filtered regressor of the period just measured, with the torque applied over it.
-  if (cfg_.kind != ControllerKind::SlotineLi) filt_->update(meas.q, meas.qd, tau_applied);
-  const bool selected =
-      usesMemory() && memory_.push(filt_->phiF(), filt_->tauF(), meas.qd.norm() >= cfg_.accept_min_speed);
-
+bool AdaptiveController::adapt(const Measurement& meas, const Eigen::Ref<const VectorX>& tau_applied) noexcept {
+  // Filtered regressor of the period just measured, with the torque applied over it: prepared, checked, and
+  // committed at the end with the new estimate.
+  const bool filtered = cfg_.kind != ControllerKind::SlotineLi;
+  if (filtered) {
+    filt_->prepare(meas.q, meas.qd, tau_applied, cfg_.dt);
+    if (!boundedSample(filt_->candidatePhiF(), filt_->candidateTauF())) return false;
+  }
+  const MatrixX& phiF = filt_->candidatePhiF();
+  const VectorX& tauF = filt_->candidateTauF();
   const double T = cfg_.dt, kappa = cfg_.kappa;
+  if (!cfg_.explicit_update) {  // the part of the law's right-hand side known before the memory takes the sample
+    rhs_ = gW_;  // Γ⁻¹ Ŵ_k, computed when Ŵ_k was
+    rhs_ += T * tmpN_;
+    if (!rhs_.allFinite()) return false;
+  }
+  const bool selected = usesMemory() && memory_.push(phiF, tauF, meas.qd.norm() >= cfg_.accept_min_speed);
+
   if (cfg_.explicit_update) {
     if (usesMemory()) {
       memory_.xi(W_, xi_);
     } else if (cfg_.kind == ControllerKind::Carc) {
-      eps_ = filt_->tauF();
-      eps_.noalias() -= filt_->phiF() * W_;  // ε of eq. (8)
-      xi_.noalias() = filt_->phiF().transpose() * eps_;
+      eps_ = tauF;
+      eps_.noalias() -= phiF * W_;  // ε of eq. (8)
+      xi_.noalias() = phiF.transpose() * eps_;
     } else {
       xi_.setZero();
     }
     tmpN_ += kappa * xi_;
-    W_.noalias() += T * cfg_.Gamma * tmpN_;
+    W_next_ = W_;
+    W_next_.noalias() += T * cfg_.Gamma * tmpN_;
   } else {
     // Semi-implicit law (NOTES §7): refactor Γ⁻¹ + TκQ only when Q changes.
     const VectorX* b = nullptr;
@@ -230,19 +326,26 @@ void AdaptiveController::adapt(const Measurement& meas, const Eigen::Ref<const V
       }
     } else if (cfg_.kind == ControllerKind::Carc) {
       // Q = Φ_fᵀ Φ_f as a rank-n update of the lower triangle (all the Cholesky reads).
-      xi_.noalias() = filt_->phiF().transpose() * filt_->tauF();
+      xi_.noalias() = phiF.transpose() * tauF;
       b = &xi_;
       A_ = Ginv_;
-      A_.selfadjointView<Eigen::Lower>().rankUpdate(filt_->phiF().transpose(), T * kappa);
+      A_.selfadjointView<Eigen::Lower>().rankUpdate(phiF.transpose(), T * kappa);
       refactor = true;
     }
-    if (refactor) factorNow();
-    rhs_.noalias() = Ginv_ * W_;
-    rhs_ += T * tmpN_;
-    if (b) rhs_ += (T * kappa) * *b;
-    W_ = rhs_;
-    active_.solveInPlace(W_);
+    if (refactor && !factorNow()) return false;
+    W_next_ = rhs_;
+    if (b) W_next_ += (T * kappa) * *b;
+    active_.solveInPlace(W_next_);
   }
+  if (!W_next_.allFinite()) return false;
+  gW_next_.noalias() = Ginv_ * W_next_;  // the next step's Γ⁻¹Ŵ, and the projection's metric
+  if (!gW_next_.allFinite()) return false;
+  project(W_next_, gW_next_);
+  // Commit: the filters' prepared sample and the new estimate.
+  if (filtered) filt_->commit();
+  W_.swap(W_next_);
+  gW_.swap(gW_next_);
+  return true;
 }
 
 ModelBasedController::ModelBasedController(const Model& model, const ControllerConfig& config)
@@ -254,10 +357,14 @@ ModelBasedController::ModelBasedController(const Model& model, const ControllerC
     throw std::invalid_argument("ModelBasedController: Lambda and K_c need " + std::to_string(n) +
                                 " entries");
   e_ = ed_ = es_ = a_ = tau_prev_ = VectorX::Zero(n);
+  if (cfg_.qd_bound.size() != 0 && cfg_.qd_bound.size() != n)
+    throw std::invalid_argument("ModelBasedController: qd_bound needs " + std::to_string(n) + " entries");
+  qd_bound_ = speedBoundOf(model, cfg_);
 }
 
 Status ModelBasedController::step(const Measurement& meas, const Reference& ref, Command& cmd) noexcept {
-  const Status st = validateInput(model_.dof(), meas, ref, cmd);
+  Status st = validateInput(model_.dof(), meas, ref, cmd);
+  if (st == Status::Ok && !withinBound(meas.qd, qd_bound_)) st = Status::OutOfRange;
   if (st != Status::Ok) {
     if (cmd.tau.size() == model_.dof()) cmd.tau = tau_prev_;
     return st;
@@ -271,6 +378,10 @@ Status ModelBasedController::step(const Measurement& meas, const Reference& ref,
   } else {
     a_ = ref.qdd_d + 2.0 * L.cwiseProduct(ed_) + L.cwiseProduct(L).cwiseProduct(e_);
     cmd.tau = inverseDynamics(model_, data_, meas.q, meas.qd, a_);
+  }
+  if (!a_.allFinite() || !cmd.tau.allFinite()) {
+    cmd.tau = tau_prev_;
+    return Status::NonFiniteResult;
   }
   applyActuatorLimits(model_, cfg_, tau_prev_, cmd.tau, cmd.saturated, cmd.rate_limited);
   tau_prev_ = cmd.tau;

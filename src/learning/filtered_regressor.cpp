@@ -12,7 +12,9 @@ FilteredRegressorBase::FilteredRegressorBase(const Model& model, const BaseParam
       N_(bp.m + 3 * model.dof()),
       rd_(model),
       phi_f_(MatrixX::Zero(n_, N_)),
-      tau_f_(VectorX::Zero(n_)) {}
+      phi_next_(MatrixX::Zero(n_, N_)),
+      tau_f_(VectorX::Zero(n_)),
+      tau_next_(VectorX::Zero(n_)) {}
 
 AccelerationFreeFilteredRegressor::AccelerationFreeFilteredRegressor(const Model& model,
                                                                      const BaseParameters& bp, double alpha,
@@ -20,6 +22,8 @@ AccelerationFreeFilteredRegressor::AccelerationFreeFilteredRegressor(const Model
     : FilteredRegressorBase(model, bp, alpha, dt),
       X_(n_, m_),
       Xfr_(n_, 3 * n_),
+      X_next_(n_, m_),
+      Xfr_next_(n_, 3 * n_),
       P1_(n_, m_),
       P2_(n_, m_),
       PG_(n_, m_),
@@ -30,10 +34,10 @@ AccelerationFreeFilteredRegressor::AccelerationFreeFilteredRegressor(const Model
       Pfr_prev_(n_, 3 * n_),
       drive_(n_, m_) {}
 
-void AccelerationFreeFilteredRegressor::update(const Eigen::Ref<const VectorX>& q,
-                                               const Eigen::Ref<const VectorX>& qd,
-                                               const Eigen::Ref<const VectorX>& tau_prev,
-                                               double step) noexcept {
+void AccelerationFreeFilteredRegressor::prepare(const Eigen::Ref<const VectorX>& q,
+                                                const Eigen::Ref<const VectorX>& qd,
+                                                const Eigen::Ref<const VectorX>& tau_prev,
+                                                double step) noexcept {
   const double g = lpf_.gainFor(step);
   const double ad = step == lpf_.dt() ? lpf_.alphaDiscrete() : g / step;
   // Φ1, Φ2, Φ_G of the new sample, projected to base parameters (column selection by P_m).
@@ -43,55 +47,71 @@ void AccelerationFreeFilteredRegressor::update(const Eigen::Ref<const VectorX>& 
   selectColumns(bp_, rd_.YG, PG_);
   Pfr_ = frictionRegressor(model_, rd_, qd);
   if (!initialized_) {
-    X_ = -ad * P1_;  // carries the −w(t) Φ1(0) term (E1/E2)
-    a_rep_ = ad;
-    Xfr_.setZero();
-    tau_f_.setZero();
-    initialized_ = true;
+    X_next_ = -ad * P1_;  // carries the −w(t) Φ1(0) term (E1/E2)
+    Xfr_next_.setZero();
+    tau_next_.setZero();
   } else {
     // Drive over the period just measured: −α_d Φ1_{k-1} − ½(Φ2_{k-1}+Φ2_k) + ½(Φ_G,k-1 + Φ_G,k).
     drive_ = -ad * P1_prev_ - 0.5 * (P2_prev_ + P2_) + 0.5 * (PG_prev_ + PG_);
-    LowPassFilter::blend(X_, drive_, g);
-    if (a_rep_ != ad) {  // a new step length: re-express y = a Φ1 P_m + X with the new α_d (header)
-      X_ += ((1.0 - g) * (a_rep_ - ad)) * P1_prev_;
-      a_rep_ = ad;
-    }
-    LowPassFilter::blend(Xfr_, 0.5 * (Pfr_prev_ + Pfr_), g);
-    LowPassFilter::blend(tau_f_, tau_prev, g);
+    blendInto(X_next_, X_, drive_, g);
+    if (a_rep_ != ad)  // a new step length: re-express y = a Φ1 P_m + X with the new α_d (header)
+      X_next_ += ((1.0 - g) * (a_rep_ - ad)) * P1_prev_;
+    blendInto(Xfr_next_, Xfr_, 0.5 * (Pfr_prev_ + Pfr_), g);
+    blendInto(tau_next_, tau_f_, tau_prev, g);
   }
-  phi_f_.leftCols(m_) = ad * P1_ + X_;
-  phi_f_.rightCols(3 * n_) = Xfr_;
+  a_next_ = ad;
+  phi_next_.leftCols(m_) = ad * P1_ + X_next_;
+  phi_next_.rightCols(3 * n_) = Xfr_next_;
+}
+
+void AccelerationFreeFilteredRegressor::commit() noexcept {
+  X_.swap(X_next_);
+  Xfr_.swap(Xfr_next_);
+  a_rep_ = a_next_;
   P1_prev_.swap(P1_);
   P2_prev_.swap(P2_);
   PG_prev_.swap(PG_);
   Pfr_prev_.swap(Pfr_);
+  commitBase();
 }
 
 DdfFilteredRegressor::DdfFilteredRegressor(const Model& model, const BaseParameters& bp, double alpha,
                                            double lambda_d, double dt)
     : FilteredRegressorBase(model, bp, alpha, dt),
       ddf_(lambda_d, dt, model.dof()),
+      ddf_next_(lambda_d, dt, model.dof()),
       qdd_hat_(VectorX::Zero(model.dof())),
+      qdd_next_(VectorX::Zero(model.dof())),
       qd_prev_(VectorX::Zero(model.dof())),
-      phi_prev_(MatrixX::Zero(model.dof(), bp.m + 3 * model.dof())) {}
+      qd_next_(VectorX::Zero(model.dof())),
+      phi_prev_(MatrixX::Zero(model.dof(), bp.m + 3 * model.dof())),
+      phi_prev_next_(MatrixX::Zero(model.dof(), bp.m + 3 * model.dof())) {}
 
-void DdfFilteredRegressor::update(const Eigen::Ref<const VectorX>& q, const Eigen::Ref<const VectorX>& qd,
-                                  const Eigen::Ref<const VectorX>& tau_prev, double step) noexcept {
+void DdfFilteredRegressor::prepare(const Eigen::Ref<const VectorX>& q, const Eigen::Ref<const VectorX>& qd,
+                                   const Eigen::Ref<const VectorX>& tau_prev, double step) noexcept {
+  ddf_next_ = ddf_;  // n doubles, equal sizes: no allocation
   if (!initialized_) {
-    ddf_.reset(qd);
-    phi_f_.setZero();
-    tau_f_.setZero();
+    ddf_next_.reset(qd);
+    phi_next_.setZero();
+    tau_next_.setZero();
   } else {
     const double g = lpf_.gainFor(step);
-    LowPassFilter::blend(phi_f_, phi_prev_, g);
-    LowPassFilter::blend(tau_f_, tau_prev, g);
-    ddf_.update(qd_prev_, step);  // z_k = e^{-λ_d Δt} z_k-1 + (1 - e^{-λ_d Δt}) q̇_k-1, once Δt is known
+    blendInto(phi_next_, phi_f_, phi_prev_, g);
+    blendInto(tau_next_, tau_f_, tau_prev, g);
+    ddf_next_.update(qd_prev_, step);  // z_k = e^{-λ_d Δt} z_k-1 + (1 - e^{-λ_d Δt}) q̇_k-1, once Δt is known
   }
-  ddf_.estimate(qd, qdd_hat_);
-  qd_prev_ = qd;
+  ddf_next_.estimate(qd, qdd_next_);
+  qd_next_ = qd;
   // [Φ(q, q̇, q̇, q̈̂) P_m, Φ_fric(q̇)]: the regressor of M q̈ + C q̇ + G + F with the estimated acceleration.
-  controlRegressor(model_, rd_, bp_, q, qd, qd, qdd_hat_, phi_prev_);
-  initialized_ = true;
+  controlRegressor(model_, rd_, bp_, q, qd, qd, qdd_next_, phi_prev_next_);
+}
+
+void DdfFilteredRegressor::commit() noexcept {
+  ddf_ = ddf_next_;  // n doubles, equal sizes: no allocation
+  qdd_hat_.swap(qdd_next_);
+  qd_prev_.swap(qd_next_);
+  phi_prev_.swap(phi_prev_next_);
+  commitBase();
 }
 
 SecondOrderFilteredRegressor::SecondOrderFilteredRegressor(std::unique_ptr<FilteredRegressorBase> first,
@@ -99,18 +119,22 @@ SecondOrderFilteredRegressor::SecondOrderFilteredRegressor(std::unique_ptr<Filte
                                                            double alpha, double dt)
     : FilteredRegressorBase(model, bp, alpha, dt), first_(std::move(first)) {}
 
-void SecondOrderFilteredRegressor::update(const Eigen::Ref<const VectorX>& q, const Eigen::Ref<const VectorX>& qd,
-                                          const Eigen::Ref<const VectorX>& tau_prev, double step) noexcept {
-  first_->update(q, qd, tau_prev, step);
+void SecondOrderFilteredRegressor::prepare(const Eigen::Ref<const VectorX>& q, const Eigen::Ref<const VectorX>& qd,
+                                           const Eigen::Ref<const VectorX>& tau_prev, double step) noexcept {
+  first_->prepare(q, qd, tau_prev, step);
   if (!initialized_) {  // the first stage starts at Φ_f⁽¹⁾ = 0, τ_f⁽¹⁾ = 0 (up to the E1/E2 term): so does this one
-    phi_f_ = first_->phiF();
-    tau_f_ = first_->tauF();
-    initialized_ = true;
+    phi_next_ = first_->candidatePhiF();
+    tau_next_ = first_->candidateTauF();
     return;
   }
   const double g = lpf_.gainFor(step);
-  LowPassFilter::blend(phi_f_, first_->phiF(), g);
-  LowPassFilter::blend(tau_f_, first_->tauF(), g);
+  blendInto(phi_next_, phi_f_, first_->candidatePhiF(), g);
+  blendInto(tau_next_, tau_f_, first_->candidateTauF(), g);
+}
+
+void SecondOrderFilteredRegressor::commit() noexcept {
+  first_->commit();
+  commitBase();
 }
 
 void SecondOrderFilteredRegressor::reset() noexcept {

@@ -52,6 +52,17 @@ struct ControllerConfig {
   /// limited torque, which is the one applied (Command reports what was limited).
   bool saturate = true;
   VectorX torque_rate_limit;  ///< [N m/s] (n), empty = no rate limit
+  /// Measurement plausibility: a step whose measured |q̇_j| exceeds qd_bound_j is rejected (Status::OutOfRange)
+  /// before anything changes — a speed far beyond the joint's limit is a sensor fault, and it would enter the
+  /// excitation memory for τ_d seconds. [rad/s or m/s] (n); empty: 10 × the model's velocity limit (100 where
+  /// the model has none).
+  VectorX qd_bound;
+  /// Parameter projection (robust-adaptive safeguard, docs/safeguards.md): after every update Ŵ is projected,
+  /// in the Γ⁻¹ metric, onto the ball ‖Ŵ − W_nom‖_Γ⁻¹ ≤ projection_scale · ‖W_nom‖_Γ⁻¹ around the controller's
+  /// own model parameters W_nom. Projection in that metric never increases ½W̃ᵀΓ⁻¹W̃ when the true parameters
+  /// are in the ball, so the stability argument is kept and Ŵ stays bounded under any finite data.
+  /// 0: off (the paper's law).
+  double projection_scale = 5.0;
   /// Explicit Euler law (diverges with the paper's gains; for comparison only).
   bool explicit_update = false;
   VectorX W0;  ///< initial estimate Ŵ(0) (N), zeros by default
@@ -61,7 +72,9 @@ struct ControllerConfig {
   static ControllerConfig paperDefaults(const Model& model, int N,
                                         ControllerKind kind = ControllerKind::Rclrc);
   /// Throws std::invalid_argument naming the field and the reason (sizes, positivity, finiteness, Γ SPD, an
-  /// excitation memory of more than 1 GiB: tau_d / (block_steps dt) blocks of N(N+1)/2 + N doubles).
+  /// excitation memory of more than 1 GiB: tau_d / (block_steps dt) blocks of N(N+1)/2 + N doubles, and the
+  /// numerical ranges of README "Controller configuration": Λ_j T ≤ 1, K_c ≤ 1e6, κ ≤ 1e6, the eigenvalues
+  /// of Γ in [1e-9, 1e6], |W0| ≤ 1e12 — beyond them the step's arithmetic can overflow).
   void validate(int n, int N) const;
 };
 

@@ -12,9 +12,20 @@
 // Before IE (ξ = N_k − Θ_k Ŵ, a new matrix each period) and for carc, the factorization is done in full every
 // period.
 //
-// Bad input (wrong sizes, NaN or Inf anywhere) returns an error Status and leaves Ŵ, every filter state and
-// the excitation memory exactly as they were. The safe command is then the last valid command (zeros before
-// the first valid step); when cmd.tau itself has the wrong size it is left untouched.
+// Bad input (wrong sizes, NaN or Inf anywhere, a measured speed beyond ControllerConfig::qd_bound) returns an
+// error Status and leaves Ŵ, every filter state and the excitation memory exactly as they were. The safe
+// command is then the last valid command (zeros before the first valid step); when cmd.tau itself has the
+// wrong size it is left untouched.
+//
+// The step checks what it computes (compute, then commit): the torque, the filtered sample (finite and below
+// kMaxFilteredMagnitude, so that the window sums cannot overflow) and the right-hand side of the law are
+// checked before anything changes; the new estimate is solved into a scratch vector and committed with the
+// filters only if it is finite. A failure returns Status::NonFiniteResult and the last valid command, with
+// Ŵ, the filters and the last command unchanged. Only a failure of the law's solve itself — after the
+// memory took the (checked, finite) sample — leaves that sample in the excitation window; with the
+// validated gain ranges of ControllerConfig::validate it is not reachable (docs/safeguards.md).
+// After every update Ŵ is projected onto the ball of ControllerConfig::projection_scale (on by default).
+#include <cmath>
 #include <memory>
 
 #include "rclrc/control/config.hpp"
@@ -24,7 +35,16 @@
 
 namespace rclrc {
 
-enum class Status { Ok = 0, BadSize, NonFinite };
+enum class Status {
+  Ok = 0,
+  BadSize,          ///< an input does not have n entries
+  NonFinite,        ///< NaN or Inf in an input
+  OutOfRange,       ///< a measured |q̇_j| above ControllerConfig::qd_bound (a sensor fault)
+  NonFiniteResult,  ///< the step computed a non-finite (or overflowing) torque, filtered sample or estimate
+};
+/// Largest |entry| of a filtered sample Φ_f, τ_f the excitation memory accepts: T Φ_fᵀΦ_f summed over any
+/// window stays finite (1e100² · 1e9 samples ≪ 1.8e308).
+constexpr double kMaxFilteredMagnitude = 1e100;
 const char* toString(Status s);
 
 struct Measurement {
@@ -92,6 +112,16 @@ class AdaptiveController final : public Controller {
   std::int64_t adoptedSelection() const noexcept { return factored_excited_ ? factored_version_ : -1; }
   /// The true estimate vector of a model's parameters in this controller's ordering: [P_p W_link; W_fric].
   VectorX trueParameters(const Model& plant) const;
+  /// The projection set (ControllerConfig::projection_scale): center W_nom (the controller's model's own
+  /// parameters) and radius R in the Γ⁻¹ metric; R = 0 when projection is off.
+  const VectorX& projectionCenter() const noexcept { return W_nom_; }
+  double projectionRadius() const noexcept { return std::sqrt(R2_); }
+  /// ‖Ŵ − W_nom‖_Γ⁻¹ of the current estimate.
+  double projectionDistance() const noexcept;
+  /// Updates whose result was projected back onto the ball since construction or reset().
+  std::int64_t projections() const noexcept { return projections_; }
+  /// The measured-speed bound in use (n): ControllerConfig::qd_bound or its default.
+  const VectorX& speedBound() const noexcept { return qd_bound_; }
 
  private:
   bool usesMemory() const noexcept {
@@ -104,17 +134,23 @@ class AdaptiveController final : public Controller {
   RegressorData rd_;
   std::unique_ptr<FilteredRegressorBase> filt_;
   ExcitationMemory memory_;
-  void factorNow() noexcept;           // active_ ← Cholesky of A_, in full
-  // Filters, memory and law for one sample; tmpN_ holds the tracking term T-less (Φᵀ e_s, or 0).
-  void adapt(const Measurement& meas, const Eigen::Ref<const VectorX>& tau_applied) noexcept;
-  VectorX W_, rhs_, xi_, tmpN_, b_e_;  // b_e_: N_e of the factored Θ_e
-  MatrixX Y_, Ginv_, A_;
+  bool factorNow() noexcept;           // active_ ← Cholesky of A_, in full; false if it failed
+  // Filters, memory and law for one sample; tmpN_ holds the tracking term T-less (Φᵀ e_s, or 0). Returns
+  // false (nothing committed but what the header says) if a computed quantity is not finite.
+  bool adapt(const Measurement& meas, const Eigen::Ref<const VectorX>& tau_applied) noexcept;
+  bool speedInBounds(const VecIn& qd) const noexcept;
+  void project(VectorX& W, VectorX& gW) noexcept;  // onto the ball; gW = Γ⁻¹W kept consistent
+  VectorX W_, W_next_, gW_, gW_next_, rhs_, xi_, tmpN_, b_e_;  // b_e_: N_e of the factored Θ_e; gW_ = Γ⁻¹Ŵ
+  VectorX W_nom_, g_nom_, dW_, qd_bound_;  // projection center, Γ⁻¹W_nom, scratch; speed bound
+  double R2_ = 0.0;
+  std::int64_t projections_ = 0;
+  MatrixX Y_, Y_next_, Ginv_, A_;
   StagedCholesky active_;   // factor of Γ⁻¹ + TκQ in use
   StagedCholesky pending_;  // factor of Γ⁻¹ + TκΘ_e for a newer Θ_e, in progress
   VectorX pending_b_;       // its N_e
   std::int64_t factored_version_ = -1, pending_version_ = -1, failed_version_ = -1;
   bool factored_excited_ = false;
-  VectorX e_, ed_, es_, qr_d_, qr_dd_, tau_, tau_prev_, eps_;
+  VectorX e_, ed_, es_, es_next_, qr_d_, qr_dd_, tau_, tau_prev_, eps_;
 };
 
 /// Known-parameter references: computed torque τ = M(q)(q̈_d + 2Λė + Λ²e) + C q̇ + G + F, and pd: τ = K_c e_s.
@@ -130,7 +166,7 @@ class ModelBasedController final : public Controller {
   const Model& model_;
   ControllerConfig cfg_;
   Data data_;
-  VectorX e_, ed_, es_, a_, tau_prev_;
+  VectorX e_, ed_, es_, a_, tau_prev_, qd_bound_;
 };
 
 /// Factory for every kind.

@@ -35,10 +35,22 @@ class FilteredRegressorBase {
   }
   /// The same after a step of `step` seconds (> 0, finite) since the previous call (irregular logs); τ_k-1 is
   /// the torque over that step.
-  virtual void update(const Eigen::Ref<const VectorX>& q, const Eigen::Ref<const VectorX>& qd,
-                      const Eigen::Ref<const VectorX>& tau_prev, double step) noexcept = 0;
+  void update(const Eigen::Ref<const VectorX>& q, const Eigen::Ref<const VectorX>& qd,
+              const Eigen::Ref<const VectorX>& tau_prev, double step) noexcept {
+    prepare(q, qd, tau_prev, step);
+    commit();
+  }
+  /// Compute, then commit (the controller's step checks the candidate before anything changes, issue #13):
+  /// prepare() computes Φ_f,k and τ_f,k into candidatePhiF()/candidateTauF() and changes no state; commit()
+  /// makes the prepared sample the filter's state (buffer swaps, no copy). update() is prepare() + commit(),
+  /// bit for bit. A prepare() not followed by commit() is forgotten by the next prepare().
+  virtual void prepare(const Eigen::Ref<const VectorX>& q, const Eigen::Ref<const VectorX>& qd,
+                       const Eigen::Ref<const VectorX>& tau_prev, double step) noexcept = 0;
+  virtual void commit() noexcept = 0;
   const MatrixX& phiF() const noexcept { return phi_f_; }  ///< Φ_f,k (n × N)
   const VectorX& tauF() const noexcept { return tau_f_; }  ///< τ_f,k (n)
+  const MatrixX& candidatePhiF() const noexcept { return phi_next_; }  ///< Φ_f of the prepared sample
+  const VectorX& candidateTauF() const noexcept { return tau_next_; }  ///< τ_f of the prepared sample
   bool initialized() const noexcept { return initialized_; }
   virtual void reset() noexcept { initialized_ = false; }
 
@@ -49,21 +61,34 @@ class FilteredRegressorBase {
   LowPassFilter lpf_;
   int n_, m_, N_;
   RegressorData rd_;
-  MatrixX phi_f_;
-  VectorX tau_f_;
+  MatrixX phi_f_, phi_next_;
+  VectorX tau_f_, tau_next_;
   bool initialized_ = false;
+  void commitBase() noexcept {  // the outputs of the prepared sample become the state
+    phi_f_.swap(phi_next_);
+    tau_f_.swap(tau_next_);
+    initialized_ = true;
+  }
+  /// out = state + g (input − state): LowPassFilter::blend into another buffer, with the same rounding.
+  template <class O, class S, class U>
+  static void blendInto(Eigen::MatrixBase<O>& out, const Eigen::MatrixBase<S>& state,
+                        const Eigen::MatrixBase<U>& input, double g) noexcept {
+    out = state + g * (input - state);
+  }
 };
 
 /// The acceleration-free filtered regressor of RCLRC.
 class AccelerationFreeFilteredRegressor final : public FilteredRegressorBase {
  public:
   AccelerationFreeFilteredRegressor(const Model& model, const BaseParameters& bp, double alpha, double dt);
-  using FilteredRegressorBase::update;
-  void update(const Eigen::Ref<const VectorX>& q, const Eigen::Ref<const VectorX>& qd,
-              const Eigen::Ref<const VectorX>& tau_prev, double step) noexcept override;
+  void prepare(const Eigen::Ref<const VectorX>& q, const Eigen::Ref<const VectorX>& qd,
+               const Eigen::Ref<const VectorX>& tau_prev, double step) noexcept override;
+  void commit() noexcept override;
 
  private:
   MatrixX X_, Xfr_;                   // filter states (n × m, n × 3n)
+  MatrixX X_next_, Xfr_next_;         // their values after the prepared sample
+  double a_next_ = 0.0;
   MatrixX P1_, P2_, PG_, Pfr_;        // Φ1_k P_m, Φ2_k P_m, Φ_G,k P_m, Φ_fric,k
   MatrixX P1_prev_, P2_prev_, PG_prev_, Pfr_prev_;
   MatrixX drive_;                     // n × m scratch
@@ -74,16 +99,16 @@ class AccelerationFreeFilteredRegressor final : public FilteredRegressorBase {
 class DdfFilteredRegressor final : public FilteredRegressorBase {
  public:
   DdfFilteredRegressor(const Model& model, const BaseParameters& bp, double alpha, double lambda_d, double dt);
-  using FilteredRegressorBase::update;
-  void update(const Eigen::Ref<const VectorX>& q, const Eigen::Ref<const VectorX>& qd,
-              const Eigen::Ref<const VectorX>& tau_prev, double step) noexcept override;
+  void prepare(const Eigen::Ref<const VectorX>& q, const Eigen::Ref<const VectorX>& qd,
+               const Eigen::Ref<const VectorX>& tau_prev, double step) noexcept override;
+  void commit() noexcept override;
   const VectorX& accelerationEstimate() const noexcept { return qdd_hat_; }
 
  private:
-  DirtyDerivativeFilter ddf_;
-  VectorX qdd_hat_;
-  VectorX qd_prev_;   // q̇_k-1: the DDF state advances over a step once its length is known
-  MatrixX phi_prev_;  // [Φ(q, q̇, q̇, q̈̂) P_m, Φ_fric] at k-1 (n × N)
+  DirtyDerivativeFilter ddf_, ddf_next_;
+  VectorX qdd_hat_, qdd_next_;
+  VectorX qd_prev_, qd_next_;  // q̇_k-1: the DDF state advances over a step once its length is known
+  MatrixX phi_prev_, phi_prev_next_;  // [Φ(q, q̇, q̇, q̈̂) P_m, Φ_fric] at k-1 (n × N)
 };
 
 /// Relative degree 2 (issue #10, noise): Φ_f = L[Φ_f⁽¹⁾], τ_f = L[τ_f⁽¹⁾] — a second first-order stage over any
@@ -96,9 +121,9 @@ class SecondOrderFilteredRegressor final : public FilteredRegressorBase {
   /// Takes ownership of the first stage, which must have been built with the same model, bp, alpha and dt.
   SecondOrderFilteredRegressor(std::unique_ptr<FilteredRegressorBase> first, const Model& model,
                                const BaseParameters& bp, double alpha, double dt);
-  using FilteredRegressorBase::update;
-  void update(const Eigen::Ref<const VectorX>& q, const Eigen::Ref<const VectorX>& qd,
-              const Eigen::Ref<const VectorX>& tau_prev, double step) noexcept override;
+  void prepare(const Eigen::Ref<const VectorX>& q, const Eigen::Ref<const VectorX>& qd,
+               const Eigen::Ref<const VectorX>& tau_prev, double step) noexcept override;
+  void commit() noexcept override;
   void reset() noexcept override;
   const FilteredRegressorBase& firstStage() const noexcept { return *first_; }
 
