@@ -1,5 +1,5 @@
-// Bounded fuzz test (issue 13): mutations of models/panda.yaml, tests/data/panda.urdf and a controller config
-// through the loaders. Fixed seed, fixed counts (about 10-20 s). Each batch runs in a child process with an
+// Bounded fuzz test (issue 13): mutations of models/panda.yaml, tests/data/panda.urdf, a controller config and a
+// joint log (CSV) through the loaders. Fixed seed, fixed counts (about 10-20 s). Each batch runs in a child process with an
 // alarm, so a crash or a hang is reported as such; in the child every input must either load or throw
 // LoadError, and every accepted model must pass the checks of validateModel (re-done independently here).
 #include <gtest/gtest.h>
@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "rclrc/control/config.hpp"
+#include "rclrc/identification/log.hpp"
 #include "rclrc/dynamics/dynamics.hpp"
 #include "rclrc/model/loaders.hpp"
 #include "rclrc/regressors/base_parameters.hpp"
@@ -83,6 +84,33 @@ std::string modelProblem(const Model& m) {
   return "";
 }
 
+// A small joint log in the CSV format of docs/logs.md (3 joints, 60 samples, an extra ignored column).
+std::string logText() {
+  std::string t = "t,q1,q2,q3,qd1,qd2,qd3,tau1,tau2,tau3,note\n";
+  char line[256];
+  for (int k = 0; k < 60; ++k) {
+    const double s = 1e-3 * k;
+    std::snprintf(line, sizeof line, "%.4f,%.6f,%.6f,%.6f,%.5f,%.5f,%.5f,%.4f,%.4f,%.4f,%d\n", s, std::sin(s),
+                  0.5 * s, -s, std::cos(s), 0.5, -1.0, 2.0 + s, -3.5, 0.25 * k, k % 3);
+    t += line;
+  }
+  return t;
+}
+
+// What an accepted log promises (log.hpp), checked independently of the reader.
+std::string logProblem(const JointLog& log) {
+  const Eigen::Index K = log.t.size();
+  if (K < 1 || log.dof() < 1) return "no samples or no joints";
+  if (log.q.rows() != K || log.qd.rows() != K || log.tau.rows() != K || log.qd.cols() != log.dof() ||
+      log.tau.cols() != log.dof())
+    return "inconsistent sizes";
+  if (!log.t.allFinite() || !log.q.allFinite() || !log.qd.allFinite() || !log.tau.allFinite())
+    return "non-finite values";
+  for (Eigen::Index k = 1; k < K; ++k)
+    if (!(log.t[k] > log.t[k - 1])) return "time not strictly increasing";
+  return "";
+}
+
 struct Target {
   const char* name;
   std::string seed_text;
@@ -146,6 +174,14 @@ TEST(Fuzz, LoadersNeverCrashHangOrAcceptNonsense) {
        [&](const std::string& t) {
          const ControllerConfig c = parseControllerConfig(t, panda, N, "fuzz.yaml");
          c.validate(panda.dof(), N);  // an accepted config is a valid one
+       }},
+      {"joint log", logText(),
+       [&](const std::string& t) {
+         const std::string p = logProblem(parseJointLog(t, "fuzz.csv"));
+         if (!p.empty()) {
+           std::fprintf(stderr, "parseJointLog accepted a log with %s\n", p.c_str());
+           _exit(1);
+         }
        }},
   };
   ASSERT_FALSE(targets[0].seed_text.empty());
