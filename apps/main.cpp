@@ -183,8 +183,14 @@ int main(int argc, char** argv) {
       for (std::string c; std::getline(ss, c, ',');) if (!c.empty()) cfg.controllers.push_back(c);
       return runReproduce(robot, cfg, out, !no_plots);
     }
-  } catch (const std::exception& e) {
+  } catch (const rclrc::LoadError& e) {  // names its file, field or line already
     std::cerr << "rclrc: " << e.what() << "\n";
+    return 1;
+  } catch (const std::exception& e) {
+    // Errors after loading (base parameters, trajectory design, the study) name the robot they came from.
+    const std::string& spec = *logs.identify || *logs.replay ? logs.args.robot : robot;
+    if (*sweep.sweep || spec.empty()) std::cerr << "rclrc: " << e.what() << "\n";
+    else std::cerr << "rclrc: --robot " << spec << ": " << e.what() << "\n";
     return 1;
   }
   return 0;

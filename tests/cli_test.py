@@ -132,6 +132,21 @@ def case_interrupted_run_leaves_no_truncated_output():
         assert not os.path.exists(os.path.join(out, name)), name
 
 
+def case_late_model_error_names_the_robot():
+    # Item 14: model problems found after loading (trajectory design, base parameters) did not say which file.
+    src = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "models", "panda.yaml")
+    with open(src) as f:
+        text = f.read()
+    home = "home: [0.0, -0.6, 0.0, -2.25, 0.0, 1.5, 0.8]"
+    assert home in text
+    path = os.path.join(tempfile.mkdtemp(prefix="rclrc_cli_edge_"), "edge.yaml")
+    with open(path, "w") as f:  # joint 4 at its upper limit: loads, but no trajectory fits around home
+        f.write(text.replace(home, "home: [0.0, -0.6, 0.0, -0.0698, 0.0, 1.5, 0.8]"))
+    proc = run("--robot", path, "--out", os.path.dirname(path), "--no-plots", *SHORT)
+    assert proc.returncode == 1, proc.returncode
+    assert ("--robot %s: designExcitingTrajectory" % path) in proc.stderr, proc.stderr
+
+
 CASES = [v for k, v in sorted(globals().items()) if k.startswith("case_")]
 for c in CASES:
     c()

@@ -265,7 +265,12 @@ std::string standardParameterName(int column, int dof) {
 BaseParameters computeBaseParameters(const Model& model, BaseParameterMethod method, int samples, unsigned seed,
                                      double tol) {
   if (model.dof() == 0) throw std::invalid_argument("computeBaseParameters: model has no joints");
-  return method == BaseParameterMethod::Rpna ? rpna(model, tol) : gautierQr(model, samples, seed, tol);
+  try {
+    return method == BaseParameterMethod::Rpna ? rpna(model, tol) : gautierQr(model, samples, seed, tol);
+  } catch (const std::runtime_error& e) {  // name the model: these surface long after it was loaded
+    throw std::runtime_error("model '" + model.name + "': " + e.what() +
+                             " (degenerate joint axes or link parameters; check the model file)");
+  }
 }
 
 VectorX stackedRegressorSingularValues(const Model& model, int samples, unsigned seed) {

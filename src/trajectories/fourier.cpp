@@ -183,7 +183,11 @@ ExcitationDesign designExcitingTrajectory(const Model& model, const ExcitationOp
       best.best_index = cand;
     }
   }
-  if (best.best_index < 0) throw std::runtime_error("designExcitingTrajectory: no feasible candidate");
+  if (best.best_index < 0)
+    throw std::runtime_error("designExcitingTrajectory: model '" + model.name + "': none of the " +
+                             std::to_string(o.candidates) +
+                             " candidates fits the model's joint limits around its home posture (check q_min/q_max, "
+                             "qd_max, qdd_max and home in the model file)");
   return best;
 }
 
