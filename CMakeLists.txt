@@ -15,6 +15,14 @@ option(RCLRC_BUILD_TESTS "Build the tests" ON)
 option(RCLRC_BUILD_BENCH "Build the benchmarks" ON)
 option(RCLRC_BUILD_PYTHON "Build the Python module" ON)
 option(RCLRC_BUILD_APPS "Build the command-line tool" ON)
+# Sanitizer builds (.ci/run): runtimes to preload into Debian's uninstrumented Python for the tests that load the
+# instrumented module, e.g. "/usr/lib/gcc/x86_64-linux-gnu/12/libasan.so /usr/lib/.../libubsan.so". Empty: none.
+set(RCLRC_TEST_PRELOAD "" CACHE STRING "sanitizer runtimes preloaded into the Python tests")
+set(RCLRC_PYTHON_TEST_ENV "")
+if(RCLRC_TEST_PRELOAD)
+  # The interpreter's own allocations are not ours to leak-check; everything else is reported and fatal.
+  set(RCLRC_PYTHON_TEST_ENV "LD_PRELOAD=${RCLRC_TEST_PRELOAD};ASAN_OPTIONS=detect_leaks=0:abort_on_error=1;PYTHONMALLOC=malloc")
+endif()
 
 include(GNUInstallDirs)
 # Installed executables find librclrc next to them (relocatable prefix; without it bin/rclrc fails to start

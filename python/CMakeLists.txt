@@ -29,6 +29,7 @@ install(TARGETS rclrc_py LIBRARY DESTINATION ${RCLRC_PYTHON_INSTALL_DIR})
 
 if(RCLRC_BUILD_TESTS)
   add_test(NAME python_tests COMMAND ${RCLRC_PYTHON} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/tests)
-  set_tests_properties(python_tests PROPERTIES
-    ENVIRONMENT "PYTHONPATH=${CMAKE_CURRENT_BINARY_DIR};RCLRC_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
+  set(_rclrc_py_env "PYTHONPATH=${CMAKE_CURRENT_BINARY_DIR}" "RCLRC_SOURCE_DIR=${PROJECT_SOURCE_DIR}"
+    ${RCLRC_PYTHON_TEST_ENV})
+  set_tests_properties(python_tests PROPERTIES ENVIRONMENT "${_rclrc_py_env}")
 endif()

@@ -49,10 +49,10 @@ if(RCLRC_BUILD_PYTHON)  # both also check through the Python module
   # ctest, exit 77, when ../shared/data/real/ or $RCLRC_REAL_LOG does not have it).
   add_test(NAME identify_sim COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/identify_sim_test.py
     $<TARGET_FILE:rclrc_cli> ${PROJECT_BINARY_DIR}/python)
-  set_tests_properties(identify_sim PROPERTIES TIMEOUT 600)
+  set_tests_properties(identify_sim PROPERTIES TIMEOUT 600 ENVIRONMENT "${RCLRC_PYTHON_TEST_ENV}")
   add_test(NAME identify_real COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/identify_real_test.py
     $<TARGET_FILE:rclrc_cli> ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR}/python)
-  set_tests_properties(identify_real PROPERTIES TIMEOUT 600 SKIP_RETURN_CODE 77)
+  set_tests_properties(identify_real PROPERTIES TIMEOUT 600 SKIP_RETURN_CODE 77 ENVIRONMENT "${RCLRC_PYTHON_TEST_ENV}")
 endif()
 # A short run on each built-in arm whose study is stable (see README "The study on the other arms").
 add_test(NAME reproduce_iiwa14 COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/reproduce_arm_test.py
