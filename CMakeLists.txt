@@ -65,7 +65,21 @@ foreach(robot ur5e iiwa14 gen3)
     ${CMAKE_CURRENT_SOURCE_DIR}/models/${robot}.urdf ${CMAKE_CURRENT_SOURCE_DIR}/models/${robot}.yaml)
 endforeach()
 configure_file(cmake/builtin_models_text.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/generated/builtin_models_text.hpp @ONLY)
+# Runtime-dispatched AVX2 + FMA kernels (src/learning/kernels.hpp): one Eigen-free file built for AVX2, chosen at
+# load time when the CPU has it; the rest of the build stays baseline x86-64.
+option(RCLRC_SIMD_DISPATCH "AVX2 + FMA variants of the hot learning kernels, chosen at run time" ON)
+set(_rclrc_avx2_src ${CMAKE_CURRENT_SOURCE_DIR}/src/learning/kernels_avx2.cpp)
+if(RCLRC_SIMD_DISPATCH AND CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")
+  set_source_files_properties(${_rclrc_avx2_src} PROPERTIES COMPILE_OPTIONS "-mavx2;-mfma")
+  set(_rclrc_avx2 ON)
+else()
+  list(REMOVE_ITEM RCLRC_SOURCES ${_rclrc_avx2_src})
+  set(_rclrc_avx2 OFF)
+endif()
 add_library(rclrc SHARED ${RCLRC_SOURCES})
+if(_rclrc_avx2)
+  target_compile_definitions(rclrc PRIVATE RCLRC_AVX2_KERNELS)
+endif()
 add_library(rclrc::rclrc ALIAS rclrc)
 target_include_directories(rclrc PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>

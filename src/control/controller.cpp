@@ -4,6 +4,7 @@
 #include <string>
 
 #include "rclrc/dynamics/dynamics.hpp"
+#include "../learning/kernels.hpp"
 
 namespace rclrc {
 
@@ -329,7 +330,11 @@ bool AdaptiveController::adapt(const Measurement& meas, const Eigen::Ref<const V
       xi_.noalias() = phiF.transpose() * tauF;
       b = &xi_;
       A_ = Ginv_;
-      A_.selfadjointView<Eigen::Lower>().rankUpdate(phiF.transpose(), T * kappa);
+      if (kernels::avx2() && n_ * N_ <= kernels::kSyrkMaxScratch)
+        kernels::syrkLowerAvx2(N_, n_, T * kappa, phiF.data(), static_cast<int>(phiF.outerStride()), A_.data(),
+                               static_cast<int>(A_.outerStride()));
+      else
+        A_.selfadjointView<Eigen::Lower>().rankUpdate(phiF.transpose(), T * kappa);
       refactor = true;
     }
     if (refactor && !factorNow()) return false;

@@ -6,6 +6,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "kernels.hpp"
+
 namespace rclrc {
 
 namespace {
@@ -244,7 +246,11 @@ bool ExcitationMemory::push(const Eigen::Ref<const MatrixX>& Phi_f, const Eigen:
   assert(Phi_f.rows() == n_ && Phi_f.cols() == N_ && tau_f.size() == n_);
   if (fill_ == opt_.block_steps) closeBlock();
   // Current block: C += T Φ_fᵀ Φ_f (lower triangle), c += T Φ_fᵀ τ_f (eq. (7), rectangle rule).
-  C_.selfadjointView<Eigen::Lower>().rankUpdate(Phi_f.transpose(), opt_.dt);
+  if (kernels::avx2() && n_ * N_ <= kernels::kSyrkMaxScratch)  // the step's largest kernel (issue #12)
+    kernels::syrkLowerAvx2(N_, n_, opt_.dt, Phi_f.data(), static_cast<int>(Phi_f.outerStride()), C_.data(),
+                           static_cast<int>(C_.outerStride()));
+  else
+    C_.selfadjointView<Eigen::Lower>().rankUpdate(Phi_f.transpose(), opt_.dt);
   c_.noalias() += opt_.dt * (Phi_f.transpose() * tau_f);
   ++fill_;
   ++pushes_;

@@ -5,6 +5,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "kernels.hpp"
+
 namespace rclrc {
 
 StagedCholesky::StagedCholesky(int N, int stages, int panel) : panel_(panel) {
@@ -104,6 +106,10 @@ StagedCholesky::State StagedCholesky::finish() noexcept {
 
 void StagedCholesky::solveInPlace(Eigen::Ref<VectorX> b) const noexcept {
   assert(ready() && b.size() == L_.rows());
+  if (kernels::avx2() && b.innerStride() == 1) {  // Eigen's triangular solves are a sixth of the step (issue #12)
+    kernels::cholSolveAvx2(static_cast<int>(L_.rows()), L_.data(), static_cast<int>(L_.outerStride()), b.data());
+    return;
+  }
   L_.triangularView<Eigen::Lower>().solveInPlace(b);
   L_.triangularView<Eigen::Lower>().adjoint().solveInPlace(b);
 }

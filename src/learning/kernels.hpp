@@ -1,0 +1,29 @@
+#pragma once
+// Hot kernels of the learning step with a runtime-dispatched AVX2 + FMA variant (issue #12). The default build
+// targets any x86-64 (SSE2), where Eigen's kernels are 2 doubles wide; the AVX2 variants live in a translation
+// unit of their own, compiled with -mavx2 -mfma and free of Eigen, so that no Eigen template is instantiated
+// with two different vector ABIs (Debian's KDL and PyKDL are SSE2 builds). Internal header (not installed).
+namespace rclrc::kernels {
+
+/// True when the AVX2 + FMA kernels are compiled in and the CPU has them, and the environment variable
+/// RCLRC_SIMD is not "generic" (read once, at library load). Deterministic for one build on one machine.
+bool avx2() noexcept;
+/// "avx2+fma" or "generic": what avx2() chose (for benchmarks and `rclrc info`).
+const char* variant() noexcept;
+
+/// Largest n·N the AVX2 rank update transposes on the stack (16 KiB), and its largest n; larger problems take
+/// the generic path.
+constexpr int kSyrkMaxScratch = 2048;
+constexpr int kMaxRows = 32;
+
+/// C(i, j) += alpha Σ_r Φ(r, i) Φ(r, j) for i ≥ j: the lower triangle of C += alpha ΦᵀΦ. C is N × N column-major
+/// with leading dimension ldc; Φ is n × N column-major with leading dimension ldp; n·N ≤ kSyrkMaxScratch, n ≤ kMaxRows. Each
+/// element is a fused multiply-add chain over r = 0…n−1 in that order. Only call when avx2() is true.
+void syrkLowerAvx2(int N, int n, double alpha, const double* Phi, int ldp, double* C, int ldc) noexcept;
+
+/// b ← (L Lᵀ)⁻¹ b for a lower-triangular L (N × N column-major, leading dimension ldl, nonzero diagonal; the
+/// strict upper triangle is not read): the forward solve by column axpys, the backward one by column dot
+/// products (four partial sums, added in a fixed order). Only call when avx2() is true.
+void cholSolveAvx2(int N, const double* L, int ldl, double* b) noexcept;
+
+}  // namespace rclrc::kernels
