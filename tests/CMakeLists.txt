@@ -61,6 +61,10 @@ set_tests_properties(reproduce_iiwa14 PROPERTIES TIMEOUT 600)
 add_test(NAME reproduce_gen3 COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/reproduce_arm_test.py
   $<TARGET_FILE:rclrc_cli> gen3 7 64)
 set_tests_properties(reproduce_gen3 PROPERTIES TIMEOUT 600)
+# UR5e: diverged within 0.6 s with a uniform Gamma (the light wrist 3; models/ur5e.yaml).
+add_test(NAME reproduce_ur5e COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/reproduce_arm_test.py
+  $<TARGET_FILE:rclrc_cli> ur5e 6 54)
+set_tests_properties(reproduce_ur5e PROPERTIES TIMEOUT 600)
 # Bad and hostile command lines (issue 13): options, outputs, exit codes, the plot child.
 add_test(NAME cli_cases COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.py $<TARGET_FILE:rclrc_cli>)
 set_tests_properties(cli_cases PROPERTIES TIMEOUT 600)

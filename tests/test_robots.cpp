@@ -5,7 +5,9 @@
 #include <filesystem>
 #include <fstream>
 
+#include "rclrc/control/config.hpp"
 #include "rclrc/dynamics/dynamics.hpp"
+#include "rclrc/regressors/base_parameters.hpp"
 #include "rclrc/model/loaders.hpp"
 
 using namespace rclrc;
@@ -103,6 +105,33 @@ TEST(BuiltinRobots, GravityTorquesMatchTheDataReadme) {
     const VectorX& g = gravityTorque(m, d, q);
     for (int j = 0; j < m.dof(); ++j) EXPECT_NEAR(g[j], c.g[static_cast<std::size_t>(j)], 1e-6) << "joint " << j;
   }
+}
+
+// The UR5e sidecar's Gamma is a list in the RPNA base-parameter order: its small entries must stay on the
+// estimates that act on wrist 3 alone (the study diverges otherwise, README). Guards against a reordering.
+TEST(BuiltinRobots, Ur5eGammaTargetsTheWrist3Estimates) {
+  const Model m = Model::fromName("ur5e");
+  const BaseParameters bp = computeBaseParameters(m);
+  const int n = m.dof(), N = bp.m + 3 * n;
+  ControllerConfig c = ControllerConfig::paperDefaults(m, N);
+  c = parseControllerConfig(m.controller_yaml, m, N, "ur5e sidecar: controller", &c);
+  ASSERT_EQ(c.Gamma.rows(), N);
+  EXPECT_EQ((c.Gamma - MatrixX(c.Gamma.diagonal().asDiagonal())).cwiseAbs().maxCoeff(), 0.0);
+  int small = 0;
+  for (int i = 0; i < N; ++i) {
+    bool wrist3;
+    if (i < bp.m) {  // a link-6-only combination names only link-6 symbols: every digit in it is a 6
+      const std::string& name = bp.names[static_cast<std::size_t>(i)];
+      wrist3 = name.find_first_of("0123456789") != std::string::npos &&
+               name.find_first_of("012345789") == std::string::npos;
+    } else {
+      wrist3 = (i - bp.m) % n == n - 1;  // f_v, f_c, f_o of joint 6
+    }
+    SCOPED_TRACE(i < bp.m ? bp.names[static_cast<std::size_t>(i)] : "friction " + std::to_string(i));
+    EXPECT_EQ(c.Gamma(i, i), wrist3 ? 2e-4 : 0.2);
+    small += wrist3;
+  }
+  EXPECT_EQ(small, 10);  // mcx6, mcy6, J6xx - J6yy, J6zz, J6xy, J6xz, J6yz and three friction terms
 }
 
 TEST(Sidecar, OverridesAndErrors) {
