@@ -166,6 +166,8 @@ Status AdaptiveController::learn(const Measurement& meas, const Eigen::Ref<const
 void AdaptiveController::adapt(const Measurement& meas, const Eigen::Ref<const VectorX>& tau_applied) noexcept {
   // Filtered regressor of the period just measured, with the torque applied over it.
   if (cfg_.kind != ControllerKind::SlotineLi) filt_->update(meas.q, meas.qd, tau_applied);
+  // Expiry of the stored data (docs/payload.md): memoryOptions() predates it, so its settings come here.
+  if (usesMemory()) memory_.setExpiry({cfg_.expiry_rate, cfg_.restart_threshold});
   const bool selected =
       usesMemory() && memory_.push(filt_->phiF(), filt_->tauF(), meas.qd.norm() >= cfg_.accept_min_speed);
 

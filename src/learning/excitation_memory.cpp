@@ -1,6 +1,7 @@
 // Excitation memory and data selection (paper eqs. (7), (9); NOTES §6).
 #include "rclrc/learning/excitation_memory.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
@@ -130,7 +131,8 @@ ExcitationMemory::ExcitationMemory(int n, int N, const Options& options)
       N_(N),
       opt_(options),
       tracker_(N > 0 ? N : 1, options.max_iterations, options.tolerance,
-               options.stages > 0 ? options.stages : 1) {
+               options.stages > 0 ? options.stages : 1),
+      fit_chol_(N > 0 ? N : 1, options.stages > 0 ? options.stages : 1) {
   if (n < 1) badOption("n must be >= 1, got " + std::to_string(n));
   if (N < 1) badOption("N must be >= 1, got " + std::to_string(N));
   if (!(opt_.dt > 0.0) || !std::isfinite(opt_.dt))
@@ -146,6 +148,11 @@ ExcitationMemory::ExcitationMemory(int n, int N, const Options& options)
     badOption("selection_margin must be a finite number >= 0, got " + std::to_string(opt_.selection_margin));
   if (!(opt_.sigma >= 0.0) || !std::isfinite(opt_.sigma))
     badOption("sigma must be >= 0, got " + std::to_string(opt_.sigma));
+  if (!(opt_.expiry.rate >= 0.0) || !std::isfinite(opt_.expiry.rate))
+    badOption("expiry.rate must be a finite number >= 0, got " + std::to_string(opt_.expiry.rate));
+  if (!(opt_.expiry.restart_threshold >= 0.0) || !std::isfinite(opt_.expiry.restart_threshold))
+    badOption("expiry.restart_threshold must be a finite number >= 0, got " +
+              std::to_string(opt_.expiry.restart_threshold));
   const double blocks = opt_.window / (opt_.block_steps * opt_.dt);
   if (!(blocks * (1.0 + 1e-9) >= 1.0))
     badOption("window (" + std::to_string(opt_.window) + " s) is shorter than one block (" +
@@ -166,6 +173,9 @@ ExcitationMemory::ExcitationMemory(int n, int N, const Options& options)
   n_e_.resize(N);
   cand_.resize(N, N);
   cand_n_.resize(N);
+  w_e_.resize(N);
+  fit_n_.resize(N);
+  r_.resize(N);
   reset();
 }
 
@@ -192,6 +202,25 @@ void ExcitationMemory::reset() noexcept {
   eval_ = Eval::Idle;
   cand_.setZero();
   cand_n_.setZero();
+  cand_bar_ = 0.0;
+  cand_push_ = 0;
+  score_ = 0.0;
+  selected_at_ = 0;
+  armed_from_ = std::numeric_limits<std::int64_t>::max();
+  fit_pending_ = fit_version_ = -1;
+  w_e_.setZero();
+  fit_n_.setZero();
+  r_.setZero();
+  delta_ = std::numeric_limits<double>::quiet_NaN();
+  delta_max_ = cusum_ = 0.0;
+  restarts_ = 0;
+}
+
+void ExcitationMemory::setExpiry(const Expiry& expiry) noexcept {
+  assert(expiry.rate >= 0.0 && std::isfinite(expiry.rate));
+  assert(expiry.restart_threshold >= 0.0 && std::isfinite(expiry.restart_threshold));
+  if (!(expiry.restart_threshold > 0.0)) cusum_ = 0.0;
+  opt_.expiry = expiry;
 }
 
 int ExcitationMemory::windowSteps() const noexcept {
@@ -251,6 +280,13 @@ bool ExcitationMemory::push(const Eigen::Ref<const MatrixX>& Phi_f, const Eigen:
   nvec_ = (s_ + e_) + c_;
   theta_stale_ = upper_stale_ = true;  // Θ_k is assembled on demand: most pushes never need it
 
+  if (opt_.expiry.restart_threshold > 0.0) {  // expiry: the stored fit W_e, then the test on this window
+    advanceFit();
+    if (pushes_ % opt_.check_every == 0 && restartTest()) {
+      restart();
+      return false;
+    }
+  }
   if (eval_ != Eval::Idle) {  // a spread check is running: advance it; a check due now is skipped
     if (accept && pushes_ % opt_.check_every == 0) ++skipped_;
     return evaluate();
@@ -260,6 +296,8 @@ bool ExcitationMemory::push(const Eigen::Ref<const MatrixX>& Phi_f, const Eigen:
   ++checks_;
   assembleLower();  // the Rayleigh test, the Cholesky and the eigensolver read the lower triangle only
   const double bar = selectionBar();
+  cand_bar_ = bar;  // the bar of this check: the certificate is of Θ_k − bar·I
+  cand_push_ = pushes_;
   if (version_ > 0 && tracker_.rejectByRayleigh(theta_, bar)) {
     ++quick_rejections_;
     return false;
@@ -289,7 +327,7 @@ bool ExcitationMemory::evaluate() noexcept {
   }
   const int iters = opt_.iterations_per_push > 0 ? opt_.iterations_per_push : opt_.max_iterations;
   double sigma = 0.0;
-  const double bar = selectionBar();  // σ_e does not change while a check runs
+  const double bar = cand_bar_;  // the check's own bar (σ_e does not change while it runs; its age does)
   if (!tracker_.refineStep(cand_, bar, iters, sigma)) return false;
   eval_ = Eval::Idle;
   if (!(sigma > bar)) return false;
@@ -297,8 +335,72 @@ bool ExcitationMemory::evaluate() noexcept {
   theta_e_.triangularView<Eigen::StrictlyUpper>() = theta_e_.transpose();
   n_e_.swap(cand_n_);
   sigma_e_ = sigma;
+  score_ = sigma;
+  selected_at_ = cand_push_;
+  // The test compares disjoint data: armed once every sample of Θ_e has left the window (K blocks).
+  armed_from_ = cand_push_ + static_cast<std::int64_t>(K_) * opt_.block_steps;
+  cusum_ = 0.0;
   ++version_;
   return true;
+}
+
+void ExcitationMemory::advanceFit() noexcept {
+  if (fit_pending_ >= 0) {
+    const StagedCholesky::State st = fit_chol_.advance();
+    if (st == StagedCholesky::State::Ready) {
+      // Θ_e may have been replaced meanwhile: the factor is of the matrix copied at start, N_e likewise.
+      w_e_ = fit_n_;
+      fit_chol_.solveInPlace(w_e_);
+      fit_version_ = w_e_.allFinite() ? fit_pending_ : -1;
+      fit_pending_ = -1;
+    } else if (st == StagedCholesky::State::Failed) {  // Θ_e singular to rounding: no fit, no test
+      fit_pending_ = -1;
+      fit_version_ = -1;
+    }
+    return;
+  }
+  if (version_ > 0 && fit_version_ != version_) {
+    fit_chol_.start(theta_e_);  // copies Θ_e (lower triangle)
+    fit_n_ = n_e_;              // and N_e
+    fit_pending_ = version_;
+  }
+}
+
+bool ExcitationMemory::restartTest() noexcept {
+  if (fit_version_ != version_ || pushes_ < armed_from_) return false;
+  assembleLower();
+  const double tr = theta_.diagonal().sum(), wn = w_e_.norm();
+  if (!(tr > 0.0) || !(wn > 0.0)) return false;
+  r_ = nvec_;
+  r_.noalias() -= theta_.selfadjointView<Eigen::Lower>() * w_e_;
+  delta_ = r_.norm() / (tr * wn);
+  if (!std::isfinite(delta_)) return false;
+  delta_max_ = std::max(delta_max_, delta_);
+  // Page's CUSUM with reference θ: drains while δ < θ, fires after ~1/(δ/θ − 1) checks above it.
+  cusum_ = std::max(0.0, cusum_ + delta_ / opt_.expiry.restart_threshold - 1.0);
+  return cusum_ >= 1.0;
+}
+
+void ExcitationMemory::restart() noexcept {
+  // The window (ring slots are overwritten before they are read again) and any running check go; Θ_e, N_e
+  // stay in use until the new window's first selection, which the zero bar lets happen at its first check.
+  ring_count_ = 0;
+  ring_oldest_ = 0;
+  fill_ = 0;
+  C_.setZero();
+  c_.setZero();
+  S_.setZero();
+  E_.setZero();
+  s_.setZero();
+  e_.setZero();
+  nvec_.setZero();
+  theta_stale_ = upper_stale_ = true;
+  eval_ = Eval::Idle;
+  score_ = 0.0;
+  selected_at_ = pushes_;
+  armed_from_ = std::numeric_limits<std::int64_t>::max();  // until a selection on the new window
+  cusum_ = 0.0;
+  ++restarts_;
 }
 
 void ExcitationMemory::xi(const Eigen::Ref<const VectorX>& W_hat, Eigen::Ref<VectorX> out) const noexcept {
@@ -337,7 +439,8 @@ std::size_t ExcitationMemory::memoryBytes() const noexcept {
   const auto bytes = [](const auto& m) { return sizeof(double) * static_cast<std::size_t>(m.size()); };
   return sizeof(*this) - sizeof(tracker_) + tracker_.memoryBytes() + bytes(ring_) + bytes(C_) + bytes(c_) +
          bytes(S_) + bytes(E_) + bytes(s_) + bytes(e_) + bytes(theta_) + bytes(nvec_) + bytes(theta_e_) +
-         bytes(n_e_) + bytes(cand_) + bytes(cand_n_);
+         bytes(n_e_) + bytes(cand_) + bytes(cand_n_) - sizeof(fit_chol_) + fit_chol_.memoryBytes() +
+         bytes(w_e_) + bytes(fit_n_) + bytes(r_);
 }
 
 }  // namespace rclrc

@@ -37,6 +37,12 @@ struct ControllerConfig {
   int check_every = 10;            ///< λ_min(Θ) check decimation [steps]
   /// Keep a new Θ_e only if λ_min grows by more than this factor (0: eq. (9)).
   double selection_margin = 0.0;
+  /// Expiry of the stored data (docs/payload.md; both 0 = the paper's rule, Θ_e kept forever).
+  /// expiry_rate λ_x [1/s]: the stored score ages, σ_e e^{−λ_x (t − t_e)}, so that a newer window can win.
+  /// restart_threshold θ: restart the selection on new data when the window leaves the stored data's fit
+  /// Θ_e⁻¹N_e by more than θ (relative parameter change; CUSUM). ExcitationMemory::Expiry.
+  double expiry_rate = 0.0;
+  double restart_threshold = 0.0;
   /// Steps over which the O(N³) work of a λ_min check (Cholesky) and of the refactorization of
   /// Γ⁻¹ + TκΘ_e after a new Θ_e is spread (1: each in one step). Bounds the worst-case step; see README.
   /// At most one step per 8-column panel of the N × N factor (larger values act as ⌈N/8⌉).

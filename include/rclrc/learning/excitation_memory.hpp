@@ -8,6 +8,7 @@
 // The sliding window is kept as block sums, never as Φ_f samples (NOTES §6: a sample ring for τ_d = 30 s at
 // 1 kHz, n = 7, N = 64 would take 109 MB). See ExcitationMemory for the exact window and the numerics.
 #include <Eigen/Eigenvalues>
+#include <cmath>
 #include <cstdint>
 
 #include "rclrc/learning/staged_cholesky.hpp"
@@ -101,7 +102,8 @@ class MinEigenTracker {
 /// selection), else certified by a Cholesky of Θ_k - σ_e I and only then computed by inverse iteration; a new
 /// maximum (above (1 + selection_margin) σ_e) replaces (Θ_e, N_e, σ_e) and increments selectionVersion(). So
 /// with margin 0 Θ_e is the argmax of λ_min over the checked, accepted steps, and with a margin it is within
-/// that factor of it (σ_e = 0, Θ_e = 0, N_e = 0 before the first selection).
+/// that factor of it (σ_e = 0, Θ_e = 0, N_e = 0 before the first selection). With Options::expiry (off by
+/// default) the bar ages and a restart test can clear the window (Expiry; docs/payload.md).
 ///
 /// Spreading a check (bounded work per push). With stages = 1 and iterations_per_push = 0 (the defaults) a
 /// check runs to completion inside its push. Otherwise the candidate (Θ_k, N_k) of the checking push is
@@ -115,11 +117,29 @@ class MinEigenTracker {
 ///
 /// State. push changes: the current block (C, c, fill), at block boundaries S, E, the ring slot and its
 /// cursor, Θ_k, N_k, the counters, the running check (snapshot, factor, iterate), and on selection Θ_e, N_e,
-/// σ_e, the version and the tracker's warm start.
+/// σ_e, the version and the tracker's warm start; with expiry on also the stored fit's factor and W_e, the
+/// CUSUM, and on a restart the window (cleared) and the bar's score.
 /// The object is copyable; copy-assignment between memories of equal sizes (a snapshot and its restore) does
 /// not allocate and costs a memcpy of memoryBytes().
 class ExcitationMemory {
  public:
+  /// Expiry of the stored data (docs/payload.md). Both off (0) is the paper's rule: Θ_e = argmax λ_min over
+  /// all time, kept forever.
+  ///  - Aging: a new window wins when λ_min(Θ_k) > (1 + margin) σ_e e^{−rate (t − t_e)}, t_e the time of the
+  ///    check that selected Θ_e; so a newer window of nearly the same excitation replaces old data.
+  ///  - Restart test: δ_k = ‖N_k − Θ_k W_e‖ / (tr(Θ_k) ‖W_e‖), W_e = Θ_e⁻¹N_e the stored data's own fit. For
+  ///    exact data δ_k is a lower bound on ‖W_k − W_e‖/‖W_e‖ for any W_k that explains the window
+  ///    (‖Θ_k x‖ ≤ λ_max(Θ_k)‖x‖ ≤ tr(Θ_k)‖x‖); with one W for both it is at the data floor whatever Ŵ does,
+  ///    so the test does not see the estimate's own convergence. Page's CUSUM g ← max(0, g + δ_k/θ − 1) at
+  ///    every check push (accepted or not) fires at g ≥ 1: the window is cleared, the bar set to 0 (the
+  ///    argmax restarts on the new data) and Θ_e, N_e stay in use until the new window's first selection.
+  ///    The test is armed once the window no longer overlaps the samples of Θ_e (K·B pushes after the check
+  ///    that selected it, so window and stored data are disjoint) and W_e of the current Θ_e is known (a
+  ///    Cholesky of Θ_e spread over `stages` pushes after each selection).
+  struct Expiry {
+    double rate = 0.0;               ///< aging rate λ_x [1/s], finite, >= 0 (0: the score never ages)
+    double restart_threshold = 0.0;  ///< CUSUM reference θ (relative parameter change), finite, >= 0 (0: off)
+  };
   struct Options {
     double dt = 1e-3;       ///< sample period T (s)
     double window = 30.0;   ///< τ_d (s)
@@ -131,6 +151,7 @@ class ExcitationMemory {
     int iterations_per_push = 0;  ///< inverse iterations per push during a check (0: until converged)
     int max_iterations = 20;      ///< inverse-iteration cap (then eigensolver fallback)
     double tolerance = 1e-10;     ///< inverse-iteration relative residual tolerance
+    Expiry expiry;                ///< expiry of the stored data (off by default: the paper's rule)
   };
 
   /// n ≥ 1 rows of Φ_f, N ≥ 1 parameters. Throws std::invalid_argument naming the bad option.
@@ -145,6 +166,21 @@ class ExcitationMemory {
   /// out = ξ = N_e - Θ_e Ŵ if excited(), else N_k - Θ_k Ŵ (eq. (9)); out has size N.
   void xi(const Eigen::Ref<const VectorX>& W_hat, Eigen::Ref<VectorX> out) const noexcept;
   bool excited() const noexcept { return version_ > 0 && sigma_e_ >= opt_.sigma; }
+
+  /// Replaces options().expiry (the controller passes its config's values before each push). Values must be
+  /// finite and >= 0 (assert only). Switching the test off clears its CUSUM; the window is kept.
+  void setExpiry(const Expiry& expiry) noexcept;
+  /// Restart-test state: the last δ_k (NaN before the test first ran), its maximum since reset(), the CUSUM
+  /// g and the number of restarts since reset().
+  double residualStatistic() const noexcept { return delta_; }
+  double maxResidualStatistic() const noexcept { return delta_max_; }
+  double cusum() const noexcept { return cusum_; }
+  std::int64_t restarts() const noexcept { return restarts_; }
+  /// The score a new window must beat now: (1 + margin) σ_e e^{−rate (t − t_e)} (0 right after a restart).
+  double bar() const noexcept { return selectionBar(); }
+  /// W_e = Θ_e⁻¹N_e of the restart test, valid when fitVersion() == selectionVersion() (-1: none yet).
+  const VectorX& storedFit() const noexcept { return w_e_; }
+  std::int64_t fitVersion() const noexcept { return fit_version_; }
 
   /// Θ_k (N×N, both triangles). Assembled from the block sums on first access after a push (a cache: the
   /// memory, like the controller that owns it, is used from one thread).
@@ -183,9 +219,16 @@ class ExcitationMemory {
   enum class Eval { Idle, Factoring, Refining };
   bool evaluate() noexcept;
   // The bar a new Θ_k must beat: σ_e, raised by the optional relative margin (fewer, larger selections).
+  // With aging, the score of Θ_e decays from σ_e since the check that selected it (NaN-free: pushes ≥ t_e).
   double selectionBar() const noexcept {
-    return sigma_e_ * (1.0 + opt_.selection_margin);
-  }  // advance the running check; true if Θ_e was replaced
+    double score = score_;
+    if (opt_.expiry.rate > 0.0 && version_ > 0)
+      score *= std::exp(-opt_.expiry.rate * opt_.dt * static_cast<double>(pushes_ - selected_at_));
+    return score * (1.0 + opt_.selection_margin);
+  }
+  bool restartTest() noexcept;  // the CUSUM of δ_k at a check push; true when it fires
+  void restart() noexcept;      // clear the window, bar to 0
+  void advanceFit() noexcept;   // W_e of the current Θ_e, one Cholesky stage per push
   void closeBlock() noexcept;
   void compensatedAdd(const double* packed, double sign) noexcept;
 
@@ -215,6 +258,18 @@ class ExcitationMemory {
   Eval eval_ = Eval::Idle;  // the check being evaluated, on the candidate (Θ_k, N_k) snapshot
   MatrixX cand_;
   VectorX cand_n_;
+  double cand_bar_ = 0.0;          // the bar of the running check, fixed at its start (aging moves bar())
+  std::int64_t cand_push_ = 0;     // push of the running check (t_e if it wins)
+  // Expiry (Options::expiry): score_ is the σ_e the bar ages from (σ_e after a selection, 0 after a restart).
+  double score_ = 0.0;
+  std::int64_t selected_at_ = 0;   // push of the check that selected Θ_e
+  std::int64_t armed_from_ = 0;    // the restart test runs from this push on
+  StagedCholesky fit_chol_;        // Θ_e = L Lᵀ for W_e
+  std::int64_t fit_pending_ = -1;  // the version being factored (-1: none)
+  std::int64_t fit_version_ = -1;  // the version w_e_ belongs to
+  VectorX w_e_, fit_n_, r_;        // W_e, the N_e being solved for, and N_k − Θ_k W_e
+  double delta_ = 0.0, delta_max_ = 0.0, cusum_ = 0.0;
+  std::int64_t restarts_ = 0;
 };
 
 }  // namespace rclrc
