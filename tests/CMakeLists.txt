@@ -39,6 +39,8 @@ set_tests_properties(install_and_example PROPERTIES TIMEOUT 600 LABELS install)
 # A short run of the main job: CSV/JSON schema, figures, identity residuals.
 add_test(NAME reproduce_short COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/reproduce_test.py $<TARGET_FILE:rclrc_cli>)
 set_tests_properties(reproduce_short PROPERTIES TIMEOUT 600)
+add_test(NAME reproduce_payload COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/reproduce_payload_test.py $<TARGET_FILE:rclrc_cli>)
+set_tests_properties(reproduce_payload PROPERTIES TIMEOUT 600)
 
 # `rclrc sweep` on a tiny grid: job list, table schema and values, a failing run as a row, grid errors, figure.
 add_test(NAME sweep_tiny COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/sweep_test.py $<TARGET_FILE:rclrc_cli>)

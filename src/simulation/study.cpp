@@ -51,29 +51,56 @@ struct Shared {
   std::atomic<int> finished{0};  // controller runs ended (normally or not)
 };
 
-void runOne(const Model& plant, const Model& ctrl_model, const StudyTrajectory& traj, const StudyConfig& cfg,
-            const ControllerConfig& ccfg, const std::string& csv_path, ControllerResult& res, Shared& shared) {
+/// The reference: the study's schedule, or with a payload change Task 1, hold, Task 1 again from t_c, hold
+/// (Task 1 starts and ends at rest at its rest posture, so the junctions are at rest).
+struct Schedule {
+  const StudyTrajectory& study;
+  bool payload;
+  double t_c;
+  void evaluate(double t, VectorX& q, VectorX& qd, VectorX& qdd) const noexcept {
+    if (!payload) study.evaluate(t, q, qd, qdd);
+    else study.task1().evaluate(t < t_c ? t : t - t_c, q, qd, qdd);
+  }
+};
+
+void runOne(const Model& plant, const Model& plant_after, const Model& ctrl_model, const Schedule& traj,
+            const StudyConfig& cfg, const ControllerConfig& ccfg, const std::string& csv_path, ControllerResult& res,
+            Shared& shared) {
   const auto wall0 = Clock::now();
   const int n = plant.dof();
   AdaptiveController ctrl(ctrl_model, ccfg);
-  const VectorX W = ctrl.trueParameters(plant);
+  const VectorX W_before = ctrl.trueParameters(plant), W_after = ctrl.trueParameters(plant_after);
+  const VectorX* Wp = &W_before;  // the parameters of the plant now: errors and residuals are against them
   const int m = ctrl.baseParameters().m, N = ctrl.numParameters();
-  const double nl0 = (W.head(m) - ccfg.W0.head(m)).norm();
+  const double nl0_before = (W_before.head(m) - ccfg.W0.head(m)).norm();
+  const double nl0_after = (W_after.head(m) - ccfg.W0.head(m)).norm();
+  double nl0 = nl0_before;
   // A plant without friction: the friction error is reported absolute (‖Ŵ_fric‖), not relative.
-  const double nf0_raw = (W.tail(3 * n) - ccfg.W0.tail(3 * n)).norm(), nf0 = nf0_raw > 0.0 ? nf0_raw : 1.0;
+  const double nf0_raw = (W_before.tail(3 * n) - ccfg.W0.tail(3 * n)).norm(), nf0 = nf0_raw > 0.0 ? nf0_raw : 1.0;
   SimulatorOptions so;
   so.dt = ccfg.dt;
   so.substeps = cfg.substeps;
   so.noise_q = cfg.noise_q;
   so.noise_qd = cfg.noise_qd;
   so.seed = cfg.seed;
-  std::unique_ptr<Plant> sim_ptr;
-  if (cfg.plant == "mujoco") sim_ptr = std::make_unique<MujocoPlant>(plant, so);
-  else sim_ptr = std::make_unique<Simulator>(plant, so);
-  Plant& sim = *sim_ptr;
+  auto makePlant = [&](const Model& model) -> std::unique_ptr<Plant> {
+    if (cfg.plant == "mujoco") return std::make_unique<MujocoPlant>(model, so);
+    return std::make_unique<Simulator>(model, so);
+  };
+  const bool payload = traj.payload;
+  std::unique_ptr<Plant> sim_ptr = makePlant(plant), sim_after;
+  if (payload) {
+    so.seed = cfg.seed + 1;  // the payload plant's own noise stream (it continues the state, not the noise)
+    sim_after = makePlant(plant_after);
+  }
+  Plant* simp = sim_ptr.get();
+  const long k_c = payload ? std::lround(traj.t_c / ccfg.dt) : -1;
+  long pmark[3] = {-1, -1, -1};
+  for (int i = 0; i < 3; ++i)
+    if (payload) pmark[i] = std::lround((traj.t_c + kPayloadMarks[i]) / ccfg.dt);
   VectorX qd_(n), qdd_(n), qddd_(n), qm(n), qdm(n), res_v(n);
   traj.evaluate(0.0, qd_, qdd_, qddd_);
-  sim.reset(qd_, VectorX::Zero(n));
+  simp->reset(qd_, VectorX::Zero(n));
   Command cmd(n);
   const long steps = std::lround(cfg.duration / ccfg.dt);
   // Step times: streamed into a bounded reservoir instead of one float per step of the run (1e5 s was 0.4 GB).
@@ -87,11 +114,19 @@ void runOne(const Model& plant, const Model& ctrl_model, const StudyTrajectory& 
     for (int j = 1; j <= n; ++j) std::fprintf(csv, ",%s%d", p, j);
   std::fprintf(csv, ",w_link_err,w_fric_err,sigma_e\n");
   const long mark[3] = {std::lround(30.0 / ccfg.dt), std::lround(100.0 / ccfg.dt), steps - 1};
-  const double t1_end = traj.task1End(), t2_start = traj.task2Start();
+  const double t1_end = traj.study.task1End(), t2_start = traj.study.task2Start();
   double s1 = 0, s2 = 0, emax2 = 0;
   long c1 = 0, c2 = 0;
   for (long k = 0; k < steps; ++k) {
     const double t = static_cast<double>(k) * ccfg.dt;
+    if (k == k_c) {  // the payload is attached: the same state, the plant with the new last link from now on
+      sim_after->reset(simp->q(), simp->qd(), simp->time());
+      simp = sim_after.get();
+      Wp = &W_after;
+      nl0 = nl0_after;
+    }
+    Plant& sim = *simp;
+    const VectorX& W = *Wp;
     traj.evaluate(t, qd_, qdd_, qddd_);
     sim.measure(qm, qdm);
     const auto c0 = Clock::now();
@@ -120,7 +155,7 @@ void runOne(const Model& plant, const Model& ctrl_model, const StudyTrajectory& 
     }
     const double e = (qd_ - sim.q()).norm();
     if (t <= t1_end) s1 += e * e, ++c1;
-    if (t >= t2_start) s2 += e * e, ++c2, emax2 = std::max(emax2, e);
+    if (!payload && t >= t2_start) s2 += e * e, ++c2, emax2 = std::max(emax2, e);
     if (k > 0) {
       res_v = ctrl.filteredTorque();
       res_v.noalias() -= ctrl.filteredRegressor() * W;
@@ -130,6 +165,8 @@ void runOne(const Model& plant, const Model& ctrl_model, const StudyTrajectory& 
     const double el = (W.head(m) - Wh.head(m)).norm(), ef = (W.tail(3 * n) - Wh.tail(3 * n)).norm();
     for (int i = 0; i < 3; ++i)
       if (k == mark[i]) res.link_error_rel[i] = el / nl0, res.fric_error_rel[i] = ef / nf0;
+    for (int i = 0; i < 3; ++i)
+      if (k == pmark[i]) res.payload_link_error_rel[i] = el / nl0_after;
     if (k % cfg.csv_decimation == 0) {
       std::fprintf(csv, "%.3f", t);
       for (int j = 0; j < n; ++j) std::fprintf(csv, ",%.9g", sim.q()[j]);
@@ -152,9 +189,13 @@ void runOne(const Model& plant, const Model& ctrl_model, const StudyTrajectory& 
   if (c1) res.task1_rms_error = std::sqrt(s1 / static_cast<double>(c1));
   if (c2) res.task2_rms_error = std::sqrt(s2 / static_cast<double>(c2)), res.task2_max_error = emax2;
   res.sigma_e = ctrl.memory().sigmaE();
+  res.expiry_on = ccfg.restart_threshold > 0.0 || ccfg.expiry_rate > 0.0;
+  res.restarts = static_cast<long>(ctrl.memory().restarts());
+  res.residual_statistic_max = ctrl.memory().maxResidualStatistic();
   if (ctrl.memory().selectionVersion() > 0) {
     VectorX ls(N);
     ctrl.memory().leastSquaresEstimate(ls, 1e-12);
+    const VectorX& W = *Wp;
     res.ls_link_error_rel = (ls.head(m) - W.head(m)).norm() / W.head(m).norm();
   }
   std::vector<float>& sorted = step_us;
@@ -198,9 +239,21 @@ void writeSummary(const StudyResult& r, const std::string& path) {
     std::fprintf(f, "\"max_torque_ratio\": %s, \"max_joint_ratio\": %s, \"saturated_steps\": %ld,\n   ",
                  num(c.max_torque_ratio).c_str(), num(c.max_joint_ratio).c_str(), c.saturated_steps);
     std::fprintf(f, "\"step_us_median\": %s, \"step_us_p99\": %s, \"wall_s\": %s, \"finite\": %s, "
-                 "\"diverged_at_s\": %s}",
+                 "\"diverged_at_s\": %s",
                  num(c.step_us_median, true).c_str(), num(c.step_us_p99, true).c_str(),
                  num(c.wall_s, true).c_str(), c.finite ? "true" : "false", num(c.diverged_at, true).c_str());
+    if (r.payload) {  // errors against the plant's parameters after the change (docs/payload.md)
+      std::fprintf(f, ",\n   \"payload\": {\"t_c\": %s, \"mass\": %s, \"com\": [%s, %s, %s], ", num(r.payload_time).c_str(),
+                   num(r.payload_mass).c_str(), num(r.payload_com.x()).c_str(), num(r.payload_com.y()).c_str(),
+                   num(r.payload_com.z()).c_str());
+      std::fprintf(f, "\"link_error_rel\": {\"+10\": %s, \"+40\": %s, \"+80\": %s}}",
+                   num(c.payload_link_error_rel[0]).c_str(), num(c.payload_link_error_rel[1]).c_str(),
+                   num(c.payload_link_error_rel[2]).c_str());
+    }
+    if (c.expiry_on)  // only with expiry_rate or restart_threshold set: the default schema is unchanged
+      std::fprintf(f, ",\n   \"expiry\": {\"restarts\": %ld, \"residual_statistic_max\": %s}", c.restarts,
+                   num(c.residual_statistic_max).c_str());
+    std::fprintf(f, "}");
   }
   std::fprintf(f, "}}\n");
   if (std::fclose(f) != 0) throw std::runtime_error(path + ": cannot write");
@@ -235,6 +288,18 @@ void renameInto(const std::string& tmp, const std::string& path) {
 
 }  // namespace
 
+Model withPayload(const Model& model, double mass, const Vec3& com) {
+  if (model.dof() < 1) throw std::invalid_argument("withPayload: the model has no links");
+  if (!(mass >= 0.0) || !std::isfinite(mass) || !com.allFinite())
+    throw std::invalid_argument("withPayload: mass must be finite and >= 0 and the CoM finite");
+  Model out = model;
+  RigidBodyInertia point;  // a point mass: J_c = 0, so J_o = m (cᵀc I − c cᵀ)
+  point.mass = mass;
+  point.com = com;
+  out.joints.back().W += point.toParameters();  // W is linear in the bodies: link + payload
+  return out;
+}
+
 void validateStudyConfig(const StudyConfig& cfg) {
   auto bad = [](const std::string& option, const std::string& why) {
     throw std::invalid_argument("reproduce: " + option + ": " + why);
@@ -255,6 +320,12 @@ void validateStudyConfig(const StudyConfig& cfg) {
     bad("--candidates", "must be in [1, 100000], got " + std::to_string(cfg.candidates));
   if (cfg.csv_decimation < 1) bad("--csv-decimation", "must be >= 1, got " + std::to_string(cfg.csv_decimation));
   if (cfg.plant != "rk4" && cfg.plant != "mujoco") bad("--plant", "'" + cfg.plant + "' (expected rk4 or mujoco)");
+  if (!(cfg.payload_mass >= 0.0) || !std::isfinite(cfg.payload_mass))
+    bad("--payload", "the mass must be a finite number >= 0 [kg], got " + g(cfg.payload_mass));
+  if (!cfg.payload_com.allFinite()) bad("--payload", "the CoM must be finite [m]");
+  if (cfg.payload_mass > 0.0 && !(cfg.payload_time > 0.0 && cfg.payload_time < cfg.duration))
+    bad("--payload-time", "must be given with --payload, finite, in (0, --duration) s, got " + g(cfg.payload_time));
+  if (cfg.payload_mass == 0.0 && std::isfinite(cfg.payload_time)) bad("--payload-time", "needs --payload M,CX,CY,CZ with M > 0");
   if (cfg.controllers.empty()) bad("--controllers", "no controller given");
   for (std::size_t i = 0; i < cfg.controllers.size(); ++i)
     for (std::size_t j = 0; j < i; ++j)  // two threads would write one CSV
@@ -297,6 +368,13 @@ StudyResult runStudy(const Model& robot, const StudyConfig& cfg, const std::stri
                                                          Eigen::EigenvaluesOnly)
                       .eigenvalues();
   const StudyTrajectory traj(plant, design.trajectory);
+  const bool payload = cfg.payload_mass > 0.0;
+  if (payload && cfg.payload_time < design.trajectory.duration())
+    throw std::invalid_argument("reproduce: --payload-time: must be >= the end of Task 1 (" +
+                                std::to_string(design.trajectory.duration()) + " s: the arm is at rest), got " +
+                                std::to_string(cfg.payload_time));
+  const Model plant_after = payload ? withPayload(plant, cfg.payload_mass, cfg.payload_com) : plant;
+  const Schedule schedule{traj, payload, payload ? cfg.payload_time : 0.0};
   {  // Task 2 flange path FK(q_d(t)) for Fig. 2.
     std::FILE* f = std::fopen((out_dir + "/task2_path.csv.tmp").c_str(), "w");
     if (!f) throw std::runtime_error(out_dir + "/task2_path.csv.tmp: cannot write");
@@ -320,6 +398,10 @@ StudyResult runStudy(const Model& robot, const StudyConfig& cfg, const std::stri
   result.task1_lambda_min = ev[0];
   result.task1_cond = ev[N - 1] / ev[0];
   result.design_s = seconds(wall0, Clock::now());
+  result.payload = payload;
+  result.payload_time = cfg.payload_time;
+  result.payload_mass = cfg.payload_mass;
+  result.payload_com = cfg.payload_com;
 
   std::vector<ControllerConfig> ccfgs;
   for (const std::string& name : cfg.controllers) {
@@ -342,7 +424,7 @@ StudyResult runStudy(const Model& robot, const StudyConfig& cfg, const std::stri
     result.controllers[i].name = cfg.controllers[i];
     threads.emplace_back([&, i] {
       try {
-        runOne(plant, ctrl_model, traj, cfg, ccfgs[i], out_dir + "/" + cfg.controllers[i] + ".csv.tmp",
+        runOne(plant, plant_after, ctrl_model, schedule, cfg, ccfgs[i], out_dir + "/" + cfg.controllers[i] + ".csv.tmp",
                result.controllers[i], shared);
       } catch (...) {
         errors[i] = std::current_exception();

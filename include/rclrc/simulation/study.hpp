@@ -27,6 +27,12 @@ struct StudyConfig {
   /// Plant-only Stribeck friction (regressor mismatch study): f_s = stribeck_ratio · f_c, v_s [rad/s]; 0 = off.
   double stribeck_ratio = 0.0, stribeck_velocity = 0.05;
   double tau_scale = 1.0;          ///< the controllers' torque limits are the model's tau_max times this
+  /// Payload change (docs/payload.md): at payload_time t_c the plant's last link gains a point mass
+  /// payload_mass [kg] at payload_com [m] (frame n); the schedule is Task 1, a hold until t_c, Task 1 again
+  /// from t_c, then a hold (no Task 2). Off when payload_mass is 0. t_c in [Task 1's end, duration).
+  double payload_mass = 0.0;
+  Vec3 payload_com = Vec3::Zero();
+  double payload_time = NAN;
   bool progress = false;           ///< progress bar on stderr
 };
 
@@ -52,7 +58,17 @@ struct ControllerResult {
   long saturated_steps = 0;          ///< control steps in which the command was clamped to ±tau_max
   bool finite = true;
   double diverged_at = NAN;  ///< time [s] of the step whose status, torque or estimate was not finite
+  /// Payload study: link error against the plant's parameters after the change at t_c + 10, 40, 80 s.
+  double payload_link_error_rel[3] = {NAN, NAN, NAN};
+  /// With expiry_rate or restart_threshold set: the excitation memory's restarts and largest restart
+  /// statistic δ (docs/payload.md; 0 when the test is off).
+  bool expiry_on = false;
+  long restarts = 0;
+  double residual_statistic_max = 0;
 };
+
+/// Offsets after t_c of the payload marks in summary.json ("+10", "+40", "+80").
+constexpr double kPayloadMarks[3] = {10.0, 40.0, 80.0};
 
 struct StudyResult {
   std::string robot, plant;
@@ -62,7 +78,13 @@ struct StudyResult {
   double design_s = 0;
   double task1_lambda_min = 0, task1_cond = 0;  ///< of Θ along the ideal Task 1 (unfiltered, 30 s)
   std::vector<ControllerResult> controllers;
+  bool payload = false;
+  double payload_time = NAN, payload_mass = 0;
+  Vec3 payload_com = Vec3::Zero();
 };
+
+/// `model` with a point mass `mass` [kg] at `com` [m] (last link's frame) added to its last link (W_n).
+Model withPayload(const Model& model, double mass, const Vec3& com);
 
 /// Throws std::invalid_argument naming the option (as `rclrc reproduce` spells it) and the reason.
 void validateStudyConfig(const StudyConfig& config);
