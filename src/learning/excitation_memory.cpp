@@ -359,7 +359,9 @@ void ExcitationMemory::advanceFit() noexcept {
     }
     return;
   }
-  if (version_ > 0 && fit_version_ != version_) {
+  // Factored only in the pushes before the test arms: a Θ_e replaced within τ_d (the window filling) costs
+  // nothing here.
+  if (version_ > 0 && fit_version_ != version_ && pushes_ + fit_chol_.stages() >= armed_from_) {
     fit_chol_.start(theta_e_);  // copies Θ_e (lower triangle)
     fit_n_ = n_e_;              // and N_e
     fit_pending_ = version_;

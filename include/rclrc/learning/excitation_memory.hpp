@@ -135,7 +135,7 @@ class ExcitationMemory {
   ///    argmax restarts on the new data) and Θ_e, N_e stay in use until the new window's first selection.
   ///    The test is armed once the window no longer overlaps the samples of Θ_e (K·B pushes after the check
   ///    that selected it, so window and stored data are disjoint) and W_e of the current Θ_e is known (a
-  ///    Cholesky of Θ_e spread over `stages` pushes after each selection).
+  ///    Cholesky of Θ_e spread over the `stages` pushes before the test arms).
   struct Expiry {
     double rate = 0.0;               ///< aging rate λ_x [1/s], finite, >= 0 (0: the score never ages)
     double restart_threshold = 0.0;  ///< CUSUM reference θ (relative parameter change), finite, >= 0 (0: off)
