@@ -167,12 +167,14 @@ int main(int argc, char** argv) {
       ->capture_default_str()
       ->check(CLI::PositiveNumber);
   std::vector<double> payload;
-  rep->add_option("--payload", payload,
-                  "M,CX,CY,CZ: at --payload-time the plant's last link gains M kg at (CX, CY, CZ) m in its frame; "
-                  "Task 1 runs again from then, then a hold (docs/payload.md)")
+  rep->add_option(
+         "--payload", payload,
+         "M,CX,CY,CZ: at --payload-time the plant's last link gains M kg at (CX, CY, CZ) m in its frame; "
+         "Task 1 runs again from then, then a hold (docs/payload.md)")
       ->delimiter(',')
       ->expected(4);
-  rep->add_option("--payload-time", cfg.payload_time, "T_C [s]: when the payload is attached (with --payload)");
+  rep->add_option("--payload-time", cfg.payload_time,
+                  "T_C [s]: when the payload is attached (with --payload)");
   rep->add_flag("--no-plots", no_plots, "skip the matplotlib figures");
   rclrc_cli::LogCommands logs;
   rclrc_cli::addLogCommands(app, logs);
@@ -188,7 +190,8 @@ int main(int argc, char** argv) {
       cfg.controllers.clear();
       std::stringstream ss(controllers);
       for (std::string c; std::getline(ss, c, ',');) if (!c.empty()) cfg.controllers.push_back(c);
-      if (!payload.empty()) cfg.payload_mass = payload[0], cfg.payload_com = rclrc::Vec3(payload[1], payload[2], payload[3]);
+      if (!payload.empty())
+        cfg.payload_mass = payload[0], cfg.payload_com = rclrc::Vec3(payload[1], payload[2], payload[3]);
       return runReproduce(robot, cfg, out, !no_plots);
     }
   } catch (const std::exception& e) {

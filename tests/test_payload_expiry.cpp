@@ -1,6 +1,7 @@
 // Expiry of the stored data (docs/payload.md): the paper's rule keeps stale Θ_e after a parameter jump, the
 // aged score and the restart test replace it and move the fixed point Θ_e⁻¹N_e to the new parameters; the
-// test stays quiet on noise-floor data; config fields; no allocation on the new paths (memory and controller).
+// test stays quiet on noise-floor data; config fields; no allocation on the new paths (memory and
+// controller).
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -69,7 +70,9 @@ void runJump(ExcitationMemory& mem, int after = 2000) {
   for (int k = 0; k < after; ++k) src.next(W2(), 0.7), mem.push(src.Phi, src.tau);
 }
 
-double relErr(const VectorX& a, const VectorX& b) { return (a - b).norm() / b.norm(); }
+double relErr(const VectorX& a, const VectorX& b) {
+  return (a - b).norm() / b.norm();
+}
 
 VectorX fixedPoint(const ExcitationMemory& mem) {
   VectorX w(mem.params());
@@ -169,7 +172,8 @@ TEST(PayloadExpiry, RestartTestQuietOnNoiseFloor) {
   o.expiry.restart_threshold = 1e-3;
   ExcitationMemory mem(kRows, kParams, o);
   Source src;
-  for (int k = 0; k < 5000; ++k) src.next(W1(), 1.0 + 0.3 * std::sin(0.01 * k), 2e-3), mem.push(src.Phi, src.tau);
+  for (int k = 0; k < 5000; ++k)
+    src.next(W1(), 1.0 + 0.3 * std::sin(0.01 * k), 2e-3), mem.push(src.Phi, src.tau);
   EXPECT_EQ(mem.restarts(), 0);
   EXPECT_GT(mem.maxResidualStatistic(), 0.0);  // the test ran
   EXPECT_LT(mem.maxResidualStatistic(), 0.3 * o.expiry.restart_threshold);

@@ -69,7 +69,8 @@ void ControllerConfig::validate(int n, int N) const {
   if (block_steps < 1) bad("block_steps", "must be >= 1");
   if (!std::isfinite(selection_margin) || selection_margin < 0.0)
     bad("selection_margin", "must be a finite number >= 0");
-  if (!std::isfinite(expiry_rate) || expiry_rate < 0.0) bad("expiry_rate", "must be a finite number >= 0 [1/s]");
+  if (!std::isfinite(expiry_rate) || expiry_rate < 0.0)
+    bad("expiry_rate", "must be a finite number >= 0 [1/s]");
   if (!std::isfinite(restart_threshold) || restart_threshold < 0.0)
     bad("restart_threshold", "must be a finite number >= 0 (0: off)");
   if (check_every < 1) bad("check_every", "must be >= 1");
@@ -197,7 +198,8 @@ ControllerConfig parseImpl(const std::string& text, const Model& model, int N, c
                           {"accept_min_speed", &c.accept_min_speed},
                           {"selection_margin", &c.selection_margin}})
     if (root[key]) *dst = number(root[key], src, key);
-  for (auto [key, dst] : {std::pair{"expiry_rate", &c.expiry_rate}, {"restart_threshold", &c.restart_threshold}})
+  for (auto [key, dst] :
+       {std::pair{"expiry_rate", &c.expiry_rate}, {"restart_threshold", &c.restart_threshold}})
     if (root[key]) *dst = number(root[key], src, key);  // expiry of the stored data; ranges: validate()
   for (auto [key, dst, lo] : {std::tuple{"block_steps", &c.block_steps, 1},
                               {"check_every", &c.check_every, 1},

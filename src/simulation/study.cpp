@@ -58,14 +58,16 @@ struct Schedule {
   bool payload;
   double t_c;
   void evaluate(double t, VectorX& q, VectorX& qd, VectorX& qdd) const noexcept {
-    if (!payload) study.evaluate(t, q, qd, qdd);
-    else study.task1().evaluate(t < t_c ? t : t - t_c, q, qd, qdd);
+    if (!payload)
+      study.evaluate(t, q, qd, qdd);
+    else
+      study.task1().evaluate(t < t_c ? t : t - t_c, q, qd, qdd);
   }
 };
 
 void runOne(const Model& plant, const Model& plant_after, const Model& ctrl_model, const Schedule& traj,
-            const StudyConfig& cfg, const ControllerConfig& ccfg, const std::string& csv_path, ControllerResult& res,
-            Shared& shared) {
+            const StudyConfig& cfg, const ControllerConfig& ccfg, const std::string& csv_path,
+            ControllerResult& res, Shared& shared) {
   const auto wall0 = Clock::now();
   const int n = plant.dof();
   AdaptiveController ctrl(ctrl_model, ccfg);
@@ -76,7 +78,8 @@ void runOne(const Model& plant, const Model& plant_after, const Model& ctrl_mode
   const double nl0_after = (W_after.head(m) - ccfg.W0.head(m)).norm();
   double nl0 = nl0_before;
   // A plant without friction: the friction error is reported absolute (‖Ŵ_fric‖), not relative.
-  const double nf0_raw = (W_before.tail(3 * n) - ccfg.W0.tail(3 * n)).norm(), nf0 = nf0_raw > 0.0 ? nf0_raw : 1.0;
+  const double nf0_raw = (W_before.tail(3 * n) - ccfg.W0.tail(3 * n)).norm(),
+               nf0 = nf0_raw > 0.0 ? nf0_raw : 1.0;
   SimulatorOptions so;
   so.dt = ccfg.dt;
   so.substeps = cfg.substeps;
@@ -238,14 +241,15 @@ void writeSummary(const StudyResult& r, const std::string& path) {
                  num(c.identity_residual_max).c_str(), num(c.sigma_e).c_str(), num(c.ls_link_error_rel).c_str());
     std::fprintf(f, "\"max_torque_ratio\": %s, \"max_joint_ratio\": %s, \"saturated_steps\": %ld,\n   ",
                  num(c.max_torque_ratio).c_str(), num(c.max_joint_ratio).c_str(), c.saturated_steps);
-    std::fprintf(f, "\"step_us_median\": %s, \"step_us_p99\": %s, \"wall_s\": %s, \"finite\": %s, "
+    std::fprintf(f,
+                 "\"step_us_median\": %s, \"step_us_p99\": %s, \"wall_s\": %s, \"finite\": %s, "
                  "\"diverged_at_s\": %s",
                  num(c.step_us_median, true).c_str(), num(c.step_us_p99, true).c_str(),
                  num(c.wall_s, true).c_str(), c.finite ? "true" : "false", num(c.diverged_at, true).c_str());
     if (r.payload) {  // errors against the plant's parameters after the change (docs/payload.md)
-      std::fprintf(f, ",\n   \"payload\": {\"t_c\": %s, \"mass\": %s, \"com\": [%s, %s, %s], ", num(r.payload_time).c_str(),
-                   num(r.payload_mass).c_str(), num(r.payload_com.x()).c_str(), num(r.payload_com.y()).c_str(),
-                   num(r.payload_com.z()).c_str());
+      std::fprintf(f, ",\n   \"payload\": {\"t_c\": %s, \"mass\": %s, \"com\": [%s, %s, %s], ",
+                   num(r.payload_time).c_str(), num(r.payload_mass).c_str(), num(r.payload_com.x()).c_str(),
+                   num(r.payload_com.y()).c_str(), num(r.payload_com.z()).c_str());
       std::fprintf(f, "\"link_error_rel\": {\"+10\": %s, \"+40\": %s, \"+80\": %s}}",
                    num(c.payload_link_error_rel[0]).c_str(), num(c.payload_link_error_rel[1]).c_str(),
                    num(c.payload_link_error_rel[2]).c_str());
@@ -324,8 +328,10 @@ void validateStudyConfig(const StudyConfig& cfg) {
     bad("--payload", "the mass must be a finite number >= 0 [kg], got " + g(cfg.payload_mass));
   if (!cfg.payload_com.allFinite()) bad("--payload", "the CoM must be finite [m]");
   if (cfg.payload_mass > 0.0 && !(cfg.payload_time > 0.0 && cfg.payload_time < cfg.duration))
-    bad("--payload-time", "must be given with --payload, finite, in (0, --duration) s, got " + g(cfg.payload_time));
-  if (cfg.payload_mass == 0.0 && std::isfinite(cfg.payload_time)) bad("--payload-time", "needs --payload M,CX,CY,CZ with M > 0");
+    bad("--payload-time",
+        "must be given with --payload, finite, in (0, --duration) s, got " + g(cfg.payload_time));
+  if (cfg.payload_mass == 0.0 && std::isfinite(cfg.payload_time))
+    bad("--payload-time", "needs --payload M,CX,CY,CZ with M > 0");
   if (cfg.controllers.empty()) bad("--controllers", "no controller given");
   for (std::size_t i = 0; i < cfg.controllers.size(); ++i)
     for (std::size_t j = 0; j < i; ++j)  // two threads would write one CSV
@@ -371,8 +377,8 @@ StudyResult runStudy(const Model& robot, const StudyConfig& cfg, const std::stri
   const bool payload = cfg.payload_mass > 0.0;
   if (payload && cfg.payload_time < design.trajectory.duration())
     throw std::invalid_argument("reproduce: --payload-time: must be >= the end of Task 1 (" +
-                                std::to_string(design.trajectory.duration()) + " s: the arm is at rest), got " +
-                                std::to_string(cfg.payload_time));
+                                std::to_string(design.trajectory.duration()) +
+                                " s: the arm is at rest), got " + std::to_string(cfg.payload_time));
   const Model plant_after = payload ? withPayload(plant, cfg.payload_mass, cfg.payload_com) : plant;
   const Schedule schedule{traj, payload, payload ? cfg.payload_time : 0.0};
   {  // Task 2 flange path FK(q_d(t)) for Fig. 2.
@@ -424,8 +430,8 @@ StudyResult runStudy(const Model& robot, const StudyConfig& cfg, const std::stri
     result.controllers[i].name = cfg.controllers[i];
     threads.emplace_back([&, i] {
       try {
-        runOne(plant, plant_after, ctrl_model, schedule, cfg, ccfgs[i], out_dir + "/" + cfg.controllers[i] + ".csv.tmp",
-               result.controllers[i], shared);
+        runOne(plant, plant_after, ctrl_model, schedule, cfg, ccfgs[i],
+               out_dir + "/" + cfg.controllers[i] + ".csv.tmp", result.controllers[i], shared);
       } catch (...) {
         errors[i] = std::current_exception();
       }

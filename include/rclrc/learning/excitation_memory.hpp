@@ -258,8 +258,8 @@ class ExcitationMemory {
   Eval eval_ = Eval::Idle;  // the check being evaluated, on the candidate (Θ_k, N_k) snapshot
   MatrixX cand_;
   VectorX cand_n_;
-  double cand_bar_ = 0.0;          // the bar of the running check, fixed at its start (aging moves bar())
-  std::int64_t cand_push_ = 0;     // push of the running check (t_e if it wins)
+  double cand_bar_ = 0.0;       // the bar of the running check, fixed at its start (aging moves bar())
+  std::int64_t cand_push_ = 0;  // push of the running check (t_e if it wins)
   // Expiry (Options::expiry): score_ is the σ_e the bar ages from (σ_e after a selection, 0 after a restart).
   double score_ = 0.0;
   std::int64_t selected_at_ = 0;   // push of the check that selected Θ_e
