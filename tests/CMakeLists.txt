@@ -15,7 +15,8 @@ foreach(src ${RCLRC_TEST_SOURCES})
   # checked, the data pointers are never null). Which lines it picks shifts with inlining.
   target_compile_options(${name} PRIVATE ${RCLRC_WARNINGS} -Wno-null-dereference)
   target_compile_definitions(${name} PRIVATE RCLRC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
+  # A GTEST_SKIP (e.g. the AVX2 kernel tests on a CPU without AVX2) is reported by ctest as skipped, not passed.
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES SKIP_REGULAR_EXPRESSION "\\[  SKIPPED \\]")
 endforeach()
 
 # Independent-implementation oracles (test-only dependencies).
