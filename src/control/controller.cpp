@@ -160,10 +160,6 @@ void AdaptiveController::project(VectorX& W, VectorX& gW) noexcept {
   ++projections_;
 }
 
-bool AdaptiveController::speedInBounds(const VecIn& qd) const noexcept {
-  return withinBound(qd, qd_bound_);
-}
-
 void AdaptiveController::reset() noexcept {
   filt_->reset();
   memory_.reset();
@@ -202,7 +198,7 @@ VectorX AdaptiveController::trueParameters(const Model& plant) const {
 
 Status AdaptiveController::step(const Measurement& meas, const Reference& ref, Command& cmd) noexcept {
   Status st = validateInput(n_, meas, ref, cmd);
-  if (st == Status::Ok && !speedInBounds(meas.qd)) st = Status::OutOfRange;
+  if (st == Status::Ok && !withinBound(meas.qd, qd_bound_)) st = Status::OutOfRange;
   if (st != Status::Ok) {
     if (cmd.tau.size() == n_) cmd.tau = tau_prev_;
     return st;
@@ -236,7 +232,7 @@ Status AdaptiveController::learn(const Measurement& meas, const Eigen::Ref<const
                                  LearnMode mode) noexcept {
   if (meas.q.size() != n_ || meas.qd.size() != n_ || tau_applied.size() != n_) return Status::BadSize;
   if (!meas.q.allFinite() || !meas.qd.allFinite() || !tau_applied.allFinite()) return Status::NonFinite;
-  if (!speedInBounds(meas.qd)) return Status::OutOfRange;
+  if (!withinBound(meas.qd, qd_bound_)) return Status::OutOfRange;
   if (mode == LearnMode::FiltersOnly) {
     if (cfg_.kind != ControllerKind::SlotineLi) {
       filt_->prepare(meas.q, meas.qd, tau_applied, cfg_.dt);
@@ -331,7 +327,7 @@ bool AdaptiveController::adapt(const Measurement& meas, const Eigen::Ref<const V
       xi_.noalias() = phiF.transpose() * tauF;
       b = &xi_;
       A_ = Ginv_;
-      if (kernels::avx2() && n_ * N_ <= kernels::kSyrkMaxScratch)
+      if (kernels::syrkLowerApplies(n_, N_))
         kernels::syrkLowerAvx2(N_, n_, T * kappa, phiF.data(), static_cast<int>(phiF.outerStride()), A_.data(),
                                static_cast<int>(A_.outerStride()));
       else

@@ -181,21 +181,25 @@ ExcitationMemory::ExcitationMemory(int n, int N, const Options& options)
   reset();
 }
 
-void ExcitationMemory::reset() noexcept {
-  ring_.setZero();
+void ExcitationMemory::clearWindow() noexcept {
   ring_count_ = 0;
   ring_oldest_ = 0;
   fill_ = 0;
   C_.setZero();
+  c_.setZero();
   S_.setZero();
   E_.setZero();
-  theta_.setZero();
-  theta_stale_ = upper_stale_ = false;
-  theta_e_.setZero();
-  c_.setZero();
   s_.setZero();
   e_.setZero();
   nvec_.setZero();
+}
+
+void ExcitationMemory::reset() noexcept {
+  ring_.setZero();
+  clearWindow();
+  theta_.setZero();
+  theta_stale_ = upper_stale_ = false;
+  theta_e_.setZero();
   n_e_.setZero();
   sigma_e_ = 0.0;
   version_ = 0;
@@ -275,7 +279,7 @@ bool ExcitationMemory::push(const Eigen::Ref<const MatrixX>& Phi_f, const Eigen:
   assert(Phi_f.rows() == n_ && Phi_f.cols() == N_ && tau_f.size() == n_);
   if (fill_ == opt_.block_steps) closeBlock();
   // Current block: C += T Φ_fᵀ Φ_f (lower triangle), c += T Φ_fᵀ τ_f (eq. (7), rectangle rule).
-  if (kernels::avx2() && n_ * N_ <= kernels::kSyrkMaxScratch)  // the step's largest kernel (issue #12)
+  if (kernels::syrkLowerApplies(n_, N_))  // the step's largest kernel (issue #12)
     kernels::syrkLowerAvx2(N_, n_, opt_.dt, Phi_f.data(), static_cast<int>(Phi_f.outerStride()), C_.data(),
                            static_cast<int>(C_.outerStride()));
   else
@@ -392,16 +396,7 @@ bool ExcitationMemory::restartTest() noexcept {
 void ExcitationMemory::restart() noexcept {
   // The window (ring slots are overwritten before they are read again) and any running check go; Θ_e, N_e
   // stay in use until the new window's first selection, which the zero bar lets happen at its first check.
-  ring_count_ = 0;
-  ring_oldest_ = 0;
-  fill_ = 0;
-  C_.setZero();
-  c_.setZero();
-  S_.setZero();
-  E_.setZero();
-  s_.setZero();
-  e_.setZero();
-  nvec_.setZero();
+  clearWindow();
   theta_stale_ = upper_stale_ = true;
   eval_ = Eval::Idle;
   score_ = 0.0;

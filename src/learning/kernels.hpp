@@ -16,6 +16,11 @@ const char* variant() noexcept;
 constexpr int kSyrkMaxScratch = 2048;
 constexpr int kMaxRows = 32;
 
+/// True when syrkLowerAvx2 may be called for n rows of N columns: avx2(), n·N ≤ kSyrkMaxScratch, n ≤ kMaxRows.
+inline bool syrkLowerApplies(int n, int N) noexcept {
+  return avx2() && n * N <= kSyrkMaxScratch && n <= kMaxRows;
+}
+
 /// C(i, j) += alpha Σ_r Φ(r, i) Φ(r, j) for i ≥ j: the lower triangle of C += alpha ΦᵀΦ. C is N × N column-major
 /// with leading dimension ldc; Φ is n × N column-major with leading dimension ldp; n·N ≤ kSyrkMaxScratch, n ≤ kMaxRows. Each
 /// element is a fused multiply-add chain over r = 0…n−1 in that order. Only call when avx2() is true.

@@ -138,7 +138,6 @@ class AdaptiveController final : public Controller {
   // Filters, memory and law for one sample; tmpN_ holds the tracking term T-less (Φᵀ e_s, or 0). Returns
   // false (nothing committed but what the header says) if a computed quantity is not finite.
   bool adapt(const Measurement& meas, const Eigen::Ref<const VectorX>& tau_applied) noexcept;
-  bool speedInBounds(const VecIn& qd) const noexcept;
   void project(VectorX& W, VectorX& gW) noexcept;  // onto the ball; gW = Γ⁻¹W kept consistent
   VectorX W_, W_next_, gW_, gW_next_, rhs_, xi_, tmpN_, b_e_;  // b_e_: N_e of the factored Θ_e; gW_ = Γ⁻¹Ŵ
   VectorX W_nom_, g_nom_, dW_, qd_bound_;  // projection center, Γ⁻¹W_nom, scratch; speed bound

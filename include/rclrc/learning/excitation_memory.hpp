@@ -228,6 +228,7 @@ class ExcitationMemory {
   }
   bool restartTest() noexcept;  // the CUSUM of δ_k at a check push; true when it fires
   void restart() noexcept;      // clear the window, bar to 0
+  void clearWindow() noexcept;  // the window's sums, ring bookkeeping and current block (not the ring slots)
   void advanceFit() noexcept;   // W_e of the current Θ_e, one Cholesky stage per push
   void closeBlock() noexcept;
   void compensatedAdd(const double* packed, double sign) noexcept;
