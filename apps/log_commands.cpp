@@ -13,6 +13,7 @@
 
 #include "rclrc/control/config.hpp"
 #include "rclrc/identification/replay.hpp"
+#include "rclrc/identification/smoothing.hpp"
 #include "run_process.hpp"
 
 namespace rclrc_cli {
@@ -132,6 +133,19 @@ Prepared prepare(const LogCommandArgs& a, const rclrc::Model& model) {
   p.log = rclrc::loadJointLog(a.log, model.dof());
   p.split = rclrc::splitLog(p.log, p.id);
   p.gaps = p.log.gaps(p.id.max_gap);
+  if (a.qd_noise == "auto") {
+    p.id.qd_noise = rclrc::estimateQdNoise(p.log);
+  } else if (!a.qd_noise.empty()) {
+    std::size_t used = 0;
+    double s = std::numeric_limits<double>::quiet_NaN();
+    try {
+      s = std::stod(a.qd_noise, &used);
+    } catch (const std::exception&) {
+    }
+    if (used != a.qd_noise.size() || !std::isfinite(s) || s < 0.0 || s > 1e3)
+      throw std::invalid_argument("--qd-noise: expected auto or a number in [0, 1e3] [rad/s], got '" + a.qd_noise + "'");
+    p.id.qd_noise = VectorX::Constant(model.dof(), s);
+  }
   p.bp = rclrc::computeBaseParameters(model);
   p.prior.resize(p.bp.m + 3 * model.dof());
   p.prior << p.bp.P_p * model.linkParameters(), model.frictionParameters();
@@ -208,6 +222,9 @@ void addLogCommands(CLI::App& app, LogCommands& c) {
       ->capture_default_str();
   c.identify->add_option("--idim-decimation", a.id.idim_decimation, "idim keeps every N-th 1 kHz sample")
       ->capture_default_str();
+  c.identify->add_option("--qd-noise", a.qd_noise,
+                         "af/ddf: compensate Theta for white qd noise of this std dev [rad/s], or 'auto' (estimated "
+                         "from the log's second differences)");
   c.replay = app.add_subcommand("replay", "Run a controller's online learner open loop over a log");
   common(c.replay);
   c.replay->add_option("--controller", a.controller, "rclrc or clrc (any adaptive kind)")->capture_default_str();
@@ -297,6 +314,8 @@ int runIdentify(const LogCommandArgs& a, const rclrc::Model& loaded) {
   js << "{\"log\": " << jsonString(std::filesystem::path(p.log.source).filename().string())
      << ", \"robot\": " << jsonString(model.name) << ", \"samples\": " << p.log.samples() << ", \"N\": " << N << ",\n "
      << splitJson(p) << ", \"tau_hold\": \"" << rclrc::toString(p.id.tau_hold) << "\", \"ridge\": " << num(p.id.ridge)
+     << ",\n \"qd_noise\": " << (p.id.qd_noise.size() ? numList(p.id.qd_noise) : std::string("null"))
+     << ", \"qd_noise_estimate\": " << numList(rclrc::estimateQdNoise(p.log))  // for the config's qd_noise
      << ",\n \"scoring\": {\"grid_dt\": " << num(p.id.grid_dt) << ", \"savitzky_golay_window\": " << p.id.smooth_window
      << ", \"savitzky_golay_order\": " << p.id.smooth_order << "},\n \"gaps\": " << gapsJson(p) << ",\n \"methods\": {";
   for (const Row& r : rows)
@@ -398,7 +417,9 @@ int runReplay(const LogCommandArgs& a, const rclrc::Model& loaded) {
   js << "{\"controller\": \"" << rclrc::toString(cfg.kind) << "\", \"alpha\": " << num(cfg.alpha)
      << ", \"filter_order\": " << cfg.filter_order
      << ", \"log\": " << jsonString(std::filesystem::path(p.log.source).filename().string()) << ",\n " << splitJson(p)
-     << ", \"tau_hold\": \"" << rclrc::toString(p.id.tau_hold) << "\",\n \"validation_rel_rms\": {\"5\": " << num(s5)
+     << ", \"tau_hold\": \"" << rclrc::toString(p.id.tau_hold) << "\", \"qd_noise\": "
+     << (cfg.qd_noise.size() ? numList(cfg.qd_noise) : std::string("null")) << ", \"qd_noise_estimate\": "
+     << numList(rclrc::estimateQdNoise(p.log)) << ",\n \"validation_rel_rms\": {\"5\": " << num(s5)
      << ", \"10\": " << num(s10) << ", \"end\": " << num(se) << "}, \"batch_af_validation_rel_rms\": " << num(saf)
      << ",\n \"steps\": " << r.steps << ", \"selections\": " << r.selections << ", \"wall_s\": " << num(r.wall_s) << "}\n";
   writeAtomically(a.out + "/replay.csv", csv.str());

@@ -10,6 +10,7 @@ namespace rclrc_cli {
 struct LogCommandArgs {
   std::string log, robot = "panda", out = "identify", methods = "af,ddf,idim", controller = "rclrc", config;
   std::string train = "0:0.7", validate = "0.7:1", tau_hold = "trapezoid";
+  std::string qd_noise;  // identify --qd-noise: "", "auto" or a number (q̇-noise compensation)
   rclrc::IdentificationOptions id;
   double alpha = 50.0, coulomb_smoothing = -1.0;
   bool alpha_set = false, no_plots = false;

@@ -149,6 +149,7 @@ int main(int argc, char** argv) {
   rep->add_option("--robot", robot, robot_help)->capture_default_str();
   rep->add_option("--config", cfg.config_path, "controller YAML (over the paper's defaults)");
   rep->add_option("--seed", cfg.seed, "seed of the Task 1 design and of the noise")->capture_default_str();
+  rep->add_option("--noise-seed", cfg.noise_seed, "seed of the measurement noise alone (default: --seed)");
   rep->add_option("--plant", cfg.plant, "rk4 (rclrc's RK4 plant) or mujoco (MuJoCo 2.2)")->capture_default_str();
   rep->add_option("--substeps", cfg.substeps, "RK4 sub-steps per 1 ms")->capture_default_str();  // ranges: validateStudyConfig
   rep->add_option("--coulomb-smoothing", cfg.coulomb_smoothing, "plant Coulomb tanh width [rad/s], >= 0 (0: exact sign)")->capture_default_str();

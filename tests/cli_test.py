@@ -5,6 +5,7 @@ usage: cli_test.py RCLRC_BINARY
 """
 import fcntl
 import json
+import csv
 import os
 import signal
 import subprocess
@@ -62,6 +63,7 @@ def case_bad_options_are_rejected():
                          (["--duration", "1e9"], "--duration: must be a finite number in (0, 1e5] s"),
                          (["--noise-qd", "nan"], "--noise-qd: must be a finite number >= 0"),
                          (["--noise-q", "-1"], "--noise-q: must be a finite number >= 0"),
+                         (["--noise-seed", "-2"], "--noise-seed: must be in [0, 4294967295]"),
                          (["--coulomb-smoothing", "-1"], "--coulomb-smoothing: must be a finite number >= 0"),
                          (["--controllers", ""], "--controllers: no controller given"),
                          (["--controllers", "rclrc,rclrc"], "--controllers: 'rclrc' given twice"),
@@ -145,6 +147,23 @@ def case_late_model_error_names_the_robot():
     proc = run("--robot", path, "--out", os.path.dirname(path), "--no-plots", *SHORT)
     assert proc.returncode == 1, proc.returncode
     assert ("--robot %s: designExcitingTrajectory" % path) in proc.stderr, proc.stderr
+
+
+def case_noise_seed_changes_the_noise_only():
+    # --noise-seed draws another noise stream for the same Task 1 (--seed keeps the trajectory design).
+    def columns(d, prefix):
+        with open(os.path.join(d, "rclrc.csv")) as f:
+            rows = list(csv.DictReader(f))
+        return [[r[k] for k in r if k.startswith(prefix)] for r in rows]
+    dirs = []
+    for extra in ([], ["--noise-seed", "1"], ["--noise-seed", "7"]):
+        d = tempfile.mkdtemp(prefix="rclrc_cli_noise_")
+        proc = run("--out", d, "--no-plots", "--noise-qd", "0.01", *SHORT, *extra)
+        assert proc.returncode == 0, proc.stderr
+        dirs.append(d)
+    assert columns(dirs[0], "q_d") == columns(dirs[2], "q_d")  # the same reference
+    assert columns(dirs[0], "qd") == columns(dirs[1], "qd")    # --noise-seed 1 is the default stream of --seed 1
+    assert columns(dirs[0], "qd") != columns(dirs[2], "qd")    # another stream
 
 
 CASES = [v for k, v in sorted(globals().items()) if k.startswith("case_")]

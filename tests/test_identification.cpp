@@ -10,6 +10,7 @@
 #include "rclrc/dynamics/dynamics.hpp"
 #include "rclrc/identification/identify.hpp"
 #include "rclrc/identification/replay.hpp"
+#include "rclrc/identification/smoothing.hpp"
 #include "rclrc/learning/filtered_regressor.hpp"
 #include "rclrc/simulation/simulator.hpp"
 #include "rclrc/trajectories/fourier.hpp"
@@ -103,6 +104,38 @@ TEST(JointLog, GapsAndMedianStep) {
   ASSERT_EQ(gaps.size(), 1u);
   EXPECT_EQ(gaps[0].index, 3);
   EXPECT_NEAR(gaps[0].step, 0.0089, 1e-12);
+}
+
+// The q̇ noise estimate (second difference, MAD): white noise of known σ per joint on a smooth motion, at an
+// irregular ~1 kHz with a gap, is recovered to a few percent; the noise-free motion gives ~1e-6 (its Δt²q⃛).
+TEST(Smoothing, QdNoiseEstimateRecoversWhiteNoise) {
+  const int K = 20000, n = 3;
+  JointLog log;
+  log.t.resize(K);
+  log.q = log.qd = log.tau = MatrixX::Zero(K, n);
+  std::mt19937 rng(4);
+  std::uniform_real_distribution<double> jitter(0.9e-3, 1.1e-3);
+  std::normal_distribution<double> noise(0.0, 1.0);
+  const double sigma[n] = {3e-3, 1e-2, 0.0};
+  double t = 0.0;
+  JointLog clean;
+  for (int k = 0; k < K; ++k) {
+    log.t[k] = t;
+    for (int j = 0; j < n; ++j) log.qd(k, j) = 0.8 * std::cos((1.1 + 0.4 * j) * t);
+    t += k == 5000 ? 8.5e-3 : jitter(rng);
+  }
+  clean = log;
+  for (int k = 0; k < K; ++k)
+    for (int j = 0; j < n; ++j) log.qd(k, j) += sigma[j] * noise(rng);
+  const VectorX est = estimateQdNoise(log), est_clean = estimateQdNoise(clean);
+  EXPECT_NEAR(est[0], 3e-3, 0.03 * 3e-3);
+  EXPECT_NEAR(est[1], 1e-2, 0.03 * 1e-2);
+  EXPECT_LT(est[2], 1e-5);
+  EXPECT_LT(est_clean.maxCoeff(), 1e-5);
+  JointLog tiny = log;
+  tiny.t.conservativeResize(2);
+  tiny.qd.conservativeResize(2, n);
+  EXPECT_THROW(estimateQdNoise(tiny), std::invalid_argument);
 }
 
 TEST(Smoothing, SavitzkyGolayIsExactOnCubicsAndTheirSlopes) {
@@ -341,7 +374,7 @@ TEST(SecondOrderFilter, KeepsTheIdentityAndRemovesMostOfTheNoiseBias) {
   IdentificationOptions o;
   o.alpha = 5.0;
   o.tau_hold = TorqueHold::Previous;
-  double e1 = 0, e2 = 0, f1e = 0, f2e = 0;
+  double e1 = 0, e2 = 0, ec = 0, f1e = 0, f2e = 0, fce = 0;
   for (unsigned seed = 1; seed <= 3; ++seed) {
     JointLog noisy = clean;
     std::mt19937 rng(seed);
@@ -352,13 +385,23 @@ TEST(SecondOrderFilter, KeepsTheIdentityAndRemovesMostOfTheNoiseBias) {
     const VectorX w1 = identify(plant, bp, noisy, IdentificationMethod::Af, o).W;
     o.filter_order = 2;
     const VectorX w2 = identify(plant, bp, noisy, IdentificationMethod::Af, o).W;
+    // Remedy 2: L with the bias compensation at the noise's σ as estimated from the log (estimateQdNoise).
+    o.filter_order = 1;
+    o.qd_noise = estimateQdNoise(noisy);
+    EXPECT_NEAR(o.qd_noise.mean(), 1e-2, 5e-4);
+    const VectorX wc = identify(plant, bp, noisy, IdentificationMethod::Af, o).W;
+    o.qd_noise.resize(0);
     e1 += relErr(w1.head(m), W.head(m)) / 3, e2 += relErr(w2.head(m), W.head(m)) / 3;
+    ec += relErr(wc.head(m), W.head(m)) / 3;
     f1e += relErr(w1.tail(3 * n), W.tail(3 * n)) / 3, f2e += relErr(w2.tail(3 * n), W.tail(3 * n)) / 3;
+    fce += relErr(wc.tail(3 * n), W.tail(3 * n)) / 3;
   }
-  std::printf("q̇ noise 1e-2, batch af at alpha 5: L link %.3g friction %.3g; L^2 link %.3g friction %.3g\n", e1, f1e, e2,
-              f2e);
+  std::printf("q̇ noise 1e-2, batch af at alpha 5: L link %.3g friction %.3g; L^2 link %.3g friction %.3g; "
+              "L + compensation link %.3g friction %.3g\n", e1, f1e, e2, f2e, ec, fce);
   EXPECT_LT(e2, e1 / 3.0);
   EXPECT_LT(f2e, f1e);
+  EXPECT_LT(ec, e1 / 3.0);
+  EXPECT_LT(fce, f1e);
 }
 
 TEST(Identification, ReplayConvergesToTheSameAndIsDeterministic) {

@@ -87,8 +87,9 @@ def test_safeguards(robot):
     off = rclrc.Controller(robot, "carc", projection_scale=0.0)
     assert off.projection_radius == 0.0
     rclrc.Controller(robot, qd_bound=3.0)
+    rclrc.Controller(robot, qd_noise=[0.01] * robot.dof)  # the q-dot noise compensation (README Robustness)
     for kwargs in ({"projection_scale": -1.0}, {"qd_bound": -1.0}, {"Lambda": 1e9}, {"kappa": 1e300},
-                   {"Gamma": 1e300}):
+                   {"Gamma": 1e300}, {"qd_noise": -0.01}, {"qd_noise": [0.01, 0.01]}):
         with pytest.raises(ValueError):
             rclrc.Controller(robot, **kwargs)
 

@@ -120,6 +120,13 @@ void ControllerConfig::validate(int n, int N) const {
     bad("W0", "expected " + std::to_string(N) + " entries, got " + std::to_string(W0.size()));
   if (!W0.allFinite()) bad("W0", "non-finite entry");
   if (qd_bound.size() != 0) vec(qd_bound, "qd_bound", n);
+  if (qd_noise.size() != 0) {
+    if (qd_noise.size() != n)
+      bad("qd_noise", "expected " + std::to_string(n) + " entries, got " + std::to_string(qd_noise.size()));
+    for (int i = 0; i < n; ++i)  // beyond 1e3 rad/s the noise is not a measurement of q̇
+      if (!std::isfinite(qd_noise[i]) || qd_noise[i] < 0.0 || qd_noise[i] > 1e3)
+        bad("qd_noise[" + std::to_string(i) + "]", "must be a finite number in [0, 1e3]");
+  }
   if (!std::isfinite(projection_scale) || projection_scale < 0.0)
     bad("projection_scale", "must be a finite number >= 0 (0: no projection)");
 
@@ -207,6 +214,7 @@ ControllerConfig parseImpl(const std::string& text, const Model& model, int N, c
                                    "saturate",
                                    "torque_rate_limit",
                                    "qd_bound",
+                                   "qd_noise",
                                    "projection_scale"};
   std::set<std::string> seen;
   for (const auto& kv : root) {
@@ -252,6 +260,7 @@ ControllerConfig parseImpl(const std::string& text, const Model& model, int N, c
   if (root["W0"]) c.W0 = perJoint(root["W0"], N, src, "W0");
   if (root["torque_rate_limit"]) c.torque_rate_limit = perJoint(root["torque_rate_limit"], n, src, "torque_rate_limit");
   if (root["qd_bound"]) c.qd_bound = perJoint(root["qd_bound"], n, src, "qd_bound");
+  if (root["qd_noise"]) c.qd_noise = perJoint(root["qd_noise"], n, src, "qd_noise");
   if (const YAML::Node sat = root["saturate"]) {
     if (!sat.IsScalar() || (sat.Scalar() != "true" && sat.Scalar() != "false"))
       throw LoadError(src + ": saturate: expected true or false");

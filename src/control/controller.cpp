@@ -119,6 +119,12 @@ AdaptiveController::AdaptiveController(const Model& model, const ControllerConfi
     filt_ = std::make_unique<AccelerationFreeFilteredRegressor>(model_, bp_, cfg_.alpha, cfg_.dt);
   if (cfg_.filter_order == 2)
     filt_ = std::make_unique<SecondOrderFilteredRegressor>(std::move(filt_), model_, bp_, cfg_.alpha, cfg_.dt);
+  if (usesMemory() && cfg_.qd_noise.size() == n_ && cfg_.qd_noise.maxCoeff() > 0.0)
+    noise_ = std::make_unique<QdNoiseCompensation>(
+        model_, bp_, cfg_.qd_noise,
+        noiseChannelGains(cfg_.kind == ControllerKind::Clrc ? NoiseFilterKind::Ddf : NoiseFilterKind::AccelerationFree,
+                          cfg_.filter_order, cfg_.alpha, cfg_.lambda_d, cfg_.dt));
+  noise_in_filter_ = filt_->setNoiseCompensation(noise_.get());
   W_ = cfg_.W0;
   rhs_ = xi_ = tmpN_ = b_e_ = pending_b_ = W_next_ = gW_next_ = dW_ = VectorX::Zero(N_);
   Y_ = Y_next_ = MatrixX::Zero(n_, N_);
@@ -126,7 +132,7 @@ AdaptiveController::AdaptiveController(const Model& model, const ControllerConfi
   Ginv_ = 0.5 * (Ginv_ + Ginv_.transpose()).eval();
   gW_ = Ginv_ * W_;
   A_ = Ginv_;
-  factorNow();
+  plain_factored_ = factorNow();
   e_ = ed_ = es_ = es_next_ = qr_d_ = qr_dd_ = tau_ = tau_prev_ = eps_ = VectorX::Zero(n_);
   qd_bound_ = speedBoundOf(model_, cfg_);
   // Projection ball around the model's own parameters (docs/safeguards.md).
@@ -168,7 +174,7 @@ void AdaptiveController::reset() noexcept {
   projections_ = 0;
   tau_prev_.setZero();
   A_ = Ginv_;
-  factorNow();
+  plain_factored_ = factorNow();
   factored_version_ = pending_version_ = failed_version_ = -1;
   factored_excited_ = false;
 }
@@ -261,10 +267,18 @@ bool AdaptiveController::adapt(const Measurement& meas, const Eigen::Ref<const V
     rhs_ += T * tmpN_;
     if (!rhs_.allFinite()) return false;
   }
-  const bool selected = usesMemory() && memory_.push(phiF, tauF, meas.qd.norm() >= cfg_.accept_min_speed);
+  const bool accept = meas.qd.norm() >= cfg_.accept_min_speed;
+  // With the q̇-noise compensation each sample brings its bias correction Z (C += T(Φ_fᵀΦ_f − ZᵀZ)).
+  if (noise_ && !noise_in_filter_) noise_->evaluate(meas.q, memory_.pushes());  // else prepare() did
+  const bool selected = usesMemory() && (noise_ ? memory_.push(phiF, tauF, accept, &noise_->lastRows())
+                                                : memory_.push(phiF, tauF, accept));
+  // PD guard: a compensated Θ_k can be indefinite, so before IE (no certified Θ_e) the law uses no window data.
+  const bool guarded = noise_ && !memory_.excited();
 
   if (cfg_.explicit_update) {
-    if (usesMemory()) {
+    if (guarded) {
+      xi_.setZero();
+    } else if (usesMemory()) {
       memory_.xi(W_, xi_);
     } else if (cfg_.kind == ControllerKind::Carc) {
       eps_ = tauF;
@@ -282,7 +296,13 @@ bool AdaptiveController::adapt(const Measurement& meas, const Eigen::Ref<const V
     bool refactor = false;
     if (usesMemory()) {
       const bool ex = memory_.excited();
-      if (!ex) {  // before IE: ξ = N_k − Θ_k Ŵ, a new matrix every step
+      if (guarded) {  // before IE with the compensation: Γ⁻¹ alone (the Slotine–Li step), factored once
+        if (!plain_factored_) {
+          A_ = Ginv_;
+          refactor = true;
+        }
+        factored_excited_ = false;
+      } else if (!ex) {  // before IE: ξ = N_k − Θ_k Ŵ, a new matrix every step
         A_ = Ginv_;
         A_.noalias() += (T * kappa) * memory_.theta();
         b = &memory_.n();
@@ -334,7 +354,12 @@ bool AdaptiveController::adapt(const Measurement& meas, const Eigen::Ref<const V
         A_.selfadjointView<Eigen::Lower>().rankUpdate(phiF.transpose(), T * kappa);
       refactor = true;
     }
-    if (refactor && !factorNow()) return false;
+    if (refactor && !factorNow()) {
+      plain_factored_ = false;
+      return false;
+    }
+    if (refactor) plain_factored_ = guarded;
+    else if (usesMemory() && !guarded) plain_factored_ = false;  // a staged factor may have been adopted
     W_next_ = rhs_;
     if (b) W_next_ += (T * kappa) * *b;
     active_.solveInPlace(W_next_);

@@ -69,6 +69,9 @@ void IdentificationOptions::check() const {
           "smoothing: need an odd window > order >= 1");
   require(idim_decimation >= 1, "idim_decimation: must be >= 1");
   require(finitePositive(max_gap), "max_gap: must be positive and finite");
+  for (Eigen::Index j = 0; j < qd_noise.size(); ++j)
+    require(std::isfinite(qd_noise[j]) && qd_noise[j] >= 0.0 && qd_noise[j] <= 1e3,
+            "qd_noise[" + std::to_string(j) + "]: must be a finite number in [0, 1e3]");
 }
 
 LogSplit splitLog(const JointLog& log, const IdentificationOptions& o) {
@@ -132,6 +135,18 @@ void filteredLeastSquares(const Model& model, const BaseParameters& bp, const Jo
   if (o.filter_order == 2)
     f = std::make_unique<SecondOrderFilteredRegressor>(std::move(f), model, bp, o.alpha, nominal);
   const int n = model.dof();
+  std::unique_ptr<QdNoiseCompensation> noise;  // at the nominal step: the log's jitter is a small change of the gains
+  if (o.qd_noise.size() != 0) {
+    if (o.qd_noise.size() != n)
+      throw std::invalid_argument("qd_noise: expected " + std::to_string(n) + " entries, got " +
+                                  std::to_string(o.qd_noise.size()));
+    if (o.qd_noise.maxCoeff() > 0.0)
+      noise = std::make_unique<QdNoiseCompensation>(
+          model, bp, o.qd_noise,
+          noiseChannelGains(method == IdentificationMethod::Af ? NoiseFilterKind::AccelerationFree : NoiseFilterKind::Ddf,
+                            o.filter_order, o.alpha, o.lambda_d, nominal));
+  }
+  const bool in_filter = f->setNoiseCompensation(noise.get());
   VectorX q(n), qd(n), tau(n);
   used = 0;
   for (int k = 0; k < log.samples(); ++k) {
@@ -140,9 +155,11 @@ void filteredLeastSquares(const Model& model, const BaseParameters& bp, const Jo
     const double step = k > 0 ? log.t[k] - log.t[k - 1] : nominal;
     heldTorque(log.tau, k, o.tau_hold, tau);
     f->update(q, qd, tau, step);
+    if (noise && !in_filter) noise->evaluate(q, k);
     if (k == 0 || !range.contains(log.t[k])) continue;
     // Θ += Δt Φ_fᵀΦ_f (lower triangle), N += Δt Φ_fᵀτ_f: the time integral over irregular samples.
     Theta.selfadjointView<Eigen::Lower>().rankUpdate(f->phiF().transpose(), step);
+    if (noise) Theta.selfadjointView<Eigen::Lower>().rankUpdate(noise->lastRows().transpose(), -step);
     Nv.noalias() += step * (f->phiF().transpose() * f->tauF());
     ++used;
   }

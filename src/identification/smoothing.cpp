@@ -81,4 +81,24 @@ UniformLog smoothJointLog(const JointLog& log, double dt, int window, int order)
   return u;
 }
 
+VectorX estimateQdNoise(const JointLog& log) {
+  const int K = log.samples(), n = log.dof();
+  if (K < 3) throw std::invalid_argument("estimateQdNoise: needs at least 3 samples, got " + std::to_string(K));
+  VectorX sigma(n), d(K - 2);
+  for (int j = 0; j < n; ++j) {
+    for (int k = 1; k + 1 < K; ++k) {
+      // h2 x_k-1 − (h1 + h2) x_k + h1 x_k+1 vanishes on any straight line; divided by its noise gain it has
+      // variance σ² (uniform steps: (x_k+1 − 2x_k + x_k-1)/√6).
+      const double h1 = log.t[k] - log.t[k - 1], h2 = log.t[k + 1] - log.t[k];
+      const double c = h2 * log.qd(k - 1, j) - (h1 + h2) * log.qd(k, j) + h1 * log.qd(k + 1, j);
+      d[k - 1] = std::abs(c) / std::sqrt(h1 * h1 + h2 * h2 + (h1 + h2) * (h1 + h2));
+    }
+    auto mid = d.begin() + (K - 2) / 2;
+    std::nth_element(d.begin(), mid, d.end());
+    sigma[j] = 1.4826 * *mid;  // the MAD of a Gaussian is 0.6745 σ
+  }
+  return sigma;
+}
+
 }  // namespace rclrc
+

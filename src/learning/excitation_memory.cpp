@@ -275,7 +275,7 @@ void ExcitationMemory::closeBlock() noexcept {
 }
 
 bool ExcitationMemory::push(const Eigen::Ref<const MatrixX>& Phi_f, const Eigen::Ref<const VectorX>& tau_f,
-                            bool accept) noexcept {
+                            bool accept, const MatrixX* Z) noexcept {
   assert(Phi_f.rows() == n_ && Phi_f.cols() == N_ && tau_f.size() == n_);
   if (fill_ == opt_.block_steps) closeBlock();
   // Current block: C += T Φ_fᵀ Φ_f (lower triangle), c += T Φ_fᵀ τ_f (eq. (7), rectangle rule).
@@ -284,6 +284,14 @@ bool ExcitationMemory::push(const Eigen::Ref<const MatrixX>& Phi_f, const Eigen:
                            static_cast<int>(C_.outerStride()));
   else
     C_.selfadjointView<Eigen::Lower>().rankUpdate(Phi_f.transpose(), opt_.dt);
+  if (Z) {  // the bias correction: C −= T ZᵀZ (lower triangle)
+    assert(Z->cols() == N_ && Z->rows() <= kernels::kMaxRows);
+    if (kernels::syrkLowerApplies(static_cast<int>(Z->rows()), N_))
+      kernels::syrkLowerAvx2(N_, static_cast<int>(Z->rows()), -opt_.dt, Z->data(), static_cast<int>(Z->outerStride()),
+                             C_.data(), static_cast<int>(C_.outerStride()));
+    else
+      C_.selfadjointView<Eigen::Lower>().rankUpdate(Z->transpose(), -opt_.dt);
+  }
   c_.noalias() += opt_.dt * (Phi_f.transpose() * tau_f);
   ++fill_;
   ++pushes_;

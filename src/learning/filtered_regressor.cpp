@@ -46,6 +46,10 @@ void AccelerationFreeFilteredRegressor::prepare(const Eigen::Ref<const VectorX>&
   selectColumns(bp_, rd_.Y2, P2_);
   selectColumns(bp_, rd_.YG, PG_);
   Pfr_ = frictionRegressor(model_, rd_, qd);
+  if (noise_) {  // q̇ noise: E[Φ2(q, q̇ + ν)] = Φ2(q, q̇) + Σ σ_j² Φ2(q, e_j) (noise_compensation.hpp)
+    noise_->evaluate(q, samples_);
+    P2_ -= noise_->phi2Mean();
+  }
   if (!initialized_) {
     X_next_ = -ad * P1_;  // carries the −w(t) Φ1(0) term (E1/E2)
     Xfr_next_.setZero();
@@ -72,7 +76,13 @@ void AccelerationFreeFilteredRegressor::commit() noexcept {
   P2_prev_.swap(P2_);
   PG_prev_.swap(PG_);
   Pfr_prev_.swap(Pfr_);
+  ++samples_;
   commitBase();
+}
+
+void AccelerationFreeFilteredRegressor::reset() noexcept {
+  samples_ = 0;
+  initialized_ = false;
 }
 
 DdfFilteredRegressor::DdfFilteredRegressor(const Model& model, const BaseParameters& bp, double alpha,

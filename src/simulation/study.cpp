@@ -85,7 +85,7 @@ void runOne(const Model& plant, const Model& plant_after, const Model& ctrl_mode
   so.substeps = cfg.substeps;
   so.noise_q = cfg.noise_q;
   so.noise_qd = cfg.noise_qd;
-  so.seed = cfg.seed;
+  so.seed = cfg.noise_seed >= 0 ? static_cast<unsigned>(cfg.noise_seed) : cfg.seed;
   auto makePlant = [&](const Model& model) -> std::unique_ptr<Plant> {
     if (cfg.plant == "mujoco") return std::make_unique<MujocoPlant>(model, so);
     return std::make_unique<Simulator>(model, so);
@@ -93,7 +93,7 @@ void runOne(const Model& plant, const Model& plant_after, const Model& ctrl_mode
   const bool payload = traj.payload;
   std::unique_ptr<Plant> sim_ptr = makePlant(plant), sim_after;
   if (payload) {
-    so.seed = cfg.seed + 1;  // the payload plant's own noise stream (it continues the state, not the noise)
+    so.seed += 1;  // the payload plant's own noise stream (it continues the state, not the noise)
     sim_after = makePlant(plant_after);
   }
   Plant* simp = sim_ptr.get();
@@ -318,6 +318,8 @@ void validateStudyConfig(const StudyConfig& cfg) {
     bad("--noise-q", "must be a finite number >= 0, got " + g(cfg.noise_q));
   if (!(cfg.noise_qd >= 0.0) || !std::isfinite(cfg.noise_qd))
     bad("--noise-qd", "must be a finite number >= 0, got " + g(cfg.noise_qd));
+  if (cfg.noise_seed < -1 || cfg.noise_seed > 4294967295LL)
+    bad("--noise-seed", "must be in [0, 4294967295], got " + std::to_string(cfg.noise_seed));
   if (cfg.substeps < 1 || cfg.substeps > 1000)
     bad("--substeps", "must be in [1, 1000], got " + std::to_string(cfg.substeps));
   if (cfg.candidates < 1 || cfg.candidates > 100000)

@@ -63,6 +63,13 @@ struct ControllerConfig {
   /// excitation memory for τ_d seconds. [rad/s or m/s] (n); empty: 10 × the model's velocity limit (100 where
   /// the model has none).
   VectorX qd_bound;
+  /// q̇ measurement noise: standard deviation σ_j of white noise on the measured q̇_j [rad/s or m/s] (n), for the
+  /// errors-in-variables compensation of Θ (QdNoiseCompensation; README Robustness): each sample adds
+  /// T (Φ_fᵀΦ_f − B), B the noise's expected part. Empty or all zero: off (the default). Used by rclrc and clrc
+  /// (the excitation memory); with it on, the law uses no window data before the first selection (the PD guard:
+  /// only a certified positive-definite Θ_e enters the law). Estimate σ at rest or from the second difference of
+  /// q̇ (README).
+  VectorX qd_noise;
   /// Parameter projection (robust-adaptive safeguard, docs/safeguards.md): after every update Ŵ is projected,
   /// in the Γ⁻¹ metric, onto the ball ‖Ŵ − W_nom‖_Γ⁻¹ ≤ projection_scale · ‖W_nom‖_Γ⁻¹ around the controller's
   /// own model parameters W_nom. Projection in that metric never increases ½W̃ᵀΓ⁻¹W̃ when the true parameters

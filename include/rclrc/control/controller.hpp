@@ -32,6 +32,7 @@
 #include "rclrc/dynamics/data.hpp"
 #include "rclrc/learning/excitation_memory.hpp"
 #include "rclrc/learning/filtered_regressor.hpp"
+#include "rclrc/learning/noise_compensation.hpp"
 
 namespace rclrc {
 
@@ -122,6 +123,8 @@ class AdaptiveController final : public Controller {
   std::int64_t projections() const noexcept { return projections_; }
   /// The measured-speed bound in use (n): ControllerConfig::qd_bound or its default.
   const VectorX& speedBound() const noexcept { return qd_bound_; }
+  /// The q̇-noise compensation in use (ControllerConfig::qd_noise), nullptr when off.
+  const QdNoiseCompensation* noiseCompensation() const noexcept { return noise_.get(); }
 
  private:
   bool usesMemory() const noexcept {
@@ -134,6 +137,9 @@ class AdaptiveController final : public Controller {
   RegressorData rd_;
   std::unique_ptr<FilteredRegressorBase> filt_;
   ExcitationMemory memory_;
+  std::unique_ptr<QdNoiseCompensation> noise_;  // ControllerConfig::qd_noise (nullptr: off)
+  bool plain_factored_ = false;                 // active_ holds the factor of Γ⁻¹ alone (the PD guard)
+  bool noise_in_filter_ = false;                // the filter evaluates noise_ (and corrects Φ2's mean)
   bool factorNow() noexcept;           // active_ ← Cholesky of A_, in full; false if it failed
   // Filters, memory and law for one sample; tmpN_ holds the tracking term T-less (Φᵀ e_s, or 0). Returns
   // false (nothing committed but what the header says) if a computed quantity is not finite.

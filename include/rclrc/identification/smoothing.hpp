@@ -38,4 +38,15 @@ UniformLog smoothJointLog(const JointLog& log, double dt, int window, int order)
 /// Linear interpolation of the log's q, q̇ and τ onto t_0 + i·dt, no smoothing (q̈ left empty).
 UniformLog resampleJointLog(const JointLog& log, double dt);
 
+/// Standard deviation of white q̇ measurement noise per joint (n), for ControllerConfig::qd_noise: the second
+/// difference of consecutive samples, d_k = (h2 q̇_k−1 − (h1+h2) q̇_k + h1 q̇_k+1) / √(h1² + h2² + (h1+h2)²) with
+/// the steps h1, h2 around sample k (on uniform steps (q̇_k+1 − 2q̇_k + q̇_k−1)/√6), vanishes on straight lines at
+/// any spacing and has variance σ² for white noise, plus the signal's ~Δt²·q⃛ (1e-5 rad/s for q⃛ = 10 rad/s³ at
+/// 1 kHz: negligible against noise of 1e-3); the median of |d_k| makes it robust to the few samples around gaps
+/// and steps, σ̂ = 1.4826 median|d_k|. Coloured noise
+/// (low-passed by the drive) has less power at the Nyquist rate than white noise of its variance, so σ̂ is then an
+/// underestimate of its standard deviation but the right scale of its high-frequency part, which is what enters
+/// Φ_f's unfiltered α_d Φ1 channel. Throws std::invalid_argument for fewer than 3 samples.
+VectorX estimateQdNoise(const JointLog& log);
+
 }  // namespace rclrc

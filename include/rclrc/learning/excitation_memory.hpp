@@ -161,7 +161,14 @@ class ExcitationMemory {
   /// controller passes false at low ‖q̇‖, NOTES §10); the window is updated regardless.
   /// Returns true iff Θ_e was replaced. Inputs are not checked (assert only): validate before calling.
   bool push(const Eigen::Ref<const MatrixX>& Phi_f, const Eigen::Ref<const VectorX>& tau_f,
-            bool accept = true) noexcept;
+            bool accept = true) noexcept {
+    return push(Phi_f, tau_f, accept, nullptr);
+  }
+  /// The same with a bias correction (QdNoiseCompensation): the sample adds T (Φ_fᵀΦ_f − ZᵀZ) to Θ, Z having
+  /// N columns and at most kernels::kMaxRows rows (nullptr: none, as above). Θ_k may then be indefinite; a
+  /// selection still needs λ_min(Θ_k) > σ_e ≥ 0, certified by a Cholesky, so Θ_e is positive definite.
+  bool push(const Eigen::Ref<const MatrixX>& Phi_f, const Eigen::Ref<const VectorX>& tau_f, bool accept,
+            const MatrixX* Z) noexcept;
 
   /// out = ξ = N_e - Θ_e Ŵ if excited(), else N_k - Θ_k Ŵ (eq. (9)); out has size N.
   void xi(const Eigen::Ref<const VectorX>& W_hat, Eigen::Ref<VectorX> out) const noexcept;

@@ -19,6 +19,7 @@
 #include <memory>
 
 #include "rclrc/learning/filters.hpp"
+#include "rclrc/learning/noise_compensation.hpp"
 #include "rclrc/regressors/base_parameters.hpp"
 #include "rclrc/regressors/regressors.hpp"
 
@@ -53,6 +54,13 @@ class FilteredRegressorBase {
   const VectorX& candidateTauF() const noexcept { return tau_next_; }  ///< τ_f of the prepared sample
   bool initialized() const noexcept { return initialized_; }
   virtual void reset() noexcept { initialized_ = false; }
+  /// Hands the filter the q̇-noise compensation (nullptr: none; not owned, must outlive the filter). Returns true
+  /// if the filter evaluates it in prepare() (then c->lastRows() belongs to the prepared sample) and applies its
+  /// first-moment correction; false if it has no use for it (the caller evaluates it for the memory).
+  virtual bool setNoiseCompensation(QdNoiseCompensation* c) noexcept {
+    (void)c;
+    return false;
+  }
 
  protected:
   FilteredRegressorBase(const Model& model, const BaseParameters& bp, double alpha, double dt);
@@ -84,8 +92,17 @@ class AccelerationFreeFilteredRegressor final : public FilteredRegressorBase {
   void prepare(const Eigen::Ref<const VectorX>& q, const Eigen::Ref<const VectorX>& qd,
                const Eigen::Ref<const VectorX>& tau_prev, double step) noexcept override;
   void commit() noexcept override;
+  void reset() noexcept override;
+  /// Evaluates c at every prepared sample (its k: the samples committed since reset) and subtracts its Φ2 noise
+  /// mean from the Φ2 input.
+  bool setNoiseCompensation(QdNoiseCompensation* c) noexcept override {
+    noise_ = c;
+    return c != nullptr;
+  }
 
  private:
+  QdNoiseCompensation* noise_ = nullptr;
+  std::int64_t samples_ = 0;          // committed since reset (the compensation's k)
   MatrixX X_, Xfr_;                   // filter states (n × m, n × 3n)
   MatrixX X_next_, Xfr_next_;         // their values after the prepared sample
   double a_next_ = 0.0;
@@ -125,6 +142,7 @@ class SecondOrderFilteredRegressor final : public FilteredRegressorBase {
                const Eigen::Ref<const VectorX>& tau_prev, double step) noexcept override;
   void commit() noexcept override;
   void reset() noexcept override;
+  bool setNoiseCompensation(QdNoiseCompensation* c) noexcept override { return first_->setNoiseCompensation(c); }
   const FilteredRegressorBase& firstStage() const noexcept { return *first_; }
 
  private:

@@ -21,6 +21,7 @@ struct StudyConfig {
   int substeps = 10;               ///< RK4 sub-steps per 1 ms period, in [1, 1000]
   double noise_q = 0.0, noise_qd = 0.0;  ///< std dev of the measurement noise, finite, >= 0
   unsigned seed = 1;               ///< excitation design and noise seed
+  long long noise_seed = -1;       ///< the measurement noise's own seed, in [0, 2³²) (-1: seed)
   int candidates = 200;            ///< Task 1 candidates, in [1, 100000]
   int csv_decimation = 10;         ///< one CSV row every this many control steps, >= 1
   std::string config_path;         ///< optional controller YAML (over the paper's defaults)
