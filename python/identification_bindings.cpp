@@ -8,6 +8,7 @@
 #include <utility>
 
 #include "rclrc/identification/identify.hpp"
+#include "rclrc/identification/smoothing.hpp"
 
 namespace py = pybind11;
 
@@ -34,7 +35,7 @@ std::pair<double, double> checkedRange(const py::object& r, const char* name) {
 
 py::dict identify(py::handle robot, const py::object& log_arg, const std::string& method, double alpha,
                   const py::object& train, const py::object& validate, double skip, double ridge,
-                  const std::string& tau_hold, const py::object& coulomb_smoothing) {
+                  const std::string& tau_hold, const py::object& coulomb_smoothing, const py::object& qd_noise) {
   rclrc::Model model = g_model_of(robot);
   rclrc::JointLog log =
       py::isinstance<py::str>(log_arg) ? loadLog(log_arg.cast<std::string>()) : log_arg.cast<rclrc::JointLog>();
@@ -51,6 +52,19 @@ py::dict identify(py::handle robot, const py::object& log_arg, const std::string
     const auto tr = checkedRange(train, "train"), va = checkedRange(validate, "validate");
     o.train[0] = tr.first, o.train[1] = tr.second, o.validate[0] = va.first, o.validate[1] = va.second;
     o.tau_hold = rclrc::torqueHoldFromString(tau_hold);
+    if (py::isinstance<py::str>(qd_noise)) {  // "auto": the log's own estimate
+      if (qd_noise.cast<std::string>() != "auto") throw std::invalid_argument("qd_noise: expected 'auto', a number or n numbers");
+      o.qd_noise = rclrc::estimateQdNoise(log);
+    } else if (!qd_noise.is_none()) {
+      try {
+        o.qd_noise = py::isinstance<py::float_>(qd_noise) || py::isinstance<py::int_>(qd_noise)
+                         ? rclrc::VectorX::Constant(model.dof(), qd_noise.cast<double>())
+                         : qd_noise.cast<rclrc::VectorX>();
+      } catch (const py::cast_error&) {
+        throw std::invalid_argument("qd_noise: expected 'auto', a number or n numbers");
+      }
+    }
+    o.check();
     const auto kind = rclrc::identificationMethodFromString(method);
     const rclrc::BaseParameters bp = rclrc::computeBaseParameters(model);
     const int n = model.dof();
@@ -104,10 +118,14 @@ void bindIdentification(py::module_& m, const rclrc::Model& (*model_of)(py::hand
   m.def("identify", &identify, py::arg("robot"), py::arg("log"), py::arg("method") = "af", py::arg("alpha") = 50.0,
         py::arg("train") = py::make_tuple(0.0, 0.7), py::arg("validate") = py::make_tuple(0.7, 1.0),
         py::arg("skip") = 2.0, py::arg("ridge") = 0.0, py::arg("tau_hold") = "trapezoid",
-        py::arg("coulomb_smoothing") = py::none(),
+        py::arg("coulomb_smoothing") = py::none(), py::arg("qd_noise") = py::none(),
         "Batch identification of `robot` from `log` (a path or an rclrc.Log) by 'af', 'ddf' or 'idim', scored on\n"
         "the validation range as `rclrc identify` scores. Returns a dict: estimate (N), names (N: base\n"
         "parameters, then fv1.., fc1.., fo1..), validation_rel_rms, validation_rms (n),\n"
         "prior_validation_rel_rms (the robot's own parameters), train_lambda_min, train_condition, train_s,\n"
-        "validate_s. Raises ValueError for bad arguments or logs.");
+        "validate_s. qd_noise: compensate Theta for white qd noise (af, ddf): 'auto' (estimate_qd_noise(log)), a\n"
+        "number or n numbers [rad/s]. Raises ValueError for bad arguments or logs.");
+  m.def(
+      "estimate_qd_noise", [](const rclrc::JointLog& log) { return rclrc::estimateQdNoise(log); }, py::arg("log"),
+      "Standard deviation of white qd noise per joint (n) from the log's second differences (README Robustness).");
 }

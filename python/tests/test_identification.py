@@ -39,6 +39,14 @@ def test_load_log_and_identify_a_synthetic_log(tmp_path):
     assert r["prior_validation_rel_rms"] < 1e-2
     assert r["validation_rel_rms"] < 1e-2
     assert np.linalg.norm(r["estimate"][:bp.m] - truth[:bp.m]) / np.linalg.norm(truth[:bp.m]) < 1e-2
+    # The q-dot noise of a noise-free log is ~0; compensating for it ('auto') changes the estimate little.
+    assert np.all(rclrc.estimate_qd_noise(log) < 1e-5)
+    r3 = rclrc.identify(robot, log, method="af", alpha=50, coulomb_smoothing=0.01, qd_noise="auto")
+    assert abs(r3["validation_rel_rms"] - r["validation_rel_rms"]) < 1e-3
+    with pytest.raises(ValueError, match="qd_noise"):
+        rclrc.identify(robot, log, qd_noise="often")
+    with pytest.raises(ValueError, match="qd_noise"):
+        rclrc.identify(robot, log, qd_noise=-1.0)
     # A path works as well as a Log, and the ranges are reported in seconds.
     r2 = rclrc.identify(robot, path, method="idim", train=(0.0, 0.6), validate=(0.6, 1.0))
     assert r2["train_s"][0] == pytest.approx(2.0) and r2["validate_s"][0] == pytest.approx(2.0 + 0.6 * (t[-1] - 2.0))
