@@ -130,6 +130,10 @@ AdaptiveController::AdaptiveController(const Model& model, const ControllerConfi
   Y_ = Y_next_ = MatrixX::Zero(n_, N_);
   Ginv_ = cfg_.Gamma.llt().solve(MatrixX::Identity(N_, N_));
   Ginv_ = 0.5 * (Ginv_ + Ginv_.transpose()).eval();
+  // A diagonal Γ (the default, 0.2 I) makes Γ⁻¹W an O(N) product instead of an N × N mat-vec (issue #12); the
+  // same numbers, since the mat-vec adds only exact zeros to each G_ii W_i.
+  ginv_diagonal_ = (Ginv_ - MatrixX(Ginv_.diagonal().asDiagonal())).cwiseAbs().maxCoeff() == 0.0;
+  ginv_diag_ = Ginv_.diagonal();
   gW_ = Ginv_ * W_;
   A_ = Ginv_;
   plain_factored_ = factorNow();
@@ -162,7 +166,7 @@ void AdaptiveController::project(VectorX& W, VectorX& gW) noexcept {
   // The Γ⁻¹-metric projection onto a ball centred at W_nom is the radial one.
   W = W_nom_;
   W.noalias() += std::sqrt(R2_ / d2) * dW_;
-  gW.noalias() = Ginv_ * W;
+  applyGinv(W, gW);
   ++projections_;
 }
 
@@ -170,7 +174,7 @@ void AdaptiveController::reset() noexcept {
   filt_->reset();
   memory_.reset();
   W_ = cfg_.W0;
-  gW_.noalias() = Ginv_ * W_;
+  applyGinv(W_, gW_);
   projections_ = 0;
   tau_prev_.setZero();
   A_ = Ginv_;
@@ -365,7 +369,7 @@ bool AdaptiveController::adapt(const Measurement& meas, const Eigen::Ref<const V
     active_.solveInPlace(W_next_);
   }
   if (!W_next_.allFinite()) return false;
-  gW_next_.noalias() = Ginv_ * W_next_;  // the next step's Γ⁻¹Ŵ, and the projection's metric
+  applyGinv(W_next_, gW_next_);  // the next step's Γ⁻¹Ŵ, and the projection's metric
   if (!gW_next_.allFinite()) return false;
   project(W_next_, gW_next_);
   // Commit: the filters' prepared sample and the new estimate.

@@ -64,28 +64,75 @@ void syrkLowerAvx2(int N, int n, double alpha, const double* Phi, int ldp, doubl
 }
 
 void cholSolveAvx2(int N, const double* L, int ldl, double* b) noexcept {
-  // Forward, L y = b: y_j = b_j / L_jj, then b_i −= y_j L_ij for i > j (contiguous in column j).
-  for (int j = 0; j < N; ++j) {
-    const double* l = L + static_cast<long>(j) * ldl;
-    const double y = b[j] / l[j];
-    b[j] = y;
-    const __m256d vy = _mm256_set1_pd(-y);
-    int i = j + 1;
-    for (; i + 4 <= N; i += 4)
-      _mm256_storeu_pd(b + i, _mm256_fmadd_pd(vy, _mm256_loadu_pd(l + i), _mm256_loadu_pd(b + i)));
-    for (; i < N; ++i) b[i] = std::fma(-y, l[i], b[i]);
+  // Blocks of 4 columns: the short serial chain (a 4 × 4 triangle with the block's reciprocal diagonal, whose four
+  // divisions depend on L alone and overlap the chain) is separated from the long, independent vector work (a
+  // rank-4 update below the block going forward, four dot products sharing their loads of x going backward), so
+  // the solve makes N/4 passes over b instead of N and has no division on its dependency chain.
+  auto col = [L, ldl](int j) { return L + static_cast<long>(j) * ldl; };
+  // Forward, L y = b.
+  for (int j0 = 0; j0 < N; j0 += 4) {
+    const int jb = N - j0 < 4 ? N - j0 : 4;
+    double inv[4] = {1.0, 1.0, 1.0, 1.0}, y[4] = {0.0, 0.0, 0.0, 0.0};
+    for (int k = 0; k < jb; ++k) inv[k] = 1.0 / col(j0 + k)[j0 + k];
+    for (int k = 0; k < jb; ++k) {  // y_j = (b_j − Σ_{p<k} y_p L_{j, j0+p}) / L_jj
+      const int j = j0 + k;
+      double v = b[j];
+      for (int p = 0; p < k; ++p) v = std::fma(-y[p], col(j0 + p)[j], v);
+      y[k] = v * inv[k];
+      b[j] = y[k];
+    }
+    if (jb < 4) break;  // the last block: nothing below it
+    const double *l0 = col(j0), *l1 = col(j0 + 1), *l2 = col(j0 + 2), *l3 = col(j0 + 3);
+    const __m256d y0 = _mm256_set1_pd(-y[0]), y1 = _mm256_set1_pd(-y[1]), y2 = _mm256_set1_pd(-y[2]),
+                  y3 = _mm256_set1_pd(-y[3]);
+    int i = j0 + 4;
+    for (; i + 4 <= N; i += 4) {
+      __m256d a = _mm256_loadu_pd(b + i);
+      a = _mm256_fmadd_pd(y0, _mm256_loadu_pd(l0 + i), a);
+      a = _mm256_fmadd_pd(y1, _mm256_loadu_pd(l1 + i), a);
+      a = _mm256_fmadd_pd(y2, _mm256_loadu_pd(l2 + i), a);
+      a = _mm256_fmadd_pd(y3, _mm256_loadu_pd(l3 + i), a);
+      _mm256_storeu_pd(b + i, a);
+    }
+    for (; i < N; ++i)
+      b[i] = std::fma(-y[3], l3[i], std::fma(-y[2], l2[i], std::fma(-y[1], l1[i], std::fma(-y[0], l0[i], b[i]))));
   }
-  // Backward, Lᵀ x = y: x_j = (y_j − Σ_{i>j} L_ij x_i) / L_jj, for j = N−1 … 0.
-  for (int j = N - 1; j >= 0; --j) {
-    const double* l = L + static_cast<long>(j) * ldl;
-    __m256d acc = _mm256_setzero_pd();
-    int i = j + 1;
-    for (; i + 4 <= N; i += 4) acc = _mm256_fmadd_pd(_mm256_loadu_pd(l + i), _mm256_loadu_pd(b + i), acc);
-    alignas(32) double part[4];
-    _mm256_store_pd(part, acc);
-    double dot = (part[0] + part[1]) + (part[2] + part[3]);
-    for (; i < N; ++i) dot = std::fma(l[i], b[i], dot);
-    b[j] = (b[j] - dot) / l[j];
+  // Backward, Lᵀ x = y: x_j = (y_j − Σ_{i>j} L_ij x_i) / L_jj, blocks from the last one up.
+  for (int j0 = (N - 1) / 4 * 4; j0 >= 0; j0 -= 4) {
+    const int jb = N - j0 < 4 ? N - j0 : 4;
+    double inv[4] = {1.0, 1.0, 1.0, 1.0}, dot[4] = {0.0, 0.0, 0.0, 0.0};
+    for (int k = 0; k < jb; ++k) inv[k] = 1.0 / col(j0 + k)[j0 + k];
+    if (jb == 4) {  // Σ_{i ≥ j0+4} L_{i, j0+k} x_i for the four columns at once (one load of x each)
+      const double *l0 = col(j0), *l1 = col(j0 + 1), *l2 = col(j0 + 2), *l3 = col(j0 + 3);
+      __m256d a0 = _mm256_setzero_pd(), a1 = a0, a2 = a0, a3 = a0;
+      int i = j0 + 4;
+      for (; i + 4 <= N; i += 4) {
+        const __m256d x = _mm256_loadu_pd(b + i);
+        a0 = _mm256_fmadd_pd(_mm256_loadu_pd(l0 + i), x, a0);
+        a1 = _mm256_fmadd_pd(_mm256_loadu_pd(l1 + i), x, a1);
+        a2 = _mm256_fmadd_pd(_mm256_loadu_pd(l2 + i), x, a2);
+        a3 = _mm256_fmadd_pd(_mm256_loadu_pd(l3 + i), x, a3);
+      }
+      alignas(32) double part[4][4];
+      _mm256_store_pd(part[0], a0);
+      _mm256_store_pd(part[1], a1);
+      _mm256_store_pd(part[2], a2);
+      _mm256_store_pd(part[3], a3);
+      for (int k = 0; k < 4; ++k) dot[k] = (part[k][0] + part[k][1]) + (part[k][2] + part[k][3]);
+      for (; i < N; ++i) {
+        dot[0] = std::fma(l0[i], b[i], dot[0]);
+        dot[1] = std::fma(l1[i], b[i], dot[1]);
+        dot[2] = std::fma(l2[i], b[i], dot[2]);
+        dot[3] = std::fma(l3[i], b[i], dot[3]);
+      }
+    }
+    for (int k = jb - 1; k >= 0; --k) {  // the block's own triangle, bottom up
+      const int j = j0 + k;
+      const double* l = col(j);
+      double v = b[j] - dot[k];
+      for (int p = k + 1; p < jb; ++p) v = std::fma(-l[j0 + p], b[j0 + p], v);
+      b[j] = v * inv[k];
+    }
   }
 }
 

@@ -145,6 +145,12 @@ class AdaptiveController final : public Controller {
   // false (nothing committed but what the header says) if a computed quantity is not finite.
   bool adapt(const Measurement& meas, const Eigen::Ref<const VectorX>& tau_applied) noexcept;
   void project(VectorX& W, VectorX& gW) noexcept;  // onto the ball; gW = Γ⁻¹W kept consistent
+  void applyGinv(const VectorX& W, VectorX& out) const noexcept {  // out = Γ⁻¹W
+    if (ginv_diagonal_) out = ginv_diag_.cwiseProduct(W);
+    else out.noalias() = Ginv_ * W;
+  }
+  bool ginv_diagonal_ = false;
+  VectorX ginv_diag_;
   VectorX W_, W_next_, gW_, gW_next_, rhs_, xi_, tmpN_, b_e_;  // b_e_: N_e of the factored Θ_e; gW_ = Γ⁻¹Ŵ
   VectorX W_nom_, g_nom_, dW_, qd_bound_;  // projection center, Γ⁻¹W_nom, scratch; speed bound
   double R2_ = 0.0;
