@@ -51,6 +51,16 @@ void BM_ForwardDynamics(benchmark::State& state, const char* robot) {
   });
 }
 
+void BM_ForwardDynamicsAba(benchmark::State& state, const char* robot) {
+  const Model& model = benchModel(robot);
+  const States& s = benchStates(robot);
+  Data data(model);
+  runCycled(state, [&](int k) {
+    benchmark::DoNotOptimize(forwardDynamicsAba(model, data, s.q[k], s.qd[k], s.tau[k]).data());
+    benchmark::ClobberMemory();
+  });
+}
+
 void BM_KDL_RNE(benchmark::State& state, const char* robot) {
   const Model& model = benchModel(robot);
   const States& s = benchStates(robot);
@@ -129,6 +139,7 @@ void BM_MuJoCo_Inverse(benchmark::State& state, const char* robot) {
 BENCHMARK_CAPTURE(BM_RNEA, panda, "panda");
 BENCHMARK_CAPTURE(BM_MassMatrix, panda, "panda");
 BENCHMARK_CAPTURE(BM_ForwardDynamics, panda, "panda");
+BENCHMARK_CAPTURE(BM_ForwardDynamicsAba, panda, "panda");
 BENCHMARK_CAPTURE(BM_KDL_RNE, panda, "panda");
 BENCHMARK_CAPTURE(BM_KDL_MassMatrix, panda, "panda");
 BENCHMARK_CAPTURE(BM_MuJoCo_Inverse, panda, "panda");

@@ -4,6 +4,7 @@
 #include <Eigen/Eigenvalues>
 
 #include "rclrc/dynamics/dynamics.hpp"
+#include "rclrc/model/inertia.hpp"
 #include "test_helpers.hpp"
 
 using namespace rclrc;
@@ -66,6 +67,42 @@ TEST(DynamicsInvariants, MassMatrixSymmetricPositiveAndEqualsRneaColumns) {
       const VectorX qdd = randomVector(n, rng, 5.0);
       const VectorX tau = inverseDynamics(m, d, q, qd, qdd);
       EXPECT_LT(relErr(forwardDynamics(m, d, q, qd, tau), qdd), 1e-10) << m.name;
+      // The articulated-body algorithm: the same q̈ without M.
+      EXPECT_LT(relErr(forwardDynamicsAba(m, d, q, qd, tau), qdd), 1e-10) << m.name;
+    }
+  }
+}
+
+// The structured congruence Xᵀ I X equals the dense product for random transforms and inertias.
+TEST(Spatial, CongruenceEqualsTheDenseProduct) {
+  std::mt19937 rng(12);
+  for (int k = 0; k < 50; ++k) {
+    const Vec3 axis = randomVector(3, rng).normalized(), p = randomVector(3, rng, 0.5);
+    const Transform X = Transform::fromPose(rotAxis(axis, randomVector(1, rng, 3.0)[0]), p);
+    Vec10 W;
+    W << 2.0, 0.1, -0.2, 0.3, 0.5, 0.6, 0.7, 0.01, -0.02, 0.03;
+    const Mat6 I = spatialInertia(W + 0.1 * Vec10(randomVector(10, rng)).cwiseAbs());
+    const Mat6 dense = X.matrix().transpose() * I * X.matrix();
+    EXPECT_LT((X.congruence(I) - dense).cwiseAbs().maxCoeff(), 1e-13 * dense.cwiseAbs().maxCoeff());
+  }
+}
+
+// ABA against the CRBA + Cholesky forward dynamics on the arms with armature (iiwa), friction and prismatic
+// chains, at random states and torques.
+TEST(Dynamics, ArticulatedBodyEqualsCompositeRigidBody) {
+  std::vector<Model> ms = models();
+  for (const char* name : {"iiwa14", "gen3", "ur5e"}) ms.push_back(Model::fromName(name));
+  for (Model& m : ms) {
+    const int n = m.dof();
+    if (m.friction.viscous.size() == n) m.friction.viscous.setConstant(0.3);  // friction enters both alike
+    Data d(m), d2(m);
+    std::mt19937 rng(8);
+    for (int k = 0; k < 20; ++k) {
+      const VectorX q = randomVector(n, rng, 3.0), qd = randomVector(n, rng, 2.0), tau = randomVector(n, rng, 20.0);
+      const VectorX a = forwardDynamics(m, d, q, qd, tau);
+      const VectorX b = forwardDynamicsAba(m, d2, q, qd, tau);
+      // Compare in torque units, M(a − b): q̈ itself is ill-conditioned along M's light directions.
+      EXPECT_LT((d.M * (a - b)).norm(), 1e-11 * std::max(1.0, tau.norm())) << m.name;
     }
   }
 }

@@ -20,6 +20,12 @@ Data::Data(const Model& model)
       C(MatrixX::Zero(n, n)),
       M_llt(n),
       J(6, n),
+      IA(n, Mat6::Zero()),
+      pA(n, Vec6::Zero()),
+      U(n, Vec6::Zero()),
+      c(n, Vec6::Zero()),
+      D(VectorX::Zero(n)),
+      uu(VectorX::Zero(n)),
       tmp_n(VectorX::Zero(n)),
       unit_n(VectorX::Zero(n)) {
   for (int i = 0; i < n; ++i) S[i] = model.joints[i].motionAxis();

@@ -2,6 +2,8 @@
 
 #include <cassert>
 
+#include "rclrc/model/inertia.hpp"
+
 namespace rclrc {
 namespace {
 
@@ -155,6 +157,43 @@ const VectorX& forwardDynamics(const Model& model, Data& data, const VecIn& q, c
   data.qdd = tau - data.tau - frictionTorque(model, data, qd);
   data.M_llt.compute(data.M);
   data.M_llt.solveInPlace(data.qdd);
+  return data.qdd;
+}
+
+const VectorX& forwardDynamicsAba(const Model& model, Data& data, const VecIn& q, const VecIn& qd,
+                                  const VecIn& tau) {
+  assert(q.size() == data.n && qd.size() == data.n && tau.size() == data.n);
+  const int n = data.n;
+  updateJointTransforms(model, data, q);
+  frictionTorque(model, data, qd);
+  // Pass 1 (base to tip): velocities, velocity-product accelerations c_i = v_i × s_i q̇_i, rigid-body inertias
+  // and bias forces v_i ×* I_i v_i.
+  for (int i = 0; i < n; ++i) {
+    const Vec6 vJ = qd[i] * data.S[i];
+    data.v[i] = i == 0 ? vJ : Vec6(data.X_up[i].apply(data.v[i - 1]) + vJ);
+    data.c[i] = crossMotion(data.v[i], vJ);
+    data.IA[i] = spatialInertia(model.joints[i].W);
+    data.pA[i] = crossForce(data.v[i], data.IA[i] * data.v[i]);
+  }
+  // Pass 2 (tip to base): articulated inertias and bias forces, each passed to the parent through the joint.
+  for (int i = n - 1; i >= 0; --i) {
+    data.U[i] = data.IA[i] * data.S[i];
+    data.D[i] = data.S[i].dot(data.U[i]) + (model.hasArmature() ? model.armature[i] : 0.0);
+    data.uu[i] = tau[i] - data.friction[i] - data.S[i].dot(data.pA[i]);
+    if (i == 0) break;
+    const Mat6 Ia = data.IA[i] - (data.U[i] / data.D[i]) * data.U[i].transpose();
+    const Vec6 pa = data.pA[i] + Ia * data.c[i] + (data.uu[i] / data.D[i]) * data.U[i];
+    data.IA[i - 1] += data.X_up[i].congruence(Ia);  // Xᵀ Ia X
+    data.pA[i - 1] += data.X_up[i].applyTranspose(pa);
+  }
+  // Pass 3 (base to tip): accelerations; the base "accelerates up" against gravity (NOTES E5).
+  Vec6 a = Vec6::Zero();
+  a.tail<3>() = -model.gravity;
+  for (int i = 0; i < n; ++i) {
+    const Vec6 ap = data.X_up[i].apply(a) + data.c[i];
+    data.qdd[i] = (data.uu[i] - data.U[i].dot(ap)) / data.D[i];
+    a = ap + data.qdd[i] * data.S[i];
+  }
   return data.qdd;
 }
 

@@ -28,6 +28,10 @@ struct Data {
   Eigen::LLT<MatrixX> M_llt;      ///< factor of M used by forwardDynamics
   Eigen::Matrix<double, 6, Eigen::Dynamic> J;  ///< flange geometric Jacobian (6 x n), [angular; linear], frame 0
   Vec6 Jdot_qd = Vec6::Zero();    ///< flange J̇ q̇, [angular; linear], frame 0
+  // Articulated-body algorithm (forwardDynamicsAba).
+  std::vector<Mat6> IA;           ///< articulated inertias (n)
+  std::vector<Vec6> pA, U, c;     ///< bias forces, IA s, velocity-product accelerations (n)
+  VectorX D, uu;                  ///< sᵀ IA s (+ armature), τ − F − sᵀ pA (n)
   VectorX tmp_n;                  ///< scratch (n)
   VectorX unit_n;                 ///< scratch for unit vectors e_j (n), used by coriolisMatrix
 };

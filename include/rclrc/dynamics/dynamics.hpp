@@ -37,6 +37,13 @@ const MatrixX& coriolisMatrix(const Model& model, Data& data, const VecIn& q, co
 const VectorX& forwardDynamics(const Model& model, Data& data, const VecIn& q, const VecIn& qd,
                                const VecIn& tau);
 
+/// The same q̈ by the articulated-body algorithm (Featherstone, RBDA §7.3) in O(n), without forming or factoring
+/// M: the plant's integrator calls it 40 times per control period (issue #12). Agrees with forwardDynamics to
+/// rounding (tests/test_dynamics.cpp); armature enters as I_a,j added to each joint's sᵀ IA s. Uses data.X_up,
+/// data.v and the ABA fields; not data.M.
+const VectorX& forwardDynamicsAba(const Model& model, Data& data, const VecIn& q, const VecIn& qd,
+                                  const VecIn& tau);
+
 /// Kinetic energy ½ q̇ᵀ M q̇ and potential energy -Σ m_i gᵀ p_com,i (for energy tests).
 double kineticEnergy(const Model& model, Data& data, const VecIn& q, const VecIn& qd);
 double potentialEnergy(const Model& model, Data& data, const VecIn& q);

@@ -101,6 +101,22 @@ struct Transform {
     X.bottomLeftCorner<3, 3>() = -E * skew(r);
     return X;
   }
+  /// Xᵀ I X for a symmetric spatial inertia I in B coordinates (the inertia seen from A), by blocks: with
+  /// X = diag(E, E) [1 0; −r× 1] and Eᵀ I E = [A B; Bᵀ C], P = Bᵀ − C r×, it is [A − B r× + r× P, Pᵀ; P, C]
+  /// (about 250 multiplications instead of 2 · 216 for the 6 × 6 products; symmetric by construction).
+  Mat6 congruence(const Mat6& I) const {
+    const Mat3 rx = skew(r);
+    const Mat3 A = E.transpose() * I.topLeftCorner<3, 3>() * E;
+    const Mat3 B = E.transpose() * I.topRightCorner<3, 3>() * E;
+    const Mat3 C = E.transpose() * I.bottomRightCorner<3, 3>() * E;
+    const Mat3 P = B.transpose() - C * rx;
+    Mat6 out;
+    out.topLeftCorner<3, 3>() = A - B * rx + rx * P;
+    out.topRightCorner<3, 3>() = P.transpose();
+    out.bottomLeftCorner<3, 3>() = P;
+    out.bottomRightCorner<3, 3>() = C;
+    return out;
+  }
 };
 
 /// Elementary rotations (coordinate transforms of a frame rotated by angle about an axis).
