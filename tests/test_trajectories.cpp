@@ -140,6 +140,21 @@ TEST(ExcitationDesign, RespectsLimitsKeepsTheBestAndIsDeterministic) {
   EXPECT_DOUBLE_EQ(d.score, seen[static_cast<std::size_t>(d.best_index)]);
   EXPECT_DOUBLE_EQ(minRmsVelocityScore(d.trajectory), d.score);
   EXPECT_DOUBLE_EQ(designExcitingTrajectory(m, o).score, d.score);
+  // Scored on three threads: the same choice, bit for bit (the scorer is called concurrently).
+  ExcitationOptions o3 = o;
+  o3.threads = 3;
+  const ExcitationDesign d3 = designExcitingTrajectory(m, o3);
+  EXPECT_EQ(d3.best_index, d.best_index);
+  EXPECT_EQ(d3.score, d.score);
+  VectorX qa(7), qda(7), qdda(7), qb(7), qdb(7), qddb(7);
+  for (double t : {0.0, 3.3, 17.0, 29.9}) {
+    d.trajectory.evaluate(t, qa, qda, qdda);
+    d3.trajectory.evaluate(t, qb, qdb, qddb);
+    EXPECT_EQ(qa, qb);
+    EXPECT_EQ(qdda, qddb);
+  }
+  o3.threads = 0;
+  EXPECT_THROW(designExcitingTrajectory(m, o3), std::invalid_argument);
   // Limits on a grid 5x finer than the design grid.
   const LimitUsage u = measureLimitUsage(m, asFunction(d.trajectory), 0.0, 30.0, 1e-3);
   std::printf("Task 1: max |qd|/qd_max %.4f, max |qdd|/qdd_max %.4f, min position margin %.4f\n",

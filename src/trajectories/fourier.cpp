@@ -6,7 +6,11 @@
 #include <random>
 #include <stdexcept>
 #include <string>
+#include <exception>
+#include <mutex>
+#include <thread>
 #include <utility>
+#include <vector>
 
 #include "rclrc/trajectories/common.hpp"
 
@@ -133,8 +137,9 @@ ExcitationDesign designExcitingTrajectory(const Model& model, const ExcitationOp
   std::mt19937_64 rng(o.seed);
   std::normal_distribution<double> N01(0.0, 1.0);
   std::uniform_real_distribution<double> U(-1.0, 1.0);
-  ExcitationDesign best;
-  best.score = -std::numeric_limits<double>::infinity();
+  if (o.threads < 1) throw std::invalid_argument("designExcitingTrajectory: need threads >= 1");
+  std::vector<FourierTrajectory> feasible_traj;  // drawn in order (one RNG stream), scored afterwards
+  std::vector<int> feasible_index;
   MatrixX a(n, H), b(n, H);
   VectorX c(n);
   for (int cand = 0; cand < o.candidates; ++cand) {
@@ -176,12 +181,46 @@ ExcitationDesign designExcitingTrajectory(const Model& model, const ExcitationOp
       cand_traj.scaleJoint(j, o.scale_safety * k_max);
     }
     if (!feasible) continue;
-    const double score = scorer(cand_traj);
-    if (score > best.score) {
-      best.trajectory = std::move(cand_traj);
-      best.score = score;
-      best.best_index = cand;
+    feasible_traj.push_back(std::move(cand_traj));
+    feasible_index.push_back(cand);
+  }
+  // Scores, on o.threads threads (candidate i on thread i mod threads); the best is the first maximum in draw
+  // order, whatever the thread count.
+  const int F = static_cast<int>(feasible_traj.size());
+  std::vector<double> score(static_cast<std::size_t>(F));
+  auto scoreEvery = [&](int first, int stride) {
+    for (int i = first; i < F; i += stride) score[static_cast<std::size_t>(i)] = scorer(feasible_traj[static_cast<std::size_t>(i)]);
+  };
+  const int T = std::max(1, std::min(o.threads, F));
+  if (T == 1) {
+    scoreEvery(0, 1);
+  } else {
+    std::vector<std::thread> pool;
+    std::exception_ptr error;
+    std::mutex error_mutex;
+    for (int t = 0; t < T; ++t)
+      pool.emplace_back([&, t] {
+        try {
+          scoreEvery(t, T);
+        } catch (...) {
+          const std::lock_guard<std::mutex> lock(error_mutex);
+          if (!error) error = std::current_exception();
+        }
+      });
+    for (auto& th : pool) th.join();
+    if (error) std::rethrow_exception(error);
+  }
+  ExcitationDesign best;
+  best.score = -std::numeric_limits<double>::infinity();
+  int best_i = -1;
+  for (int i = 0; i < F; ++i)
+    if (score[static_cast<std::size_t>(i)] > best.score) {
+      best.score = score[static_cast<std::size_t>(i)];
+      best_i = i;
     }
+  if (best_i >= 0) {
+    best.trajectory = std::move(feasible_traj[static_cast<std::size_t>(best_i)]);
+    best.best_index = feasible_index[static_cast<std::size_t>(best_i)];
   }
   if (best.best_index < 0)
     throw std::runtime_error("designExcitingTrajectory: model '" + model.name + "': none of the " +
