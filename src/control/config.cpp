@@ -11,6 +11,7 @@
 #include <tuple>
 #include <vector>
 
+#include "rclrc/learning/noise_compensation.hpp"
 #include "rclrc/model/loaders.hpp"
 #include "../yaml_document.hpp"
 
@@ -120,13 +121,7 @@ void ControllerConfig::validate(int n, int N) const {
     bad("W0", "expected " + std::to_string(N) + " entries, got " + std::to_string(W0.size()));
   if (!W0.allFinite()) bad("W0", "non-finite entry");
   if (qd_bound.size() != 0) vec(qd_bound, "qd_bound", n);
-  if (qd_noise.size() != 0) {
-    if (qd_noise.size() != n)
-      bad("qd_noise", "expected " + std::to_string(n) + " entries, got " + std::to_string(qd_noise.size()));
-    for (int i = 0; i < n; ++i)  // beyond 1e3 rad/s the noise is not a measurement of q̇
-      if (!std::isfinite(qd_noise[i]) || qd_noise[i] < 0.0 || qd_noise[i] > 1e3)
-        bad("qd_noise[" + std::to_string(i) + "]", "must be a finite number in [0, 1e3]");
-  }
+  if (qd_noise.size() != 0) checkQdNoise(qd_noise, n);
   if (!std::isfinite(projection_scale) || projection_scale < 0.0)
     bad("projection_scale", "must be a finite number >= 0 (0: no projection)");
 

@@ -4,7 +4,7 @@
 #include <string>
 
 #include "rclrc/dynamics/dynamics.hpp"
-#include "../learning/kernels.hpp"
+#include "../learning/rank_update.hpp"
 
 namespace rclrc {
 
@@ -119,11 +119,11 @@ AdaptiveController::AdaptiveController(const Model& model, const ControllerConfi
     filt_ = std::make_unique<AccelerationFreeFilteredRegressor>(model_, bp_, cfg_.alpha, cfg_.dt);
   if (cfg_.filter_order == 2)
     filt_ = std::make_unique<SecondOrderFilteredRegressor>(std::move(filt_), model_, bp_, cfg_.alpha, cfg_.dt);
-  if (usesMemory() && cfg_.qd_noise.size() == n_ && cfg_.qd_noise.maxCoeff() > 0.0)
-    noise_ = std::make_unique<QdNoiseCompensation>(
-        model_, bp_, cfg_.qd_noise,
-        noiseChannelGains(cfg_.kind == ControllerKind::Clrc ? NoiseFilterKind::Ddf : NoiseFilterKind::AccelerationFree,
-                          cfg_.filter_order, cfg_.alpha, cfg_.lambda_d, cfg_.dt));
+  if (usesMemory())
+    noise_ = makeQdNoiseCompensation(model_, bp_, cfg_.qd_noise,
+                                     cfg_.kind == ControllerKind::Clrc ? NoiseFilterKind::Ddf
+                                                                       : NoiseFilterKind::AccelerationFree,
+                                     cfg_.filter_order, cfg_.alpha, cfg_.lambda_d, cfg_.dt);
   noise_in_filter_ = filt_->setNoiseCompensation(noise_.get());
   W_ = cfg_.W0;
   rhs_ = xi_ = tmpN_ = b_e_ = pending_b_ = W_next_ = gW_next_ = dW_ = VectorX::Zero(N_);
@@ -274,8 +274,7 @@ bool AdaptiveController::adapt(const Measurement& meas, const Eigen::Ref<const V
   const bool accept = meas.qd.norm() >= cfg_.accept_min_speed;
   // With the q̇-noise compensation each sample brings its bias correction Z (C += T(Φ_fᵀΦ_f − ZᵀZ)).
   if (noise_ && !noise_in_filter_) noise_->evaluate(meas.q, memory_.pushes());  // else prepare() did
-  const bool selected = usesMemory() && (noise_ ? memory_.push(phiF, tauF, accept, &noise_->lastRows())
-                                                : memory_.push(phiF, tauF, accept));
+  const bool selected = usesMemory() && memory_.push(phiF, tauF, accept, noise_ ? &noise_->lastRows() : nullptr);
   // PD guard: a compensated Θ_k can be indefinite, so before IE (no certified Θ_e) the law uses no window data.
   const bool guarded = noise_ && !memory_.excited();
 
@@ -351,11 +350,7 @@ bool AdaptiveController::adapt(const Measurement& meas, const Eigen::Ref<const V
       xi_.noalias() = phiF.transpose() * tauF;
       b = &xi_;
       A_ = Ginv_;
-      if (kernels::syrkLowerApplies(n_, N_))
-        kernels::syrkLowerAvx2(N_, n_, T * kappa, phiF.data(), static_cast<int>(phiF.outerStride()), A_.data(),
-                               static_cast<int>(A_.outerStride()));
-      else
-        A_.selfadjointView<Eigen::Lower>().rankUpdate(phiF.transpose(), T * kappa);
+      kernels::rankUpdateLower(A_, phiF, T * kappa);
       refactor = true;
     }
     if (refactor && !factorNow()) {

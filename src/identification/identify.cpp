@@ -69,9 +69,7 @@ void IdentificationOptions::check() const {
           "smoothing: need an odd window > order >= 1");
   require(idim_decimation >= 1, "idim_decimation: must be >= 1");
   require(finitePositive(max_gap), "max_gap: must be positive and finite");
-  for (Eigen::Index j = 0; j < qd_noise.size(); ++j)
-    require(std::isfinite(qd_noise[j]) && qd_noise[j] >= 0.0 && qd_noise[j] <= 1e3,
-            "qd_noise[" + std::to_string(j) + "]: must be a finite number in [0, 1e3]");
+  checkQdNoise(qd_noise);  // the count is the model's, checked where the model is known
 }
 
 LogSplit splitLog(const JointLog& log, const IdentificationOptions& o) {
@@ -135,17 +133,11 @@ void filteredLeastSquares(const Model& model, const BaseParameters& bp, const Jo
   if (o.filter_order == 2)
     f = std::make_unique<SecondOrderFilteredRegressor>(std::move(f), model, bp, o.alpha, nominal);
   const int n = model.dof();
-  std::unique_ptr<QdNoiseCompensation> noise;  // at the nominal step: the log's jitter is a small change of the gains
-  if (o.qd_noise.size() != 0) {
-    if (o.qd_noise.size() != n)
-      throw std::invalid_argument("qd_noise: expected " + std::to_string(n) + " entries, got " +
-                                  std::to_string(o.qd_noise.size()));
-    if (o.qd_noise.maxCoeff() > 0.0)
-      noise = std::make_unique<QdNoiseCompensation>(
-          model, bp, o.qd_noise,
-          noiseChannelGains(method == IdentificationMethod::Af ? NoiseFilterKind::AccelerationFree : NoiseFilterKind::Ddf,
-                            o.filter_order, o.alpha, o.lambda_d, nominal));
-  }
+  // At the nominal step: the log's jitter is a small change of the gains.
+  const std::unique_ptr<QdNoiseCompensation> noise = makeQdNoiseCompensation(
+      model, bp, o.qd_noise,
+      method == IdentificationMethod::Af ? NoiseFilterKind::AccelerationFree : NoiseFilterKind::Ddf, o.filter_order,
+      o.alpha, o.lambda_d, nominal);
   const bool in_filter = f->setNoiseCompensation(noise.get());
   VectorX q(n), qd(n), tau(n);
   used = 0;

@@ -7,7 +7,7 @@
 #include <stdexcept>
 #include <string>
 
-#include "kernels.hpp"
+#include "rank_update.hpp"
 
 namespace rclrc {
 
@@ -278,19 +278,12 @@ bool ExcitationMemory::push(const Eigen::Ref<const MatrixX>& Phi_f, const Eigen:
                             bool accept, const MatrixX* Z) noexcept {
   assert(Phi_f.rows() == n_ && Phi_f.cols() == N_ && tau_f.size() == n_);
   if (fill_ == opt_.block_steps) closeBlock();
-  // Current block: C += T Φ_fᵀ Φ_f (lower triangle), c += T Φ_fᵀ τ_f (eq. (7), rectangle rule).
-  if (kernels::syrkLowerApplies(n_, N_))  // the step's largest kernel (issue #12)
-    kernels::syrkLowerAvx2(N_, n_, opt_.dt, Phi_f.data(), static_cast<int>(Phi_f.outerStride()), C_.data(),
-                           static_cast<int>(C_.outerStride()));
-  else
-    C_.selfadjointView<Eigen::Lower>().rankUpdate(Phi_f.transpose(), opt_.dt);
-  if (Z) {  // the bias correction: C −= T ZᵀZ (lower triangle)
+  // Current block: C += T Φ_fᵀ Φ_f (lower triangle), c += T Φ_fᵀ τ_f (eq. (7), rectangle rule); the step's
+  // largest kernel (issue #12). With a bias correction, C −= T ZᵀZ.
+  kernels::rankUpdateLower(C_, Phi_f, opt_.dt);
+  if (Z) {
     assert(Z->cols() == N_ && Z->rows() <= kernels::kMaxRows);
-    if (kernels::syrkLowerApplies(static_cast<int>(Z->rows()), N_))
-      kernels::syrkLowerAvx2(N_, static_cast<int>(Z->rows()), -opt_.dt, Z->data(), static_cast<int>(Z->outerStride()),
-                             C_.data(), static_cast<int>(C_.outerStride()));
-    else
-      C_.selfadjointView<Eigen::Lower>().rankUpdate(Z->transpose(), -opt_.dt);
+    kernels::rankUpdateLower(C_, *Z, -opt_.dt);
   }
   c_.noalias() += opt_.dt * (Phi_f.transpose() * tau_f);
   ++fill_;

@@ -58,6 +58,24 @@ NoiseChannelGains noiseChannelGains(NoiseFilterKind kind, int order, double alph
   return out;
 }
 
+void checkQdNoise(const VectorX& sigma, int n) {
+  if (n >= 0 && sigma.size() != n)
+    throw std::invalid_argument("qd_noise: expected " + std::to_string(n) + " entries, got " +
+                                std::to_string(sigma.size()));
+  for (Eigen::Index j = 0; j < sigma.size(); ++j)
+    if (!std::isfinite(sigma[j]) || sigma[j] < 0.0 || sigma[j] > 1e3)
+      throw std::invalid_argument("qd_noise[" + std::to_string(j) + "]: must be a finite number in [0, 1e3]");
+}
+
+std::unique_ptr<QdNoiseCompensation> makeQdNoiseCompensation(const Model& model, const BaseParameters& bp,
+                                                             const VectorX& sigma, NoiseFilterKind kind, int order,
+                                                             double alpha, double lambda_d, double dt) {
+  if (sigma.size() == 0) return nullptr;
+  checkQdNoise(sigma, model.dof());
+  if (!(sigma.maxCoeff() > 0.0)) return nullptr;
+  return std::make_unique<QdNoiseCompensation>(model, bp, sigma, noiseChannelGains(kind, order, alpha, lambda_d, dt));
+}
+
 QdNoiseCompensation::QdNoiseCompensation(const Model& model, const BaseParameters& bp, const VectorX& sigma,
                                          const NoiseChannelGains& gains)
     : model_(model),
@@ -72,12 +90,7 @@ QdNoiseCompensation::QdNoiseCompensation(const Model& model, const BaseParameter
       a_(MatrixX::Zero(model.dof(), bp.m)),
       Z_(MatrixX::Zero(model.dof() + 1, bp.m + 3 * model.dof())),
       D2_(MatrixX::Zero(model.dof(), bp.m)) {
-  if (sigma_.size() != n_)
-    throw std::invalid_argument("qd_noise: expected " + std::to_string(n_) + " entries, got " +
-                                std::to_string(sigma_.size()));
-  for (int j = 0; j < n_; ++j)
-    if (!std::isfinite(sigma_[j]) || sigma_[j] < 0.0)
-      throw std::invalid_argument("qd_noise[" + std::to_string(j) + "]: must be a finite number >= 0");
+  checkQdNoise(sigma_, n_);
   if (!(g_.s11 > 0.0) || !std::isfinite(g_.s11) || !std::isfinite(g_.s12) || !std::isfinite(g_.s22))
     throw std::invalid_argument("QdNoiseCompensation: channel gains must be finite with s11 > 0");
   r11_ = std::sqrt(g_.s11);

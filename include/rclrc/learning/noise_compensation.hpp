@@ -16,11 +16,12 @@
 // Coulomb columns' mean bias E[s(q̇ + ν)] ≠ s(q̇) (a nonlinearity, not a variance: its first-order correction
 // s − (σ²/2)s'' was measured and dropped, README Robustness), and, in closed loop, the
 // correlation of ν with the applied torque through the feedback (τ_f is a one-step-delayed L of τ, so the cross
-// sum Σ c1_i d_i is O(αT) smaller than s11; crossGain() gives it).
+// sum Σ c1_i d_i is O(αT) smaller than s11; gains().cross gives it).
 //
 // Cost: B_k is built for one joint per push, j = k mod n, weighted by n (unbiased; the sum over any n
 // consecutive pushes is the full B to the same order): one momentum regressor and an (n+1)-row rank update.
 #include <cstdint>
+#include <memory>
 
 #include "rclrc/regressors/base_parameters.hpp"
 #include "rclrc/regressors/regressors.hpp"
@@ -82,5 +83,15 @@ class QdNoiseCompensation {
   RegressorData rd_;
   MatrixX a_, Z_, D2_;
 };
+
+/// Checks q̇-noise standard deviations: n entries (n ≥ 0; n < 0 skips the count), each finite in [0, 1e3] rad/s
+/// (beyond, the noise is not a measurement of q̇). Throws std::invalid_argument "qd_noise...: reason".
+void checkQdNoise(const VectorX& sigma, int n = -1);
+
+/// The compensation for a filter (kind, order, α, λ_d, T), or nullptr when sigma is empty or all zero (off).
+/// Checks sigma (checkQdNoise with the model's joint count).
+std::unique_ptr<QdNoiseCompensation> makeQdNoiseCompensation(const Model& model, const BaseParameters& bp,
+                                                             const VectorX& sigma, NoiseFilterKind kind, int order,
+                                                             double alpha, double lambda_d, double dt);
 
 }  // namespace rclrc
