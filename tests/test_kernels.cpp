@@ -67,5 +67,50 @@ TEST(Kernels, CholSolveMatchesEigen) {
   }
 }
 
+
+TEST(Kernels, CholPanelKernelsMatchEigen) {
+  // The panel update and the solve below a diagonal block, against Eigen's block product and triangular solve,
+  // for panels at every position (first, middle, last and short), widths 1…kMaxPanel, leading dimension > N.
+  if (!kernels::avx2()) GTEST_SKIP() << "no AVX2 variant here (" << kernels::variant() << ")";
+  std::mt19937 rng(11);
+  int cases = 0;
+  for (int N : {1, 3, 4, 7, 8, 9, 13, 17, 33, 64, 65, 70})
+    for (int b : {1, 2, 3, 4, 5, 8, 16})
+      for (int j = 0; j < N; j += std::max(1, N / 3)) {
+        const int bb = std::min(b, N - j);
+        MatrixX big = randomMatrix(N + 3, N, rng);  // leading dimension N + 3
+        MatrixX L = big.topRows(N);
+        for (int c = j; c < j + bb; ++c) L(c, c) = big(c, c) = 2.0 + std::abs(L(c, c));  // a usable L_D
+        MatrixX ref = L;
+        ref.block(j, j, N - j, bb).noalias() -= L.block(j, 0, N - j, j) * L.block(j, 0, bb, j).transpose();
+        kernels::cholPanelUpdateAvx2(N, j, bb, big.data(), N + 3);
+        const double scale = 1.0 + L.cwiseAbs().maxCoeff() * L.cwiseAbs().maxCoeff() * (j + 1);
+        for (int c = 0; c < N; ++c)
+          for (int r = 0; r < N + 3; ++r) {
+            const bool inside = r >= j && r < N && c >= j && c < j + bb;
+            if (!inside) ASSERT_EQ(big(r, c), r < N ? L(r, c) : big(r, c)) << N << " " << j << " " << bb;
+            else ASSERT_NEAR(big(r, c), ref(r, c), 1e-15 * scale) << N << " " << j << " " << bb;
+          }
+        // The solve: rows below the block against its lower triangle.
+        const int below = N - j - bb;
+        if (below > 0) {
+          MatrixX X = big.topRows(N);
+          for (int c = j; c < j + bb; ++c) X(c, c) = big(c, c) = 2.0 + std::abs(X(c, c));
+          MatrixX refs = X;
+          refs.block(j, j, bb, bb).triangularView<Eigen::Lower>().transpose().solveInPlace<Eigen::OnTheRight>(
+              refs.block(j + bb, j, below, bb));
+          kernels::cholPanelSolveAvx2(N, j, bb, big.data(), N + 3);
+          for (int c = 0; c < N; ++c)
+            for (int r = 0; r < N; ++r) {
+              const bool inside = r >= j + bb && c >= j && c < j + bb;
+              if (!inside) ASSERT_EQ(big(r, c), X(r, c));
+              else ASSERT_NEAR(big(r, c), refs(r, c), 1e-13 * (1.0 + refs.cwiseAbs().maxCoeff())) << N << " " << j;
+            }
+        }
+        ++cases;
+      }
+  EXPECT_GT(cases, 150);
+}
+
 }  // namespace
 }  // namespace rclrc

@@ -29,6 +29,8 @@ const char* variant() noexcept {
 // Never called: avx2() is false.
 void syrkLowerAvx2(int, int, double, const double*, int, double*, int) noexcept {}
 void cholSolveAvx2(int, const double*, int, double*) noexcept {}
+void cholPanelUpdateAvx2(int, int, int, double*, int) noexcept {}
+void cholPanelSolveAvx2(int, int, int, double*, int) noexcept {}
 #endif
 
 }  // namespace rclrc::kernels

@@ -32,4 +32,17 @@ void syrkLowerAvx2(int N, int n, double alpha, const double* Phi, int ldp, doubl
 /// partial sums each, added in a fixed order). Deterministic. Only call when avx2() is true.
 void cholSolveAvx2(int N, const double* L, int ldl, double* b) noexcept;
 
+
+/// Widest panel the two Cholesky panel kernels take.
+constexpr int kMaxPanel = 16;
+
+/// The left-looking update of a Cholesky panel (StagedCholesky): L(r, c) −= Σ_{k<j} L(r, k) L(c, k) for rows
+/// j ≤ r < N and columns j ≤ c < j + b (the whole N − j by b block, the diagonal block's upper part included, as
+/// Eigen's block product does), each element one fused chain over k in order. L is column-major N × N with
+/// leading dimension ldl. b ≤ kMaxPanel. Only call when avx2() is true.
+void cholPanelUpdateAvx2(int N, int j, int b, double* L, int ldl) noexcept;
+/// The rows below a factored diagonal block: X L_Dᵀ = L(j+b:N, j:j+b) in place, L_D = L(j:j+b, j:j+b) lower
+/// triangular with a nonzero diagonal. b ≤ kMaxPanel. Only call when avx2() is true.
+void cholPanelSolveAvx2(int N, int j, int b, double* L, int ldl) noexcept;
+
 }  // namespace rclrc::kernels

@@ -136,4 +136,82 @@ void cholSolveAvx2(int N, const double* L, int ldl, double* b) noexcept {
   }
 }
 
+
+namespace {
+// Rows i … i + 4V − 1 of the panel columns c … c + CB − 1: L(r, c + t) −= Σ_{k<K} L(r, k) L(c + t, k), each
+// element one fused chain over k = 0…K−1 in that order; the loads of L(:, k) are shared by the CB columns.
+template <int CB, int V>
+inline void panelTile(int K, int c, int i, double* L, long ldl) noexcept {
+  __m256d acc[CB][V];
+  for (int t = 0; t < CB; ++t)
+    for (int v = 0; v < V; ++v) acc[t][v] = _mm256_loadu_pd(L + (c + t) * ldl + i + 4 * v);
+  for (int k = 0; k < K; ++k) {
+    const double* a = L + k * ldl;
+    __m256d av[V];
+    for (int v = 0; v < V; ++v) av[v] = _mm256_loadu_pd(a + i + 4 * v);
+    for (int t = 0; t < CB; ++t) {
+      const __m256d b = _mm256_broadcast_sd(a + c + t);
+      for (int v = 0; v < V; ++v) acc[t][v] = _mm256_fnmadd_pd(av[v], b, acc[t][v]);
+    }
+  }
+  for (int t = 0; t < CB; ++t)
+    for (int v = 0; v < V; ++v) _mm256_storeu_pd(L + (c + t) * ldl + i + 4 * v, acc[t][v]);
+}
+
+// The same for the last rows (fewer than 4), through masked lanes.
+template <int CB>
+inline void panelTail(int K, int c, int i, __m256i m, double* L, long ldl) noexcept {
+  __m256d acc[CB];
+  for (int t = 0; t < CB; ++t) acc[t] = _mm256_maskload_pd(L + (c + t) * ldl + i, m);
+  for (int k = 0; k < K; ++k) {
+    const double* a = L + k * ldl;
+    const __m256d av = _mm256_maskload_pd(a + i, m);
+    for (int t = 0; t < CB; ++t) acc[t] = _mm256_fnmadd_pd(av, _mm256_broadcast_sd(a + c + t), acc[t]);
+  }
+  for (int t = 0; t < CB; ++t) _mm256_maskstore_pd(L + (c + t) * ldl + i, m, acc[t]);
+}
+
+template <int CB>
+void panelColumns(int N, int j, int c, double* L, long ldl) noexcept {
+  int i = j;
+  for (; i + 8 <= N; i += 8) panelTile<CB, 2>(j, c, i, L, ldl);
+  for (; i + 4 <= N; i += 4) panelTile<CB, 1>(j, c, i, L, ldl);
+  if (i < N) panelTail<CB>(j, c, i, lanes(i, i, N), L, ldl);
+}
+}  // namespace
+
+void cholPanelUpdateAvx2(int N, int j, int b, double* L, int ldl) noexcept {
+  // Tiles of 8 rows × 4 columns (8 accumulators): per k two loads of L(:, k) and four broadcasts feed 8 FMAs.
+  for (int c = j; c < j + b; c += 4) {
+    switch (j + b - c) {
+      case 1: panelColumns<1>(N, j, c, L, ldl); break;
+      case 2: panelColumns<2>(N, j, c, L, ldl); break;
+      case 3: panelColumns<3>(N, j, c, L, ldl); break;
+      default: panelColumns<4>(N, j, c, L, ldl); break;
+    }
+  }
+}
+
+void cholPanelSolveAvx2(int N, int j, int b, double* L, int ldl) noexcept {
+  // X L_Dᵀ = A for the rows r ≥ j + b, four rows per vector: x_c = (a_c − Σ_{p<c} x_p L_D(c, p)) / L_D(c, c),
+  // the columns in order, the block's rows kept in registers.
+  const long ld = ldl;
+  const double* D = L + j * ld + j;  // L_D(c, p) = D[p * ld + c]
+  auto solveRows = [&](int r, __m256i m, bool full) {
+    __m256d x[kMaxPanel];
+    for (int c = 0; c < b; ++c) {
+      double* col = L + (j + c) * ld + r;
+      __m256d v = full ? _mm256_loadu_pd(col) : _mm256_maskload_pd(col, m);
+      for (int p = 0; p < c; ++p) v = _mm256_fnmadd_pd(x[p], _mm256_broadcast_sd(D + p * ld + c), v);
+      x[c] = _mm256_div_pd(v, _mm256_broadcast_sd(D + c * ld + c));
+      if (full) _mm256_storeu_pd(col, x[c]);
+      else _mm256_maskstore_pd(col, m, x[c]);
+    }
+  };
+  int r = j + b;
+  const __m256i all = _mm256_set1_epi64x(-1);
+  for (; r + 4 <= N; r += 4) solveRows(r, all, true);
+  if (r < N) solveRows(r, lanes(r, r, N), false);
+}
+
 }  // namespace rclrc::kernels

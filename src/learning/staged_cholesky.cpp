@@ -59,8 +59,15 @@ void StagedCholesky::start(const Eigen::Ref<const MatrixX>& A, double shift) noe
 bool StagedCholesky::factorPanel(int j, int b) noexcept {
   const int N = static_cast<int>(L_.rows());
   const int below = N - j - b;
-  if (j > 0)  // update from the panels already factored
-    L_.block(j, j, N - j, b).noalias() -= L_.block(j, 0, N - j, j) * L_.block(j, 0, b, j).transpose();
+  // Eigen's small block products and triangular solve were 15 % of a control step (issue #12): AVX2 kernels.
+  const bool simd = kernels::avx2() && b <= kernels::kMaxPanel;
+  const int ld = static_cast<int>(L_.outerStride());
+  if (j > 0) {  // update from the panels already factored
+    if (simd)
+      kernels::cholPanelUpdateAvx2(N, j, b, L_.data(), ld);
+    else
+      L_.block(j, j, N - j, b).noalias() -= L_.block(j, 0, N - j, j) * L_.block(j, 0, b, j).transpose();
+  }
   // Diagonal block, unblocked (lower).
   for (int c = j; c < j + b; ++c) {
     double d = L_(c, c);
@@ -75,7 +82,9 @@ bool StagedCholesky::factorPanel(int j, int b) noexcept {
     }
   }
   // Rows below: X L_Dᵀ = A_below.
-  if (below > 0)
+  if (below > 0 && simd)
+    kernels::cholPanelSolveAvx2(N, j, b, L_.data(), ld);
+  else if (below > 0)
     L_.block(j, j, b, b)
         .triangularView<Eigen::Lower>()
         .transpose()
