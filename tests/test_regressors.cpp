@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include "rclrc/dynamics/dynamics.hpp"
+#include "rclrc/regressors/base_parameters.hpp"
 #include "rclrc/regressors/regressors.hpp"
 #include "test_helpers.hpp"
 
@@ -64,5 +65,39 @@ TEST(Regressors, CoriolisTransposeRegressorIsMdotMinusC) {
     const VectorX expect = (Mp - Mm) / (2 * h) * qd - coriolisMatrix(m, d, q, qd) * qd;
     momentumRegressors(m, rd, q, qd);
     EXPECT_LT(relErr(VectorX(rd.Y2 * m.inertialParameters()), expect), 1e-6) << m.name;
+  }
+}
+
+TEST(Regressors, OnePassEqualsSeparateCallsBitForBit) {
+  // controlAndMomentumRegressors (the control step's single pass) against controlRegressor and
+  // baseMomentumRegressors called apart, on the chains, the arms and the armature chain; ζ ≠ q̇ and ζ = q̇.
+  // The outputs start as garbage: every entry must be written.
+  std::mt19937 rng(77);
+  for (const Model& m : models()) {
+    const int n = m.dof();
+    const BaseParameters bp = computeBaseParameters(m);
+    const int N = bp.m + 3 * n;
+    RegressorData rd1(m), rd2(m);
+    for (int trial = 0; trial < 3; ++trial) {
+      const VectorX q = randomVector(n, rng), qd = randomVector(n, rng), z = randomVector(n, rng),
+                    zd = randomVector(n, rng);
+      for (const bool same : {false, true}) {
+        const VectorX& zeta = same ? qd : z;
+        MatrixX Yref(n, N), Y = MatrixX::Constant(n, N, 1e300);
+        BaseMomentumRegressors ref(n, bp.m), mom(n, bp.m);
+        mom.P1.setConstant(1e300);
+        mom.P2.setConstant(-7.0);
+        mom.PG.setConstant(3.0);
+        mom.Pfr.setConstant(1e300);
+        controlRegressor(m, rd1, bp, q, qd, zeta, zd, Yref);
+        baseMomentumRegressors(m, rd1, bp, q, qd, ref);
+        controlAndMomentumRegressors(m, rd2, bp, q, qd, zeta, zd, Y, mom);
+        EXPECT_TRUE(Y == Yref) << m.name << " same=" << same;
+        EXPECT_TRUE(mom.P1 == ref.P1) << m.name;
+        EXPECT_TRUE(mom.P2 == ref.P2) << m.name;
+        EXPECT_TRUE(mom.PG == ref.PG) << m.name;
+        EXPECT_TRUE(mom.Pfr == ref.Pfr) << m.name;
+      }
+    }
   }
 }

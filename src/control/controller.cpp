@@ -219,14 +219,19 @@ Status AdaptiveController::step(const Measurement& meas, const Reference& ref, C
   es_next_ = ed_ + L.cwiseProduct(e_);
   qr_d_ = ref.qd_d + L.cwiseProduct(e_);
   qr_dd_ = ref.qdd_d + L.cwiseProduct(ed_);
-  // Control law (10) with [Φ(q, q̇, q̇_r, q̈_r) P_m, Φ_fric(q̇)].
-  controlRegressor(model_, rd_, bp_, meas.q, meas.qd, qr_d_, qr_dd_, Y_next_);
+  // Control law (10) with [Φ(q, q̇, q̇_r, q̈_r) P_m, Φ_fric(q̇)]; in the same pass the filter's Φ1, Φ2, Φ_G of
+  // this (q, q̇) when it takes them (RCLRC's filters).
+  BaseMomentumRegressors* mom = cfg_.kind != ControllerKind::SlotineLi ? filt_->momentumInput() : nullptr;
+  if (mom)
+    controlAndMomentumRegressors(model_, rd_, bp_, meas.q, meas.qd, qr_d_, qr_dd_, Y_next_, *mom);
+  else
+    controlRegressor(model_, rd_, bp_, meas.q, meas.qd, qr_d_, qr_dd_, Y_next_);
   tau_ = cfg_.K_c.cwiseProduct(es_next_);
   tau_.noalias() += Y_next_ * W_;
   tmpN_.noalias() = Y_next_.transpose() * es_next_;  // Φᵀ e_s
   // Learns from the torque applied over the last period (the limited command); nothing is committed unless
   // the torque and everything adapt() computes are finite.
-  if (!tau_.allFinite() || !tmpN_.allFinite() || !adapt(meas, tau_prev_)) {
+  if (!tau_.allFinite() || !tmpN_.allFinite() || !adapt(meas, tau_prev_, mom != nullptr)) {
     cmd.tau = tau_prev_;
     return Status::NonFiniteResult;
   }
@@ -252,15 +257,19 @@ Status AdaptiveController::learn(const Measurement& meas, const Eigen::Ref<const
     return Status::Ok;
   }
   tmpN_.setZero();  // no reference: the tracking term is off
-  return adapt(meas, tau_applied) ? Status::Ok : Status::NonFiniteResult;
+  return adapt(meas, tau_applied, false) ? Status::Ok : Status::NonFiniteResult;
 }
 
-bool AdaptiveController::adapt(const Measurement& meas, const Eigen::Ref<const VectorX>& tau_applied) noexcept {
+bool AdaptiveController::adapt(const Measurement& meas, const Eigen::Ref<const VectorX>& tau_applied,
+                               bool momentum_given) noexcept {
   // Filtered regressor of the period just measured, with the torque applied over it: prepared, checked, and
   // committed at the end with the new estimate.
   const bool filtered = cfg_.kind != ControllerKind::SlotineLi;
   if (filtered) {
-    filt_->prepare(meas.q, meas.qd, tau_applied, cfg_.dt);
+    if (momentum_given)
+      filt_->prepareGiven(meas.q, meas.qd, tau_applied, cfg_.dt);
+    else
+      filt_->prepare(meas.q, meas.qd, tau_applied, cfg_.dt);
     if (!boundedSample(filt_->candidatePhiF(), filt_->candidateTauF())) return false;
   }
   const MatrixX& phiF = filt_->candidatePhiF();

@@ -24,47 +24,44 @@ AccelerationFreeFilteredRegressor::AccelerationFreeFilteredRegressor(const Model
       Xfr_(n_, 3 * n_),
       X_next_(n_, m_),
       Xfr_next_(n_, 3 * n_),
-      P1_(n_, m_),
-      P2_(n_, m_),
-      PG_(n_, m_),
-      Pfr_(n_, 3 * n_),
-      P1_prev_(n_, m_),
-      P2_prev_(n_, m_),
-      PG_prev_(n_, m_),
-      Pfr_prev_(n_, 3 * n_),
+      cur_(n_, m_),
+      prev_(n_, m_),
       drive_(n_, m_) {}
 
 void AccelerationFreeFilteredRegressor::prepare(const Eigen::Ref<const VectorX>& q,
                                                 const Eigen::Ref<const VectorX>& qd,
                                                 const Eigen::Ref<const VectorX>& tau_prev,
                                                 double step) noexcept {
+  // Φ1, Φ2, Φ_G of the new sample, projected to base parameters (column selection by P_m).
+  baseMomentumRegressors(model_, rd_, bp_, q, qd, cur_);
+  prepareGiven(q, qd, tau_prev, step);
+}
+
+void AccelerationFreeFilteredRegressor::prepareGiven(const Eigen::Ref<const VectorX>& q,
+                                                     const Eigen::Ref<const VectorX>& /*qd*/,
+                                                     const Eigen::Ref<const VectorX>& tau_prev,
+                                                     double step) noexcept {
   const double g = lpf_.gainFor(step);
   const double ad = step == lpf_.dt() ? lpf_.alphaDiscrete() : g / step;
-  // Φ1, Φ2, Φ_G of the new sample, projected to base parameters (column selection by P_m).
-  momentumRegressors(model_, rd_, q, qd);
-  selectColumns(bp_, rd_.Y1, P1_);
-  selectColumns(bp_, rd_.Y2, P2_);
-  selectColumns(bp_, rd_.YG, PG_);
-  Pfr_ = frictionRegressor(model_, rd_, qd);
   if (noise_) {  // q̇ noise: E[Φ2(q, q̇ + ν)] = Φ2(q, q̇) + Σ σ_j² Φ2(q, e_j) (noise_compensation.hpp)
     noise_->evaluate(q, samples_);
-    P2_ -= noise_->phi2Mean();
+    cur_.P2 -= noise_->phi2Mean();
   }
   if (!initialized_) {
-    X_next_ = -ad * P1_;  // carries the −w(t) Φ1(0) term (E1/E2)
+    X_next_ = -ad * cur_.P1;  // carries the −w(t) Φ1(0) term (E1/E2)
     Xfr_next_.setZero();
     tau_next_.setZero();
   } else {
     // Drive over the period just measured: −α_d Φ1_{k-1} − ½(Φ2_{k-1}+Φ2_k) + ½(Φ_G,k-1 + Φ_G,k).
-    drive_ = -ad * P1_prev_ - 0.5 * (P2_prev_ + P2_) + 0.5 * (PG_prev_ + PG_);
+    drive_ = -ad * prev_.P1 - 0.5 * (prev_.P2 + cur_.P2) + 0.5 * (prev_.PG + cur_.PG);
     blendInto(X_next_, X_, drive_, g);
     if (a_rep_ != ad)  // a new step length: re-express y = a Φ1 P_m + X with the new α_d (header)
-      X_next_ += ((1.0 - g) * (a_rep_ - ad)) * P1_prev_;
-    blendInto(Xfr_next_, Xfr_, 0.5 * (Pfr_prev_ + Pfr_), g);
+      X_next_ += ((1.0 - g) * (a_rep_ - ad)) * prev_.P1;
+    blendInto(Xfr_next_, Xfr_, 0.5 * (prev_.Pfr + cur_.Pfr), g);
     blendInto(tau_next_, tau_f_, tau_prev, g);
   }
   a_next_ = ad;
-  phi_next_.leftCols(m_) = ad * P1_ + X_next_;
+  phi_next_.leftCols(m_) = ad * cur_.P1 + X_next_;
   phi_next_.rightCols(3 * n_) = Xfr_next_;
 }
 
@@ -72,10 +69,7 @@ void AccelerationFreeFilteredRegressor::commit() noexcept {
   X_.swap(X_next_);
   Xfr_.swap(Xfr_next_);
   a_rep_ = a_next_;
-  P1_prev_.swap(P1_);
-  P2_prev_.swap(P2_);
-  PG_prev_.swap(PG_);
-  Pfr_prev_.swap(Pfr_);
+  prev_.swap(cur_);
   ++samples_;
   commitBase();
 }
@@ -132,6 +126,17 @@ SecondOrderFilteredRegressor::SecondOrderFilteredRegressor(std::unique_ptr<Filte
 void SecondOrderFilteredRegressor::prepare(const Eigen::Ref<const VectorX>& q, const Eigen::Ref<const VectorX>& qd,
                                            const Eigen::Ref<const VectorX>& tau_prev, double step) noexcept {
   first_->prepare(q, qd, tau_prev, step);
+  blendFirst(step);
+}
+
+void SecondOrderFilteredRegressor::prepareGiven(const Eigen::Ref<const VectorX>& q,
+                                                const Eigen::Ref<const VectorX>& qd,
+                                                const Eigen::Ref<const VectorX>& tau_prev, double step) noexcept {
+  first_->prepareGiven(q, qd, tau_prev, step);
+  blendFirst(step);
+}
+
+void SecondOrderFilteredRegressor::blendFirst(double step) noexcept {
   if (!initialized_) {  // the first stage starts at Φ_f⁽¹⁾ = 0, τ_f⁽¹⁾ = 0 (up to the E1/E2 term): so does this one
     phi_next_ = first_->candidatePhiF();
     tau_next_ = first_->candidateTauF();

@@ -3,6 +3,7 @@
 #include <cassert>
 
 #include "rclrc/dynamics/dynamics.hpp"
+#include "rclrc/regressors/base_parameters.hpp"
 
 namespace rclrc {
 
@@ -120,6 +121,76 @@ const MatrixX& frictionRegressor(const Model& model, RegressorData& rd, const Ve
     rd.Yfric(j, 2 * n + j) = 1.0;
   }
   return rd.Yfric;
+}
+
+void controlAndMomentumRegressors(const Model& model, RegressorData& rd, const BaseParameters& bp, const VecIn& q,
+                                  const VecIn& qd, const VecIn& zeta, const VecIn& zetad, MatrixX& Y,
+                                  BaseMomentumRegressors& mom) {
+  const int n = rd.n, m = bp.m;
+  assert(q.size() == n && qd.size() == n && zeta.size() == n && zetad.size() == n);
+  assert(Y.rows() == n && Y.cols() == m + 3 * n && mom.P1.rows() == n && mom.P1.cols() == m);
+  computeJointTransforms(model, q, rd.X_up);
+  const bool same = (zeta.data() == qd.data()) || zeta == qd;
+  Vec6 a0 = Vec6::Zero();
+  a0.tail<3>() = -model.gravity;
+  // The sweeps of regressor() and momentumRegressors(), with the same expressions (hence the same rounding).
+  for (int i = 0; i < n; ++i) {
+    const Transform& X = rd.X_up[i];
+    const Vec6& s = rd.S[i];
+    rd.v[i] = (i == 0 ? Vec6::Zero() : X.apply(rd.v[i - 1])) + qd[i] * s;
+    rd.u[i] = same ? rd.v[i] : Vec6((i == 0 ? Vec6::Zero() : X.apply(rd.u[i - 1])) + zeta[i] * s);
+    rd.ud[i] = X.apply(i == 0 ? a0 : rd.ud[i - 1]) + zetad[i] * s + crossMotion(rd.v[i], zeta[i] * s);
+    rd.ag[i] = X.apply(i == 0 ? a0 : rd.ag[i - 1]);
+  }
+  using Row = Eigen::Matrix<double, 1, 10>;
+  int p = 0;  // bp.selected is ascending: body i's selected columns are the run [p0, p)
+  for (int i = 0; i < n; ++i) {
+    for (int k = 0; k < i; ++k) {
+      rd.Sk[k] = rd.X_up[i].apply(rd.Sk[k]);
+      rd.Tk[k] = rd.X_up[i].apply(rd.Tk[k]);
+    }
+    rd.Sk[i] = rd.S[i];
+    rd.Tk[i] = crossMotion(rd.v[i], rd.S[i]);
+    const int p0 = p;
+    while (p < m && bp.selected[static_cast<std::size_t>(p)] < 10 * (i + 1)) ++p;
+    if (p == p0) continue;
+    const Vec6& v = rd.v[i];
+    const Vec6& u = rd.u[i];
+    const Vec6 a = rd.ud[i] - 0.5 * crossMotion(v, u);
+    for (int k = 0; k <= i; ++k) {
+      const Vec6& z = rd.Sk[k];
+      const Row y = same ? Row(inertiaRegressorRow(z, rd.ud[i]) - inertiaRegressorRow(crossMotion(v, z), v))
+                         : Row(inertiaRegressorRow(z, a) - 0.5 * (inertiaRegressorRow(crossMotion(v, z), u) +
+                                                                  inertiaRegressorRow(crossMotion(u, z), v)));
+      const Row y1 = inertiaRegressorRow(z, v), y2 = inertiaRegressorRow(rd.Tk[k], v),
+                yg = inertiaRegressorRow(z, rd.ag[i]);
+      for (int c = p0; c < p; ++c) {
+        const int l = bp.selected[static_cast<std::size_t>(c)] - 10 * i;
+        Y(k, c) = y[l];
+        mom.P1(k, c) = y1[l];
+        mom.P2(k, c) = y2[l];
+        mom.PG(k, c) = yg[l];
+      }
+    }
+    for (int c = p0; c < p; ++c) {  // rows below the body's joint: zero
+      Y.col(c).tail(n - 1 - i).setZero();
+      mom.P1.col(c).tail(n - 1 - i).setZero();
+      mom.P2.col(c).tail(n - 1 - i).setZero();
+      mom.PG.col(c).tail(n - 1 - i).setZero();
+    }
+  }
+  for (; p < m; ++p) {  // armature columns 10n + j: ζ̇_j in Φ, q̇_j in Φ1, both in row j
+    const int j = bp.selected[static_cast<std::size_t>(p)] - 10 * n;
+    Y.col(p).setZero();
+    mom.P1.col(p).setZero();
+    mom.P2.col(p).setZero();
+    mom.PG.col(p).setZero();
+    Y(j, p) = zetad[j];
+    mom.P1(j, p) = qd[j];
+  }
+  const MatrixX& F = frictionRegressor(model, rd, qd);
+  Y.rightCols(3 * n) = F;
+  mom.Pfr = F;
 }
 
 }  // namespace rclrc

@@ -48,6 +48,15 @@ class FilteredRegressorBase {
   virtual void prepare(const Eigen::Ref<const VectorX>& q, const Eigen::Ref<const VectorX>& qd,
                        const Eigen::Ref<const VectorX>& tau_prev, double step) noexcept = 0;
   virtual void commit() noexcept = 0;
+  /// One forward pass per control step (issue #12): a filter built on Φ1, Φ2, Φ_G and Φ_fric of (q_k, q̇_k) offers
+  /// their buffer here, for a caller that computes them in its own pass (controlAndMomentumRegressors, beside the
+  /// control regressor); nullptr if the filter does not take them. prepareGiven() is then prepare() without the
+  /// filter's own pass, bit for bit, on the buffer as the caller filled it for this (q, q̇).
+  virtual BaseMomentumRegressors* momentumInput() noexcept { return nullptr; }
+  virtual void prepareGiven(const Eigen::Ref<const VectorX>& q, const Eigen::Ref<const VectorX>& qd,
+                            const Eigen::Ref<const VectorX>& tau_prev, double step) noexcept {
+    prepare(q, qd, tau_prev, step);
+  }
   const MatrixX& phiF() const noexcept { return phi_f_; }  ///< Φ_f,k (n × N)
   const VectorX& tauF() const noexcept { return tau_f_; }  ///< τ_f,k (n)
   const MatrixX& candidatePhiF() const noexcept { return phi_next_; }  ///< Φ_f of the prepared sample
@@ -91,6 +100,9 @@ class AccelerationFreeFilteredRegressor final : public FilteredRegressorBase {
   AccelerationFreeFilteredRegressor(const Model& model, const BaseParameters& bp, double alpha, double dt);
   void prepare(const Eigen::Ref<const VectorX>& q, const Eigen::Ref<const VectorX>& qd,
                const Eigen::Ref<const VectorX>& tau_prev, double step) noexcept override;
+  BaseMomentumRegressors* momentumInput() noexcept override { return &cur_; }
+  void prepareGiven(const Eigen::Ref<const VectorX>& q, const Eigen::Ref<const VectorX>& qd,
+                    const Eigen::Ref<const VectorX>& tau_prev, double step) noexcept override;
   void commit() noexcept override;
   void reset() noexcept override;
   /// Evaluates c at every prepared sample (its k: the samples committed since reset) and subtracts its Φ2 noise
@@ -106,8 +118,7 @@ class AccelerationFreeFilteredRegressor final : public FilteredRegressorBase {
   MatrixX X_, Xfr_;                   // filter states (n × m, n × 3n)
   MatrixX X_next_, Xfr_next_;         // their values after the prepared sample
   double a_next_ = 0.0;
-  MatrixX P1_, P2_, PG_, Pfr_;        // Φ1_k P_m, Φ2_k P_m, Φ_G,k P_m, Φ_fric,k
-  MatrixX P1_prev_, P2_prev_, PG_prev_, Pfr_prev_;
+  BaseMomentumRegressors cur_, prev_;  // Φ1 P_m, Φ2 P_m, Φ_G P_m, Φ_fric at k and k − 1
   MatrixX drive_;                     // n × m scratch
   double a_rep_ = 0.0;                // the α_d of the representation Φ_f = a Φ1 P_m + X
 };
@@ -140,6 +151,9 @@ class SecondOrderFilteredRegressor final : public FilteredRegressorBase {
                                const BaseParameters& bp, double alpha, double dt);
   void prepare(const Eigen::Ref<const VectorX>& q, const Eigen::Ref<const VectorX>& qd,
                const Eigen::Ref<const VectorX>& tau_prev, double step) noexcept override;
+  BaseMomentumRegressors* momentumInput() noexcept override { return first_->momentumInput(); }
+  void prepareGiven(const Eigen::Ref<const VectorX>& q, const Eigen::Ref<const VectorX>& qd,
+                    const Eigen::Ref<const VectorX>& tau_prev, double step) noexcept override;
   void commit() noexcept override;
   void reset() noexcept override;
   bool setNoiseCompensation(QdNoiseCompensation* c) noexcept override { return first_->setNoiseCompensation(c); }
@@ -147,6 +161,7 @@ class SecondOrderFilteredRegressor final : public FilteredRegressorBase {
 
  private:
   std::unique_ptr<FilteredRegressorBase> first_;
+  void blendFirst(double step) noexcept;  // this stage over the first stage's prepared sample
 };
 
 }  // namespace rclrc

@@ -56,4 +56,27 @@ struct RegressorData;
 void controlRegressor(const Model& model, RegressorData& rd, const BaseParameters& bp, const VecIn& q,
                       const VecIn& qd, const VecIn& zeta, const VecIn& zetad, MatrixX& out);
 
+/// Φ1 P_m, Φ2 P_m, Φ_G P_m (n × m) and Φ_fric (n × 3n) of one (q, q̇): the inputs of the acceleration-free filter.
+struct BaseMomentumRegressors {
+  BaseMomentumRegressors(int n, int m);
+  MatrixX P1, P2, PG, Pfr;
+  void swap(BaseMomentumRegressors& o) noexcept {  // buffer swaps, no allocation
+    P1.swap(o.P1);
+    P2.swap(o.P2);
+    PG.swap(o.PG);
+    Pfr.swap(o.Pfr);
+  }
+};
+
+/// momentumRegressors() projected to base parameters, and the friction regressor, into out. Uses rd; no allocation.
+void baseMomentumRegressors(const Model& model, RegressorData& rd, const BaseParameters& bp, const VecIn& q,
+                            const VecIn& qd, BaseMomentumRegressors& out);
+
+/// controlRegressor() and baseMomentumRegressors() of the same (q, q̇) in one pass (issue #12): one set of joint
+/// transforms, one velocity sweep, one carry of the joint axes, and only the m selected columns written. Bit for
+/// bit the results of the two separate calls. Uses rd; no allocation.
+void controlAndMomentumRegressors(const Model& model, RegressorData& rd, const BaseParameters& bp, const VecIn& q,
+                                  const VecIn& qd, const VecIn& zeta, const VecIn& zetad, MatrixX& Y,
+                                  BaseMomentumRegressors& mom);
+
 }  // namespace rclrc
