@@ -112,5 +112,50 @@ TEST(Kernels, CholPanelKernelsMatchEigen) {
   EXPECT_GT(cases, 150);
 }
 
+
+TEST(Kernels, CompensatedShiftVariantsAgreeBitForBit) {
+  // The window's block shift: generic and AVX2 give the same bits, and both equal the two-pass Neumaier sum
+  // (−oldest, then +block) they replace; lengths with every tail, with and without a block leaving.
+  std::mt19937 rng(5);
+  for (int m : {1, 2, 3, 4, 5, 8, 13, 64, 67})
+    for (const bool remove : {false, true}) {
+      const MatrixX r = randomMatrix(m, 5, rng);
+      VectorX s = 1e6 * r.col(0), e = 1e-11 * r.col(1), slot = r.col(2), block = 1e-3 * r.col(3);
+      VectorX s1 = s, e1 = e, se1(m), slot1 = slot, s2 = s, e2 = e, se2(m), slot2 = slot;
+      kernels::compensatedShiftGeneric(m, s1.data(), e1.data(), se1.data(), slot1.data(), block.data(), remove);
+      if (kernels::avx2()) {
+        kernels::compensatedShiftAvx2(m, s2.data(), e2.data(), se2.data(), slot2.data(), block.data(), remove);
+        EXPECT_TRUE(s1 == s2 && e1 == e2 && se1 == se2 && slot1 == slot2) << m;
+      }
+      for (int k = 0; k < m; ++k) {  // the reference: Neumaier's branchy form, one term at a time
+        auto add = [](double& sk, double& ek, double x) {
+          const double t = sk + x;
+          ek += std::abs(sk) >= std::abs(x) ? (sk - t) + x : (x - t) + sk;
+          sk = t;
+        };
+        if (remove) add(s[k], e[k], -slot[k]);
+        add(s[k], e[k], block[k]);
+      }
+      EXPECT_TRUE(s1 == s && e1 == e) << m;
+      EXPECT_TRUE(slot1 == block) << m;
+      EXPECT_TRUE(se1 == VectorX(s + e)) << m;
+    }
+}
+
+TEST(Kernels, SymvLowerMatchesEigen) {
+  if (!kernels::avx2()) GTEST_SKIP() << "no AVX2 variant here (" << kernels::variant() << ")";
+  std::mt19937 rng(9);
+  for (int N : {1, 2, 3, 4, 5, 7, 8, 9, 17, 64, 65, 70}) {
+    MatrixX big = randomMatrix(N + 2, N, rng);  // leading dimension N + 2, garbage above the diagonal
+    MatrixX A = big.topRows(N);
+    A.triangularView<Eigen::StrictlyUpper>() = A.transpose();
+    const VectorX x = randomMatrix(N, 1, rng);
+    VectorX y(N);
+    kernels::symvLowerAvx2(N, big.data(), N + 2, x.data(), y.data());
+    const VectorX ref = A * x;
+    EXPECT_LE((y - ref).cwiseAbs().maxCoeff(), 1e-14 * (1.0 + (A.cwiseAbs() * x.cwiseAbs()).maxCoeff())) << N;
+  }
+}
+
 }  // namespace
 }  // namespace rclrc

@@ -49,7 +49,11 @@ void MinEigenTracker::setWarmStart(const Eigen::Ref<const VectorX>& x) noexcept 
 
 bool MinEigenTracker::rejectByRayleigh(const MatrixX& A, double shift) noexcept {
   assert(A.rows() == x_.size() && A.cols() == x_.size());
-  y_.noalias() = A.selfadjointView<Eigen::Lower>() * x_;
+  if (kernels::avx2() && A.outerStride() >= A.rows())  // Eigen's SSE2 product was a fifth of a checking push
+    kernels::symvLowerAvx2(static_cast<int>(A.rows()), A.data(), static_cast<int>(A.outerStride()), x_.data(),
+                           y_.data());
+  else
+    y_.noalias() = A.selfadjointView<Eigen::Lower>() * x_;
   return x_.dot(y_) <= shift;  // λ_min(A) ≤ xᵀAx for unit x
 }
 
@@ -166,6 +170,8 @@ ExcitationMemory::ExcitationMemory(int n, int N, const Options& options)
   C_.resize(N, N);
   S_.resize(N, N);
   E_.resize(N, N);
+  SE_.resize(N, N);
+  se_.resize(N);
   theta_.resize(N, N);
   theta_e_.resize(N, N);
   c_.resize(N);
@@ -189,8 +195,10 @@ void ExcitationMemory::clearWindow() noexcept {
   c_.setZero();
   S_.setZero();
   E_.setZero();
+  SE_.setZero();
   s_.setZero();
   e_.setZero();
+  se_.setZero();
   nvec_.setZero();
 }
 
@@ -233,41 +241,29 @@ int ExcitationMemory::windowSteps() const noexcept {
   return ring_count_ * opt_.block_steps + fill_;
 }
 
-void ExcitationMemory::compensatedAdd(const double* packed, double sign) noexcept {
-  // Neumaier summation, element-wise: (S, E) += sign * block.
-  // Knuth's branch-free TwoSum gives the same exact rounding error as Neumaier's test and vectorizes.
-  auto add = [](double& s, double& e, double x) {
-    const double t = s + x;
-    const double bp = t - s;
-    e += (s - (t - bp)) + (x - bp);
-    s = t;
-  };
-  for (int j = 0; j < N_; ++j) {
-    double* s = S_.col(j).data();
-    double* e = E_.col(j).data();
-    for (int i = j; i < N_; ++i) add(s[i], e[i], sign * *packed++);
-  }
-  for (int i = 0; i < N_; ++i) add(s_[i], e_[i], sign * *packed++);
-}
-
 void ExcitationMemory::closeBlock() noexcept {
+  // The ring takes the block (C, c), the oldest block leaves it; the window sum (S, E) follows by Neumaier
+  // summation (−oldest, then +block, element by element: drift-free over any run), and S + E is rounded once
+  // for the pushes of the next block. One pass over the lower triangle (kernels::compensatedShift).
   const int R = K_ - 1;  // ring slots for complete blocks
   if (R > 0) {
     int slot = 0;
+    bool full = false;
     if (ring_count_ == R) {
       slot = ring_oldest_;
-      compensatedAdd(ring_.data() + static_cast<Eigen::Index>(slot) * packed_size_, -1.0);
+      full = true;
       ring_oldest_ = (ring_oldest_ + 1) % R;
     } else {
       slot = ring_count_++;
     }
     double* p = ring_.data() + static_cast<Eigen::Index>(slot) * packed_size_;
     for (int j = 0; j < N_; ++j) {
-      Eigen::Map<VectorX>(p, N_ - j) = C_.col(j).tail(N_ - j);
-      p += N_ - j;
+      const int m = N_ - j;
+      kernels::compensatedShift(m, S_.col(j).data() + j, E_.col(j).data() + j, SE_.col(j).data() + j, p,
+                                C_.col(j).data() + j, full);
+      p += m;
     }
-    Eigen::Map<VectorX>(p, N_) = c_;
-    compensatedAdd(ring_.data() + static_cast<Eigen::Index>(slot) * packed_size_, 1.0);
+    kernels::compensatedShift(N_, s_.data(), e_.data(), se_.data(), p, c_.data(), full);
   }
   C_.setZero();
   c_.setZero();
@@ -288,7 +284,7 @@ bool ExcitationMemory::push(const Eigen::Ref<const MatrixX>& Phi_f, const Eigen:
   c_.noalias() += opt_.dt * (Phi_f.transpose() * tau_f);
   ++fill_;
   ++pushes_;
-  nvec_ = (s_ + e_) + c_;
+  nvec_ = se_ + c_;  // = (s + e) + c
   theta_stale_ = upper_stale_ = true;  // Θ_k is assembled on demand: most pushes never need it
 
   if (opt_.expiry.restart_threshold > 0.0) {  // expiry: the stored fit W_e, then the test on this window
@@ -419,7 +415,7 @@ void ExcitationMemory::assembleLower() const noexcept {
   // Θ_k = (S + E) + C, lower triangle, column by column (contiguous).
   for (int j = 0; j < N_; ++j) {
     const int m = N_ - j;
-    theta_.col(j).tail(m) = (S_.col(j).tail(m) + E_.col(j).tail(m)) + C_.col(j).tail(m);
+    theta_.col(j).tail(m) = SE_.col(j).tail(m) + C_.col(j).tail(m);  // = (S + E) + C
   }
   theta_stale_ = false;
 }
@@ -442,7 +438,7 @@ void ExcitationMemory::leastSquaresEstimate(Eigen::Ref<VectorX> out, double reg)
 std::size_t ExcitationMemory::memoryBytes() const noexcept {
   const auto bytes = [](const auto& m) { return sizeof(double) * static_cast<std::size_t>(m.size()); };
   return sizeof(*this) - sizeof(tracker_) + tracker_.memoryBytes() + bytes(ring_) + bytes(C_) + bytes(c_) +
-         bytes(S_) + bytes(E_) + bytes(s_) + bytes(e_) + bytes(theta_) + bytes(nvec_) + bytes(theta_e_) +
+         bytes(S_) + bytes(E_) + bytes(SE_) + bytes(s_) + bytes(e_) + bytes(se_) + bytes(theta_) + bytes(nvec_) + bytes(theta_e_) +
          bytes(n_e_) + bytes(cand_) + bytes(cand_n_) - sizeof(fit_chol_) + fit_chol_.memoryBytes() +
          bytes(w_e_) + bytes(fit_n_) + bytes(r_);
 }

@@ -25,12 +25,31 @@ const char* variant() noexcept {
   return kAvx2 ? "avx2+fma" : "generic";
 }
 
+
+void compensatedShiftGeneric(int m, double* s, double* e, double* se, double* slot, const double* block,
+                             bool remove) noexcept {
+  auto add = [](double& sk, double& ek, double x) {  // Knuth's branch-free TwoSum: the exact rounding error
+    const double t = sk + x;
+    const double bp = t - sk;
+    ek += (sk - (t - bp)) + (x - bp);
+    sk = t;
+  };
+  for (int k = 0; k < m; ++k) {
+    if (remove) add(s[k], e[k], -slot[k]);
+    add(s[k], e[k], block[k]);
+    slot[k] = block[k];
+    se[k] = s[k] + e[k];
+  }
+}
+
 #if !defined(RCLRC_AVX2_KERNELS)
 // Never called: avx2() is false.
 void syrkLowerAvx2(int, int, double, const double*, int, double*, int) noexcept {}
 void cholSolveAvx2(int, const double*, int, double*) noexcept {}
 void cholPanelUpdateAvx2(int, int, int, double*, int) noexcept {}
 void cholPanelSolveAvx2(int, int, int, double*, int) noexcept {}
+void compensatedShiftAvx2(int, double*, double*, double*, double*, const double*, bool) noexcept {}
+void symvLowerAvx2(int, const double*, int, const double*, double*) noexcept {}
 #endif
 
 }  // namespace rclrc::kernels

@@ -45,4 +45,24 @@ void cholPanelUpdateAvx2(int N, int j, int b, double* L, int ldl) noexcept;
 /// triangular with a nonzero diagonal. b ≤ kMaxPanel. Only call when avx2() is true.
 void cholPanelSolveAvx2(int N, int j, int b, double* L, int ldl) noexcept;
 
+
+/// The window's block shift, element-wise for k < m: if remove, (s, e) += −slot[k]; then (s, e) += block[k];
+/// slot[k] = block[k]; se[k] = s[k] + e[k]. (s, e) += x is Knuth's TwoSum with the error into e (Neumaier
+/// summation), adds and subtracts only, so both variants give the same bits.
+void compensatedShiftGeneric(int m, double* s, double* e, double* se, double* slot, const double* block,
+                             bool remove) noexcept;
+void compensatedShiftAvx2(int m, double* s, double* e, double* se, double* slot, const double* block,
+                          bool remove) noexcept;
+inline void compensatedShift(int m, double* s, double* e, double* se, double* slot, const double* block,
+                             bool remove) noexcept {
+  if (avx2())
+    compensatedShiftAvx2(m, s, e, se, slot, block, remove);
+  else
+    compensatedShiftGeneric(m, s, e, se, slot, block, remove);
+}
+
+/// y = A x for a symmetric A stored in its lower triangle (N × N column-major, leading dimension lda; the strict
+/// upper triangle is not read), in a fixed order of operations. Only call when avx2() is true.
+void symvLowerAvx2(int N, const double* A, int lda, const double* x, double* y) noexcept;
+
 }  // namespace rclrc::kernels

@@ -214,4 +214,72 @@ void cholPanelSolveAvx2(int N, int j, int b, double* L, int ldl) noexcept {
   if (r < N) solveRows(r, lanes(r, r, N), false);
 }
 
+
+void compensatedShiftAvx2(int m, double* s, double* e, double* se, double* slot, const double* block,
+                          bool remove) noexcept {
+  // The generic variant's TwoSum, four lanes at a time: the same adds and subtracts, hence the same bits.
+  auto add = [](__m256d& sk, __m256d& ek, __m256d x) {
+    const __m256d t = _mm256_add_pd(sk, x);
+    const __m256d bp = _mm256_sub_pd(t, sk);
+    ek = _mm256_add_pd(ek, _mm256_add_pd(_mm256_sub_pd(sk, _mm256_sub_pd(t, bp)), _mm256_sub_pd(x, bp)));
+    sk = t;
+  };
+  const __m256d neg = _mm256_set1_pd(-0.0);
+  int k = 0;
+  for (; k + 4 <= m; k += 4) {
+    __m256d sv = _mm256_loadu_pd(s + k), ev = _mm256_loadu_pd(e + k);
+    const __m256d b = _mm256_loadu_pd(block + k);
+    if (remove) add(sv, ev, _mm256_xor_pd(_mm256_loadu_pd(slot + k), neg));
+    add(sv, ev, b);
+    _mm256_storeu_pd(slot + k, b);
+    _mm256_storeu_pd(s + k, sv);
+    _mm256_storeu_pd(e + k, ev);
+    _mm256_storeu_pd(se + k, _mm256_add_pd(sv, ev));
+  }
+  for (; k < m; ++k) {  // the scalar tail, the same operations
+    auto add1 = [](double& sk, double& ek, double x) {
+      const double t = sk + x;
+      const double bp = t - sk;
+      ek += (sk - (t - bp)) + (x - bp);
+      sk = t;
+    };
+    if (remove) add1(s[k], e[k], -slot[k]);
+    add1(s[k], e[k], block[k]);
+    slot[k] = block[k];
+    se[k] = s[k] + e[k];
+  }
+}
+
+void symvLowerAvx2(int N, const double* A, int lda, const double* x, double* y) noexcept {
+  // Column by column: y(j) += A(j:N, j) · x(j:N) (the diagonal and the lower part, four partial sums), and
+  // y(j+1:N) += A(j+1:N, j) x_j (the upper part, by symmetry).
+  for (int i = 0; i < N; ++i) y[i] = 0.0;
+  for (int j = 0; j < N; ++j) {
+    const double* a = A + static_cast<long>(j) * lda;
+    const double xj = x[j];
+    double dot = a[j] * xj;
+    int i = j + 1;
+    // scalar head up to a multiple of 4
+    for (; i < N && (i & 3); ++i) {
+      dot = std::fma(a[i], x[i], dot);
+      y[i] = std::fma(a[i], xj, y[i]);
+    }
+    __m256d acc = _mm256_setzero_pd();
+    const __m256d xv = _mm256_set1_pd(xj);
+    for (; i + 4 <= N; i += 4) {
+      const __m256d av = _mm256_loadu_pd(a + i);
+      acc = _mm256_fmadd_pd(av, _mm256_loadu_pd(x + i), acc);
+      _mm256_storeu_pd(y + i, _mm256_fmadd_pd(av, xv, _mm256_loadu_pd(y + i)));
+    }
+    alignas(32) double part[4];
+    _mm256_store_pd(part, acc);
+    double tail = 0.0;
+    for (; i < N; ++i) {
+      tail = std::fma(a[i], x[i], tail);
+      y[i] = std::fma(a[i], xj, y[i]);
+    }
+    y[j] += dot + ((part[0] + part[1]) + (part[2] + part[3]) + tail);
+  }
+}
+
 }  // namespace rclrc::kernels

@@ -238,7 +238,6 @@ class ExcitationMemory {
   void clearWindow() noexcept;  // the window's sums, ring bookkeeping and current block (not the ring slots)
   void advanceFit() noexcept;   // W_e of the current Θ_e, one Cholesky stage per push
   void closeBlock() noexcept;
-  void compensatedAdd(const double* packed, double sign) noexcept;
 
   int n_, N_;
   Options opt_;
@@ -252,6 +251,8 @@ class ExcitationMemory {
   VectorX c_;            // current block N
   MatrixX S_, E_;        // complete blocks: sum and Neumaier compensation (lower triangle)
   VectorX s_, e_;
+  MatrixX SE_;           // S + E (lower triangle), rounded once per block: Θ_k = (S + E) + C
+  VectorX se_;           // s + e: N_k = (s + e) + c
   void assembleLower() const noexcept;  // lower triangle of Θ_k
   void assembleTheta() const noexcept;  // both triangles
   mutable MatrixX theta_;  // cache of Θ_k: lower triangle valid when !theta_stale_, upper when !upper_stale_
