@@ -121,11 +121,12 @@ TEST(Kernels, CompensatedShiftVariantsAgreeBitForBit) {
     for (const bool remove : {false, true}) {
       const MatrixX r = randomMatrix(m, 5, rng);
       VectorX s = 1e6 * r.col(0), e = 1e-11 * r.col(1), slot = r.col(2), block = 1e-3 * r.col(3);
-      VectorX s1 = s, e1 = e, se1(m), slot1 = slot, s2 = s, e2 = e, se2(m), slot2 = slot;
-      kernels::compensatedShiftGeneric(m, s1.data(), e1.data(), se1.data(), slot1.data(), block.data(), remove);
+      VectorX s1 = s, e1 = e, se1(m), slot1 = slot, s2 = s, e2 = e, se2(m), slot2 = slot, b1 = block, b2 = block;
+      kernels::compensatedShiftGeneric(m, s1.data(), e1.data(), se1.data(), slot1.data(), b1.data(), remove);
+      EXPECT_TRUE(b1.isZero(0.0)) << m;  // the block is cleared for the next one
       if (kernels::avx2()) {
-        kernels::compensatedShiftAvx2(m, s2.data(), e2.data(), se2.data(), slot2.data(), block.data(), remove);
-        EXPECT_TRUE(s1 == s2 && e1 == e2 && se1 == se2 && slot1 == slot2) << m;
+        kernels::compensatedShiftAvx2(m, s2.data(), e2.data(), se2.data(), slot2.data(), b2.data(), remove);
+        EXPECT_TRUE(s1 == s2 && e1 == e2 && se1 == se2 && slot1 == slot2 && b2.isZero(0.0)) << m;
       }
       for (int k = 0; k < m; ++k) {  // the reference: Neumaier's branchy form, one term at a time
         auto add = [](double& sk, double& ek, double x) {

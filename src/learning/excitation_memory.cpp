@@ -244,7 +244,8 @@ int ExcitationMemory::windowSteps() const noexcept {
 void ExcitationMemory::closeBlock() noexcept {
   // The ring takes the block (C, c), the oldest block leaves it; the window sum (S, E) follows by Neumaier
   // summation (−oldest, then +block, element by element: drift-free over any run), and S + E is rounded once
-  // for the pushes of the next block. One pass over the lower triangle (kernels::compensatedShift).
+  // for the pushes of the next block; the block's lower triangle is zeroed for the next one (its upper triangle
+  // stays zero: the rank updates write the lower one). One pass (kernels::compensatedShift).
   const int R = K_ - 1;  // ring slots for complete blocks
   if (R > 0) {
     int slot = 0;
@@ -263,10 +264,11 @@ void ExcitationMemory::closeBlock() noexcept {
                                 C_.col(j).data() + j, full);
       p += m;
     }
-    kernels::compensatedShift(N_, s_.data(), e_.data(), se_.data(), p, c_.data(), full);
+    kernels::compensatedShift(N_, s_.data(), e_.data(), se_.data(), p, c_.data(), full);  // and zeroes (C, c)
+  } else {
+    C_.setZero();
+    c_.setZero();
   }
-  C_.setZero();
-  c_.setZero();
   fill_ = 0;
 }
 
@@ -274,6 +276,16 @@ bool ExcitationMemory::push(const Eigen::Ref<const MatrixX>& Phi_f, const Eigen:
                             bool accept, const MatrixX* Z) noexcept {
   assert(Phi_f.rows() == n_ && Phi_f.cols() == N_ && tau_f.size() == n_);
   if (fill_ == opt_.block_steps) closeBlock();
+  if (ring_count_ == K_ - 1 && K_ > 1) {
+    // The slot that leaves the window at the next block's close has not been touched for τ_d (the ring is
+    // larger than the caches): bring it in over this block's pushes, a few cache lines each, so that the close
+    // does not wait on memory (issue #12, the step's p99).
+    const Eigen::Index lines = (static_cast<Eigen::Index>(packed_size_) * 8 + 63) / 64;
+    const Eigen::Index per = (lines + opt_.block_steps - 1) / opt_.block_steps;
+    const char* base = reinterpret_cast<const char*>(ring_.data() + static_cast<Eigen::Index>(ring_oldest_) * packed_size_);
+    for (Eigen::Index l = fill_ * per; l < std::min<Eigen::Index>(lines, (fill_ + 1) * per); ++l)
+      __builtin_prefetch(base + 64 * l, 1, 3);
+  }
   // Current block: C += T Φ_fᵀ Φ_f (lower triangle), c += T Φ_fᵀ τ_f (eq. (7), rectangle rule); the step's
   // largest kernel (issue #12). With a bias correction, C −= T ZᵀZ.
   kernels::rankUpdateLower(C_, Phi_f, opt_.dt);

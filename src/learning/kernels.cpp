@@ -26,7 +26,7 @@ const char* variant() noexcept {
 }
 
 
-void compensatedShiftGeneric(int m, double* s, double* e, double* se, double* slot, const double* block,
+void compensatedShiftGeneric(int m, double* s, double* e, double* se, double* slot, double* block,
                              bool remove) noexcept {
   auto add = [](double& sk, double& ek, double x) {  // Knuth's branch-free TwoSum: the exact rounding error
     const double t = sk + x;
@@ -38,6 +38,7 @@ void compensatedShiftGeneric(int m, double* s, double* e, double* se, double* sl
     if (remove) add(s[k], e[k], -slot[k]);
     add(s[k], e[k], block[k]);
     slot[k] = block[k];
+    block[k] = 0.0;
     se[k] = s[k] + e[k];
   }
 }
@@ -48,7 +49,7 @@ void syrkLowerAvx2(int, int, double, const double*, int, double*, int) noexcept 
 void cholSolveAvx2(int, const double*, int, double*) noexcept {}
 void cholPanelUpdateAvx2(int, int, int, double*, int) noexcept {}
 void cholPanelSolveAvx2(int, int, int, double*, int) noexcept {}
-void compensatedShiftAvx2(int, double*, double*, double*, double*, const double*, bool) noexcept {}
+void compensatedShiftAvx2(int, double*, double*, double*, double*, double*, bool) noexcept {}
 void symvLowerAvx2(int, const double*, int, const double*, double*) noexcept {}
 #endif
 

@@ -47,13 +47,13 @@ void cholPanelSolveAvx2(int N, int j, int b, double* L, int ldl) noexcept;
 
 
 /// The window's block shift, element-wise for k < m: if remove, (s, e) += −slot[k]; then (s, e) += block[k];
-/// slot[k] = block[k]; se[k] = s[k] + e[k]. (s, e) += x is Knuth's TwoSum with the error into e (Neumaier
+/// slot[k] = block[k]; block[k] = 0; se[k] = s[k] + e[k]. (s, e) += x is Knuth's TwoSum with the error into e (Neumaier
 /// summation), adds and subtracts only, so both variants give the same bits.
-void compensatedShiftGeneric(int m, double* s, double* e, double* se, double* slot, const double* block,
+void compensatedShiftGeneric(int m, double* s, double* e, double* se, double* slot, double* block,
                              bool remove) noexcept;
-void compensatedShiftAvx2(int m, double* s, double* e, double* se, double* slot, const double* block,
+void compensatedShiftAvx2(int m, double* s, double* e, double* se, double* slot, double* block,
                           bool remove) noexcept;
-inline void compensatedShift(int m, double* s, double* e, double* se, double* slot, const double* block,
+inline void compensatedShift(int m, double* s, double* e, double* se, double* slot, double* block,
                              bool remove) noexcept {
   if (avx2())
     compensatedShiftAvx2(m, s, e, se, slot, block, remove);

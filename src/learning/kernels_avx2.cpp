@@ -215,7 +215,7 @@ void cholPanelSolveAvx2(int N, int j, int b, double* L, int ldl) noexcept {
 }
 
 
-void compensatedShiftAvx2(int m, double* s, double* e, double* se, double* slot, const double* block,
+void compensatedShiftAvx2(int m, double* s, double* e, double* se, double* slot, double* block,
                           bool remove) noexcept {
   // The generic variant's TwoSum, four lanes at a time: the same adds and subtracts, hence the same bits.
   auto add = [](__m256d& sk, __m256d& ek, __m256d x) {
@@ -232,6 +232,7 @@ void compensatedShiftAvx2(int m, double* s, double* e, double* se, double* slot,
     if (remove) add(sv, ev, _mm256_xor_pd(_mm256_loadu_pd(slot + k), neg));
     add(sv, ev, b);
     _mm256_storeu_pd(slot + k, b);
+    _mm256_storeu_pd(block + k, _mm256_setzero_pd());
     _mm256_storeu_pd(s + k, sv);
     _mm256_storeu_pd(e + k, ev);
     _mm256_storeu_pd(se + k, _mm256_add_pd(sv, ev));
@@ -246,6 +247,7 @@ void compensatedShiftAvx2(int m, double* s, double* e, double* se, double* slot,
     if (remove) add1(s[k], e[k], -slot[k]);
     add1(s[k], e[k], block[k]);
     slot[k] = block[k];
+    block[k] = 0.0;
     se[k] = s[k] + e[k];
   }
 }
