@@ -16,50 +16,103 @@ __m256i lanes(int i, int lo, int hi) noexcept {
 }  // namespace
 
 void syrkLowerAvx2(int N, int n, double alpha, const double* Phi, int ldp, double* C, int ldc) noexcept {
-  // Φᵀ (N × n, column-major): column r is row r of Φ, contiguous, so each column of C is updated by n
-  // contiguous fused axpys, 4 rows per instruction, four independent accumulators for the FMA latency. The
-  // first rows of a column (from the diagonal to a multiple of 4) and the last ones go through masked lanes,
-  // so every element gets the same fused chain over r = 0…n−1 and nothing above the diagonal is touched.
+  // Φᵀ (N × n, column-major): column r is row r of Φ, contiguous. Columns of C go in pairs (j, j + 1) that share
+  // every load of Φᵀ: 16 rows × 2 columns = 8 independent accumulators (enough to hide the FMA latency), each
+  // element a fused chain over r = 0…n−1 in that order. The head block of a pair (its first 4 rows, across the
+  // diagonal) writes its upper lanes back unchanged, and the last rows go through masked lanes: the values above
+  // the diagonal stay as they were.
   alignas(32) double PT[kSyrkMaxScratch];
   for (int r = 0; r < n; ++r)
     for (int i = 0; i < N; ++i) PT[r * N + i] = Phi[i * ldp + r];
-  __m256d bs[kMaxRows];  // α Φ(r, j) of the current column, broadcast
-  auto masked = [&](double* c, int i, __m256i m) {
-    __m256d a = _mm256_maskload_pd(c + i, m);
-    for (int r = 0; r < n; ++r) a = _mm256_fmadd_pd(bs[r], _mm256_maskload_pd(PT + r * N + i, m), a);
-    _mm256_maskstore_pd(c + i, m, a);
+  double s0[kMaxRows], s1[kMaxRows];  // α Φ(r, j), α Φ(r, j + 1): broadcast from memory
+  auto masked2 = [&](double* c0, double* c1, int i, __m256i m0, __m256i m1) {
+    __m256d a = _mm256_maskload_pd(c0 + i, m0), b = _mm256_maskload_pd(c1 + i, m1);
+    for (int r = 0; r < n; ++r) {
+      const __m256d p = _mm256_maskload_pd(PT + r * N + i, m0);  // m1 ⊆ m0
+      a = _mm256_fmadd_pd(_mm256_broadcast_sd(s0 + r), p, a);
+      b = _mm256_fmadd_pd(_mm256_broadcast_sd(s1 + r), p, b);
+    }
+    _mm256_maskstore_pd(c0 + i, m0, a);
+    _mm256_maskstore_pd(c1 + i, m1, b);
   };
-  for (int j = 0; j < N; ++j) {
-    double* c = C + static_cast<long>(j) * ldc;
-    const double* s = Phi + static_cast<long>(j) * ldp;  // Φ(:, j)
-    for (int r = 0; r < n; ++r) bs[r] = _mm256_set1_pd(alpha * s[r]);
+  int j = 0;
+  for (; j + 1 < N; j += 2) {
+    double* c0 = C + static_cast<long>(j) * ldc;
+    double* c1 = c0 + ldc;
+    for (int r = 0; r < n; ++r) {
+      s0[r] = alpha * Phi[static_cast<long>(j) * ldp + r];
+      s1[r] = alpha * Phi[static_cast<long>(j + 1) * ldp + r];
+    }
+    // The first block starts at the pair's head row j & ~3: the lanes of its first vector above the diagonal
+    // are blended back to their old values (full loads and stores: vmaskmov is slow on some CPUs).
     int i = j & ~3;
-    if (i != j || i + 4 > N) {  // the head block: rows j … i + 3 (and < N)
-      masked(c, i, lanes(i, j, N));
+    const __m256d k0 = _mm256_castsi256_pd(lanes(i, j, N)), k1 = _mm256_castsi256_pd(lanes(i, j + 1, N));
+    const int head = i;
+    if (i + 4 > N) {  // the head block is also the tail
+      masked2(c0, c1, i, lanes(i, j, N), lanes(i, j + 1, N));
       i += 4;
     }
     for (; i + 16 <= N; i += 16) {
-      __m256d a0 = _mm256_loadu_pd(c + i), a1 = _mm256_loadu_pd(c + i + 4), a2 = _mm256_loadu_pd(c + i + 8),
-              a3 = _mm256_loadu_pd(c + i + 12);
+      __m256d a0 = _mm256_loadu_pd(c0 + i), a1 = _mm256_loadu_pd(c0 + i + 4), a2 = _mm256_loadu_pd(c0 + i + 8),
+              a3 = _mm256_loadu_pd(c0 + i + 12);
+      __m256d b0 = _mm256_loadu_pd(c1 + i), b1 = _mm256_loadu_pd(c1 + i + 4), b2 = _mm256_loadu_pd(c1 + i + 8),
+              b3 = _mm256_loadu_pd(c1 + i + 12);
       for (int r = 0; r < n; ++r) {
-        const __m256d b = bs[r];
         const double* p = PT + r * N + i;
-        a0 = _mm256_fmadd_pd(b, _mm256_loadu_pd(p), a0);
-        a1 = _mm256_fmadd_pd(b, _mm256_loadu_pd(p + 4), a1);
-        a2 = _mm256_fmadd_pd(b, _mm256_loadu_pd(p + 8), a2);
-        a3 = _mm256_fmadd_pd(b, _mm256_loadu_pd(p + 12), a3);
+        const __m256d x0 = _mm256_broadcast_sd(s0 + r), x1 = _mm256_broadcast_sd(s1 + r);
+        const __m256d p0 = _mm256_loadu_pd(p), p1 = _mm256_loadu_pd(p + 4), p2 = _mm256_loadu_pd(p + 8),
+                      p3 = _mm256_loadu_pd(p + 12);
+        a0 = _mm256_fmadd_pd(x0, p0, a0);
+        a1 = _mm256_fmadd_pd(x0, p1, a1);
+        a2 = _mm256_fmadd_pd(x0, p2, a2);
+        a3 = _mm256_fmadd_pd(x0, p3, a3);
+        b0 = _mm256_fmadd_pd(x1, p0, b0);
+        b1 = _mm256_fmadd_pd(x1, p1, b1);
+        b2 = _mm256_fmadd_pd(x1, p2, b2);
+        b3 = _mm256_fmadd_pd(x1, p3, b3);
       }
-      _mm256_storeu_pd(c + i, a0);
-      _mm256_storeu_pd(c + i + 4, a1);
-      _mm256_storeu_pd(c + i + 8, a2);
-      _mm256_storeu_pd(c + i + 12, a3);
+      if (i == head) {
+        a0 = _mm256_blendv_pd(_mm256_loadu_pd(c0 + i), a0, k0);
+        b0 = _mm256_blendv_pd(_mm256_loadu_pd(c1 + i), b0, k1);
+      }
+      _mm256_storeu_pd(c0 + i, a0);
+      _mm256_storeu_pd(c0 + i + 4, a1);
+      _mm256_storeu_pd(c0 + i + 8, a2);
+      _mm256_storeu_pd(c0 + i + 12, a3);
+      _mm256_storeu_pd(c1 + i, b0);
+      _mm256_storeu_pd(c1 + i + 4, b1);
+      _mm256_storeu_pd(c1 + i + 8, b2);
+      _mm256_storeu_pd(c1 + i + 12, b3);
     }
     for (; i + 4 <= N; i += 4) {
-      __m256d a = _mm256_loadu_pd(c + i);
-      for (int r = 0; r < n; ++r) a = _mm256_fmadd_pd(bs[r], _mm256_loadu_pd(PT + r * N + i), a);
-      _mm256_storeu_pd(c + i, a);
+      __m256d a = _mm256_loadu_pd(c0 + i), b = _mm256_loadu_pd(c1 + i);
+      for (int r = 0; r < n; ++r) {
+        const __m256d p = _mm256_loadu_pd(PT + r * N + i);
+        a = _mm256_fmadd_pd(_mm256_broadcast_sd(s0 + r), p, a);
+        b = _mm256_fmadd_pd(_mm256_broadcast_sd(s1 + r), p, b);
+      }
+      if (i == head) {
+        a = _mm256_blendv_pd(_mm256_loadu_pd(c0 + i), a, k0);
+        b = _mm256_blendv_pd(_mm256_loadu_pd(c1 + i), b, k1);
+      }
+      _mm256_storeu_pd(c0 + i, a);
+      _mm256_storeu_pd(c1 + i, b);
     }
-    if (i < N) masked(c, i, lanes(i, j, N));  // the last rows
+    if (i < N) {  // the last rows
+      const __m256i m = lanes(i, i, N);
+      masked2(c0, c1, i, m, m);
+    }
+  }
+  if (j < N) {  // the last column of an odd N: from its diagonal on
+    double* c0 = C + static_cast<long>(j) * ldc;
+    for (int r = 0; r < n; ++r) s0[r] = alpha * Phi[static_cast<long>(j) * ldp + r];
+    for (int i = j & ~3; i < N; i += 4) {
+      const __m256i m = lanes(i, j, N);
+      __m256d a = _mm256_maskload_pd(c0 + i, m);
+      for (int r = 0; r < n; ++r)
+        a = _mm256_fmadd_pd(_mm256_broadcast_sd(s0 + r), _mm256_maskload_pd(PT + r * N + i, m), a);
+      _mm256_maskstore_pd(c0 + i, m, a);
+    }
   }
 }
 
