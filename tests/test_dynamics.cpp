@@ -107,6 +107,42 @@ TEST(Dynamics, ArticulatedBodyEqualsCompositeRigidBody) {
   }
 }
 
+// ABA on joint axes other than z (URDF joints may have any unit axis): chains whose axes cycle through z,
+// random, −z, x and −y, so that both the unit-axis path (s_i = e_k: k = 2, 0, 5, 3) and the general path run,
+// against CRBA + Cholesky. Forcing the general path everywhere (S_unit = −1) gives the same q̈ bit for bit:
+// the products with an exact unit vector only add zeros.
+TEST(Dynamics, ArticulatedBodyOnGeneralAxes) {
+  for (int n : {1, 3, 6, 7, 10}) {
+    for (unsigned seed : {31u, 32u}) {
+      Model m = randomChain(n, seed + static_cast<unsigned>(n), true);
+      std::mt19937 rng(seed);
+      for (int i = 0; i < n; ++i) {
+        Vec3& axis = m.joints[i].axis;
+        switch (i % 5) {
+          case 0: break;  // z
+          case 1: axis = Vec3(randomVector(3, rng)).normalized(); break;
+          case 2: axis = -Vec3::UnitZ(); break;
+          case 3: axis = Vec3::UnitX(); break;
+          default: axis = -Vec3::UnitY(); break;
+        }
+      }
+      m.armature = randomVector(n, rng, 0.2).cwiseAbs();
+      Data d(m), d_aba(m), d_general(m);
+      int unit = 0;
+      for (int i = 0; i < n; ++i) unit += d_aba.S_unit[i] >= 0;
+      EXPECT_EQ(unit, (n + 4) / 5 + (n + 1) / 5);  // the joints on +z and +x
+      std::fill(d_general.S_unit.begin(), d_general.S_unit.end(), -1);
+      for (int k = 0; k < 10; ++k) {
+        const VectorX q = randomVector(n, rng, 3.0), qd = randomVector(n, rng, 2.0), tau = randomVector(n, rng, 20.0);
+        const VectorX a = forwardDynamics(m, d, q, qd, tau);
+        const VectorX b = forwardDynamicsAba(m, d_aba, q, qd, tau);
+        EXPECT_LT((d.M * (a - b)).norm(), 1e-11 * std::max(1.0, tau.norm())) << m.name;
+        EXPECT_EQ(forwardDynamicsAba(m, d_general, q, qd, tau), b) << m.name;
+      }
+    }
+  }
+}
+
 // Armature I_a: M gains diag(I_a), RNEA gains I_a ζ̇ and nothing else; zero armature is bit for bit the model
 // without it.
 TEST(DynamicsArmature, DiagonalTermOnlyAndZeroIsExact) {

@@ -7,6 +7,7 @@ Data::Data(const Model& model)
       X_up(n),
       X_0i(n),
       S(n),
+      S_unit(n, -1),
       v(n, Vec6::Zero()),
       u(n, Vec6::Zero()),
       ud(n, Vec6::Zero()),
@@ -25,10 +26,15 @@ Data::Data(const Model& model)
       U(n, Vec6::Zero()),
       c(n, Vec6::Zero()),
       D(VectorX::Zero(n)),
+      D_inv(VectorX::Zero(n)),
       uu(VectorX::Zero(n)),
       tmp_n(VectorX::Zero(n)),
       unit_n(VectorX::Zero(n)) {
-  for (int i = 0; i < n; ++i) S[i] = model.joints[i].motionAxis();
+  for (int i = 0; i < n; ++i) {
+    S[i] = model.joints[i].motionAxis();
+    for (int k = 0; k < 6; ++k)
+      if (S[i] == Vec6::Unit(k)) S_unit[i] = k;
+  }
   J.setZero();
   // LLT(n) only reserves storage and leaves its ComputationInfo uninitialized, which copying or moving Data
   // then reads (UBSan: invalid enum load). Factoring I gives it a defined state.

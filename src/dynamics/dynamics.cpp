@@ -169,20 +169,35 @@ const VectorX& forwardDynamicsAba(const Model& model, Data& data, const VecIn& q
   // Pass 1 (base to tip): velocities, velocity-product accelerations c_i = v_i × s_i q̇_i, rigid-body inertias
   // and bias forces v_i ×* I_i v_i.
   for (int i = 0; i < n; ++i) {
+    const Vec10& W = model.joints[i].W;
     const Vec6 vJ = qd[i] * data.S[i];
     data.v[i] = i == 0 ? vJ : Vec6(data.X_up[i].apply(data.v[i - 1]) + vJ);
     data.c[i] = crossMotion(data.v[i], vJ);
-    data.IA[i] = spatialInertia(model.joints[i].W);
-    data.pA[i] = crossForce(data.v[i], data.IA[i] * data.v[i]);
+    spatialInertia(W, data.IA[i]);
+    data.pA[i] = crossForce(data.v[i], inertiaTimes(W, data.v[i]));
   }
   // Pass 2 (tip to base): articulated inertias and bias forces, each passed to the parent through the joint.
+  // A joint axis s_i = e_k (every modified-DH joint: k = 2 revolute, 5 prismatic) picks a column: U = IA e_k,
+  // sᵀ p = p_k, the same numbers as the products with s. 1/D is kept for pass 3 (no division in its chain).
   for (int i = n - 1; i >= 0; --i) {
-    data.U[i] = data.IA[i] * data.S[i];
-    data.D[i] = data.S[i].dot(data.U[i]) + (model.hasArmature() ? model.armature[i] : 0.0);
-    data.uu[i] = tau[i] - data.friction[i] - data.S[i].dot(data.pA[i]);
+    const Mat6& IA = data.IA[i];
+    const int k = data.S_unit[i];
+    double sp;  // sᵀ pA
+    if (k >= 0) {
+      data.U[i] = IA.col(k);
+      data.D[i] = IA(k, k);
+      sp = data.pA[i][k];
+    } else {
+      data.U[i].noalias() = IA * data.S[i];
+      data.D[i] = data.S[i].dot(data.U[i]);
+      sp = data.S[i].dot(data.pA[i]);
+    }
+    if (model.hasArmature()) data.D[i] += model.armature[i];
+    data.uu[i] = tau[i] - data.friction[i] - sp;
+    data.D_inv[i] = 1.0 / data.D[i];
     if (i == 0) break;
-    const Mat6 Ia = data.IA[i] - (data.U[i] / data.D[i]) * data.U[i].transpose();
-    const Vec6 pa = data.pA[i] + Ia * data.c[i] + (data.uu[i] / data.D[i]) * data.U[i];
+    const Mat6 Ia = IA - (data.D_inv[i] * data.U[i]) * data.U[i].transpose();
+    const Vec6 pa = data.pA[i] + Ia * data.c[i] + (data.uu[i] * data.D_inv[i]) * data.U[i];
     data.IA[i - 1] += data.X_up[i].congruence(Ia);  // Xᵀ Ia X
     data.pA[i - 1] += data.X_up[i].applyTranspose(pa);
   }
@@ -190,9 +205,19 @@ const VectorX& forwardDynamicsAba(const Model& model, Data& data, const VecIn& q
   Vec6 a = Vec6::Zero();
   a.tail<3>() = -model.gravity;
   for (int i = 0; i < n; ++i) {
-    const Vec6 ap = data.X_up[i].apply(a) + data.c[i];
-    data.qdd[i] = (data.uu[i] - data.U[i].dot(ap)) / data.D[i];
-    a = ap + data.qdd[i] * data.S[i];
+    // ap = X a + c, written out: Transform::apply is not inlined here, and this chain is serial.
+    const Transform& X = data.X_up[i];
+    Vec6 ap = data.c[i];
+    ap.head<3>().noalias() += X.E * a.head<3>();
+    ap.tail<3>().noalias() += X.E * (a.tail<3>() - X.r.cross(a.head<3>()));
+    data.qdd[i] = (data.uu[i] - data.U[i].dot(ap)) * data.D_inv[i];
+    const int k = data.S_unit[i];
+    if (k >= 0) {
+      a = ap;
+      a[k] += data.qdd[i];
+    } else {
+      a = ap + data.qdd[i] * data.S[i];
+    }
   }
   return data.qdd;
 }

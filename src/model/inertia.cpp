@@ -79,15 +79,6 @@ bool RigidBodyInertia::isPhysicallyValid(std::string* why, double tol) const {
   return true;
 }
 
-Mat6 spatialInertia(const Vec10& W) {
-  Mat3 J;
-  J << W[kJxx], W[kJxy], W[kJxz], W[kJxy], W[kJyy], W[kJyz], W[kJxz], W[kJyz], W[kJzz];
-  const Mat3 H = skew(W.segment<3>(kMCx));
-  Mat6 I;
-  I << J, H, -H, W[kM] * Mat3::Identity();
-  return I;
-}
-
 Mat6x10 inertiaRegressor(const Vec6& x) {
   const double wx = x[0], wy = x[1], wz = x[2], vx = x[3], vy = x[4], vz = x[5];
   Mat6x10 K;

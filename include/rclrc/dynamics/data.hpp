@@ -16,6 +16,7 @@ struct Data {
   std::vector<Transform> X_0i;    ///< frame 0 -> frame i (n); its pose(): frame i in frame 0
   Transform X_0f;                 ///< frame 0 -> flange
   std::vector<Vec6> S;            ///< joint motion axes s_i in frame i (n)
+  std::vector<int> S_unit;        ///< k if S[i] is exactly the unit vector e_k, else -1 (general axis) (n)
   // Recursions.
   std::vector<Vec6> v, u, ud, f;  ///< body velocity, auxiliary velocity, its rate, body force (n)
   std::vector<Vec10> I_c;         ///< composite inertias for CRBA (n), as 10-vectors
@@ -31,7 +32,7 @@ struct Data {
   // Articulated-body algorithm (forwardDynamicsAba).
   std::vector<Mat6> IA;           ///< articulated inertias (n)
   std::vector<Vec6> pA, U, c;     ///< bias forces, IA s, velocity-product accelerations (n)
-  VectorX D, uu;                  ///< sᵀ IA s (+ armature), τ − F − sᵀ pA (n)
+  VectorX D, D_inv, uu;           ///< sᵀ IA s (+ armature), 1 / D, τ − F − sᵀ pA (n)
   VectorX tmp_n;                  ///< scratch (n)
   VectorX unit_n;                 ///< scratch for unit vectors e_j (n), used by coriolisMatrix
 };

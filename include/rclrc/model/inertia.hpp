@@ -35,8 +35,23 @@ struct RigidBodyInertia {
   bool isPhysicallyValid(std::string* why = nullptr, double tol = 0.0) const;
 };
 
-/// Spatial inertia as a 6x6 matrix from W_i: [J_o, h^; -h^, m I], h = m c.
-Mat6 spatialInertia(const Vec10& W);
+/// Spatial inertia as a 6x6 matrix from W_i: [J_o, h^; -h^, m I], h = m c, written into I (inline and in place:
+/// the ABA builds one per link per call).
+inline void spatialInertia(const Vec10& W, Mat6& I) {
+  const double m = W[kM], hx = W[kMCx], hy = W[kMCy], hz = W[kMCz];
+  I << W[kJxx], W[kJxy], W[kJxz], 0, -hz, hy,  //
+      W[kJxy], W[kJyy], W[kJyz], hz, 0, -hx,   //
+      W[kJxz], W[kJyz], W[kJzz], -hy, hx, 0,   //
+      0, hz, -hy, m, 0, 0,                     //
+      -hz, 0, hx, 0, m, 0,                     //
+      hy, -hx, 0, 0, 0, m;
+}
+/// The same, returned.
+inline Mat6 spatialInertia(const Vec10& W) {
+  Mat6 I;
+  spatialInertia(W, I);
+  return I;
+}
 
 /// I(W) x for x = [w; v] without forming the 6x6 matrix: [J_o w + h x v; m v - h x w].
 /// Inline: it sits in the innermost loop of RNEA (an out-of-line call cost ~20% of RNEA time).

@@ -102,19 +102,39 @@ struct Transform {
     return X;
   }
   /// Xᵀ I X for a symmetric spatial inertia I in B coordinates (the inertia seen from A), by blocks: with
-  /// X = diag(E, E) [1 0; −r× 1] and Eᵀ I E = [A B; Bᵀ C], P = Bᵀ − C r×, it is [A − B r× + r× P, Pᵀ; P, C]
-  /// (about 250 multiplications instead of 2 · 216 for the 6 × 6 products; symmetric by construction).
+  /// X = diag(E, E) [1 0; −r× 1] and Eᵀ I E = [A B; Bᵀ C], N = C r×, Q = B r×, P = Bᵀ − N, it is
+  /// [A − Q − Qᵀ − r× N, Pᵀ; P, C]. Reads only the upper blocks of I (its lower-left is Bᵀ by symmetry), fills
+  /// the symmetric blocks from their lower triangles, and writes the 3 × 3 products out: about 190
+  /// multiplications, and no out-of-line Eigen product (which cost a third of the ABA, issue #12).
   Mat6 congruence(const Mat6& I) const {
-    const Mat3 rx = skew(r);
-    const Mat3 A = E.transpose() * I.topLeftCorner<3, 3>() * E;
-    const Mat3 B = E.transpose() * I.topRightCorner<3, 3>() * E;
-    const Mat3 C = E.transpose() * I.bottomRightCorner<3, 3>() * E;
-    const Mat3 P = B.transpose() - C * rx;
     Mat6 out;
-    out.topLeftCorner<3, 3>() = A - B * rx + rx * P;
-    out.topRightCorner<3, 3>() = P.transpose();
-    out.bottomLeftCorner<3, 3>() = P;
-    out.bottomRightCorner<3, 3>() = C;
+    Mat3 T;  // a block of I times E
+    // A = Eᵀ I_tl E and C = Eᵀ I_br E (symmetric: lower triangles, then mirrored); B = Eᵀ I_tr E.
+    T.noalias() = I.topLeftCorner<3, 3>().lazyProduct(E);
+    for (int j = 0; j < 3; ++j)
+      for (int i = j; i < 3; ++i) out(i, j) = E.col(i).dot(T.col(j));
+    T.noalias() = I.bottomRightCorner<3, 3>().lazyProduct(E);
+    for (int j = 0; j < 3; ++j)
+      for (int i = j; i < 3; ++i) out(3 + i, 3 + j) = out(3 + j, 3 + i) = E.col(i).dot(T.col(j));
+    T.noalias() = I.topRightCorner<3, 3>().lazyProduct(E);
+    Mat3 B;
+    B.noalias() = E.transpose().lazyProduct(T);
+    // Row j of M r× is (row j of M) × r. C is symmetric, so its row j is its column j.
+    Mat3 N, Q;
+    for (int j = 0; j < 3; ++j) {
+      N.row(j) = out.block<3, 1>(3, 3 + j).cross(r).transpose();
+      Q.row(j) = B.row(j).transpose().cross(r).transpose();
+    }
+    out.bottomLeftCorner<3, 3>() = B.transpose() - N;  // P
+    out.topRightCorner<3, 3>() = out.bottomLeftCorner<3, 3>().transpose();
+    // The top-left block: A − Q − Qᵀ − r× N (symmetric; column j of r× N is r × N.col(j)).
+    for (int j = 0; j < 3; ++j) {
+      const Vec3 rN = r.cross(N.col(j));
+      for (int i = j; i < 3; ++i) out(i, j) -= Q(i, j) + Q(j, i) + rN[i];
+    }
+    out(0, 1) = out(1, 0);
+    out(0, 2) = out(2, 0);
+    out(1, 2) = out(2, 1);
     return out;
   }
 };
