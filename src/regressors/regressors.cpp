@@ -172,12 +172,8 @@ void controlAndMomentumRegressors(const Model& model, RegressorData& rd, const B
         mom.PG(k, c) = yg[l];
       }
     }
-    for (int c = p0; c < p; ++c) {  // rows below the body's joint: zero
-      Y.col(c).tail(n - 1 - i).setZero();
-      mom.P1.col(c).tail(n - 1 - i).setZero();
-      mom.P2.col(c).tail(n - 1 - i).setZero();
-      mom.PG.col(c).tail(n - 1 - i).setZero();
-    }
+    for (int c = p0; c < p; ++c)  // rows below the body's joint: zero (a loop: a few entries, not a memset call)
+      for (int k = i + 1; k < n; ++k) Y(k, c) = mom.P1(k, c) = mom.P2(k, c) = mom.PG(k, c) = 0.0;
   }
   for (; p < m; ++p) {  // armature columns 10n + j: ζ̇_j in Φ, q̇_j in Φ1, both in row j
     const int j = bp.selected[static_cast<std::size_t>(p)] - 10 * n;
