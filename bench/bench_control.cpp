@@ -138,8 +138,26 @@ void BM_ControlStep(benchmark::State& state, ControllerKind kind, int warm_steps
   state.counters["fallbacks"] = static_cast<double>(sum.fallbacks);
 }
 
+// The host's share of the tails: a fixed chain of arithmetic of about one control step (no memory traffic, no
+// branches that depend on data), timed per call like the control steps. Its p50 is the work; whatever its p99
+// adds is the machine's (interrupts, a virtual CPU descheduled), and bounds what a p99 can show here.
+void BM_ConstantWork(benchmark::State& state) {
+  const int chain = static_cast<int>(state.range(0));
+  double x = 1.0;
+  runCycled(
+      state,
+      [&](int) {
+        for (int i = 0; i < chain; ++i) {
+          x = x * 1.0000001 + 1e-9;
+          benchmark::DoNotOptimize(x);
+        }
+      },
+      1);
+}
+
 }  // namespace
 
+BENCHMARK(BM_ConstantWork)->Arg(1800)->Unit(benchmark::kMicrosecond);
 BENCHMARK_CAPTURE(BM_ControlStep, rclrc, ControllerKind::Rclrc, kWarmSteps)->Unit(benchmark::kMicrosecond);
 BENCHMARK_CAPTURE(BM_ControlStep, clrc, ControllerKind::Clrc, kWarmSteps)->Unit(benchmark::kMicrosecond);
 BENCHMARK_CAPTURE(BM_ControlStep, slotine_li, ControllerKind::SlotineLi, kWarmSteps)
