@@ -205,11 +205,7 @@ const VectorX& forwardDynamicsAba(const Model& model, Data& data, const VecIn& q
   Vec6 a = Vec6::Zero();
   a.tail<3>() = -model.gravity;
   for (int i = 0; i < n; ++i) {
-    // ap = X a + c, written out: Transform::apply is not inlined here, and this chain is serial.
-    const Transform& X = data.X_up[i];
-    Vec6 ap = data.c[i];
-    ap.head<3>().noalias() += X.E * a.head<3>();
-    ap.tail<3>().noalias() += X.E * (a.tail<3>() - X.r.cross(a.head<3>()));
+    const Vec6 ap = data.X_up[i].apply(a) + data.c[i];
     data.qdd[i] = (data.uu[i] - data.U[i].dot(ap)) * data.D_inv[i];
     const int k = data.S_unit[i];
     if (k >= 0) {

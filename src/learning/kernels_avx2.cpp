@@ -290,19 +290,8 @@ void compensatedShiftAvx2(int m, double* s, double* e, double* se, double* slot,
     _mm256_storeu_pd(e + k, ev);
     _mm256_storeu_pd(se + k, _mm256_add_pd(sv, ev));
   }
-  for (; k < m; ++k) {  // the scalar tail, the same operations
-    auto add1 = [](double& sk, double& ek, double x) {
-      const double t = sk + x;
-      const double bp = t - sk;
-      ek += (sk - (t - bp)) + (x - bp);
-      sk = t;
-    };
-    if (remove) add1(s[k], e[k], -slot[k]);
-    add1(s[k], e[k], block[k]);
-    slot[k] = block[k];
-    block[k] = 0.0;
-    se[k] = s[k] + e[k];
-  }
+  if (k < m)  // the tail: the generic variant's scalar loop, the same operations
+    compensatedShiftGeneric(m - k, s + k, e + k, se + k, slot + k, block + k, remove);
 }
 
 void symvLowerAvx2(int N, const double* A, int lda, const double* x, double* y) noexcept {

@@ -27,21 +27,41 @@ RegressorData::RegressorData(const Model& model)
 }
 
 
+namespace {
+using Row = Eigen::Matrix<double, 1, 10>;
+
+// The forward sweep of Φ(q, q̇, ζ, ζ̇): v (q̇), u (ζ; = v when same), u̇ (ζ̇, with the gravity of the base), and the
+// pure gravity acceleration a^g when `gravity` (the momentum regressors'). rd.X_up must be current.
+void slotineLiSweep(const Model& model, RegressorData& rd, const VecIn& qd, const VecIn& zeta, const VecIn& zetad,
+                    bool same, bool gravity) {
+  Vec6 a0 = Vec6::Zero();
+  a0.tail<3>() = -model.gravity;
+  for (int i = 0; i < rd.n; ++i) {
+    const Transform& X = rd.X_up[i];
+    const Vec6& s = rd.S[i];
+    rd.v[i] = (i == 0 ? Vec6::Zero() : X.apply(rd.v[i - 1])) + qd[i] * s;
+    rd.u[i] = same ? rd.v[i] : Vec6((i == 0 ? Vec6::Zero() : X.apply(rd.u[i - 1])) + zeta[i] * s);
+    rd.ud[i] = X.apply(i == 0 ? a0 : rd.ud[i - 1]) + zetad[i] * s + crossMotion(rd.v[i], zeta[i] * s);
+    if (gravity) rd.ag[i] = X.apply(i == 0 ? a0 : rd.ag[i - 1]);
+  }
+}
+
+// Φ[k, (i, ·)] for the carried axis z of joint k, body i's v, u, u̇ and a = u̇ − ½ v × u (the comment in regressor()).
+Row slotineLiRow(const Vec6& z, const Vec6& v, const Vec6& u, const Vec6& ud, const Vec6& a, bool same) {
+  if (same)  // u = v: the two cross terms are equal
+    return inertiaRegressorRow(z, ud) - inertiaRegressorRow(crossMotion(v, z), v);
+  return inertiaRegressorRow(z, a) -
+         0.5 * (inertiaRegressorRow(crossMotion(v, z), u) + inertiaRegressorRow(crossMotion(u, z), v));
+}
+}  // namespace
+
 const MatrixX& regressor(const Model& model, RegressorData& rd, const VecIn& q, const VecIn& qd,
                          const VecIn& zeta, const VecIn& zetad) {
   const int n = rd.n;
   assert(q.size() == n && qd.size() == n && zeta.size() == n && zetad.size() == n);
   computeJointTransforms(model, q, rd.X_up);
   const bool same = (zeta.data() == qd.data()) || zeta == qd;
-  Vec6 a0 = Vec6::Zero();
-  a0.tail<3>() = -model.gravity;
-  for (int i = 0; i < n; ++i) {
-    const Transform& X = rd.X_up[i];
-    const Vec6& s = rd.S[i];
-    rd.v[i] = (i == 0 ? Vec6::Zero() : X.apply(rd.v[i - 1])) + qd[i] * s;
-    rd.u[i] = same ? rd.v[i] : Vec6((i == 0 ? Vec6::Zero() : X.apply(rd.u[i - 1])) + zeta[i] * s);
-    rd.ud[i] = X.apply(i == 0 ? a0 : rd.ud[i - 1]) + zetad[i] * s + crossMotion(rd.v[i], zeta[i] * s);
-  }
+  slotineLiSweep(model, rd, qd, zeta, zetad, same, false);
   // Φ[k, (i, l)] = s_kᵀ X*_{i→k} F_i(:, l) with the body block
   // F_i = K(u̇) + ½[crf(v) K(u) + crf(u) K(v) − K(v × u)]; as rows, with sᵀ crf(v) = −(v × s)ᵀ and
   // z̃ = X_{k→i} s_k (each axis carried up to body i):
@@ -53,14 +73,7 @@ const MatrixX& regressor(const Model& model, RegressorData& rd, const VecIn& q, 
     const Vec6& v = rd.v[i];
     const Vec6& u = rd.u[i];
     const Vec6 a = rd.ud[i] - 0.5 * crossMotion(v, u);
-    for (int k = 0; k <= i; ++k) {
-      const Vec6& z = rd.Sk[k];
-      if (same)  // u = v: the two cross terms are equal
-        rd.Y.block<1, 10>(k, 10 * i) = inertiaRegressorRow(z, rd.ud[i]) - inertiaRegressorRow(crossMotion(v, z), v);
-      else
-        rd.Y.block<1, 10>(k, 10 * i) = inertiaRegressorRow(z, a) - 0.5 * (inertiaRegressorRow(crossMotion(v, z), u) +
-                                                                         inertiaRegressorRow(crossMotion(u, z), v));
-    }
+    for (int k = 0; k <= i; ++k) rd.Y.block<1, 10>(k, 10 * i) = slotineLiRow(rd.Sk[k], v, u, rd.ud[i], a, same);
   }
   for (int j = 0; j < rd.n_a; ++j) rd.Y(j, 10 * n + j) = zetad[j];  // rotor: I_a,j ζ̇_j
   return rd.Y;
@@ -131,18 +144,8 @@ void controlAndMomentumRegressors(const Model& model, RegressorData& rd, const B
   assert(Y.rows() == n && Y.cols() == m + 3 * n && mom.P1.rows() == n && mom.P1.cols() == m);
   computeJointTransforms(model, q, rd.X_up);
   const bool same = (zeta.data() == qd.data()) || zeta == qd;
-  Vec6 a0 = Vec6::Zero();
-  a0.tail<3>() = -model.gravity;
   // The sweeps of regressor() and momentumRegressors(), with the same expressions (hence the same rounding).
-  for (int i = 0; i < n; ++i) {
-    const Transform& X = rd.X_up[i];
-    const Vec6& s = rd.S[i];
-    rd.v[i] = (i == 0 ? Vec6::Zero() : X.apply(rd.v[i - 1])) + qd[i] * s;
-    rd.u[i] = same ? rd.v[i] : Vec6((i == 0 ? Vec6::Zero() : X.apply(rd.u[i - 1])) + zeta[i] * s);
-    rd.ud[i] = X.apply(i == 0 ? a0 : rd.ud[i - 1]) + zetad[i] * s + crossMotion(rd.v[i], zeta[i] * s);
-    rd.ag[i] = X.apply(i == 0 ? a0 : rd.ag[i - 1]);
-  }
-  using Row = Eigen::Matrix<double, 1, 10>;
+  slotineLiSweep(model, rd, qd, zeta, zetad, same, true);
   int p = 0;  // bp.selected is ascending: body i's selected columns are the run [p0, p)
   for (int i = 0; i < n; ++i) {
     for (int k = 0; k < i; ++k) {
@@ -159,9 +162,7 @@ void controlAndMomentumRegressors(const Model& model, RegressorData& rd, const B
     const Vec6 a = rd.ud[i] - 0.5 * crossMotion(v, u);
     for (int k = 0; k <= i; ++k) {
       const Vec6& z = rd.Sk[k];
-      const Row y = same ? Row(inertiaRegressorRow(z, rd.ud[i]) - inertiaRegressorRow(crossMotion(v, z), v))
-                         : Row(inertiaRegressorRow(z, a) - 0.5 * (inertiaRegressorRow(crossMotion(v, z), u) +
-                                                                  inertiaRegressorRow(crossMotion(u, z), v)));
+      const Row y = slotineLiRow(z, v, u, rd.ud[i], a, same);
       const Row y1 = inertiaRegressorRow(z, v), y2 = inertiaRegressorRow(rd.Tk[k], v),
                 yg = inertiaRegressorRow(z, rd.ag[i]);
       for (int c = p0; c < p; ++c) {
