@@ -1,6 +1,8 @@
 #include "rclrc/regressors/regressors.hpp"
 
 #include <cassert>
+#include <algorithm>
+#include <cstring>
 
 #include "rclrc/dynamics/dynamics.hpp"
 #include "rclrc/regressors/base_parameters.hpp"
@@ -21,14 +23,56 @@ RegressorData::RegressorData(const Model& model)
       u(n),
       ud(n),
       ag(n),
-      Sk(n),
-      Tk(n) {
+      axes(MatrixX::Zero((n + 3) / 4 * 4, 12)),
+      dst(40, nullptr) {
   for (int i = 0; i < n; ++i) S[i] = model.joints[i].motionAxis();
 }
 
 
 namespace {
-using Row = Eigen::Matrix<double, 1, 10>;
+// The rows Φ[k, (i, ·)] of one body i for all k ≤ i at once, one joint k per lane (issue #12): a GCC vector of
+// two doubles, compiled to plain SSE2 multiplies and adds (the baseline build has no FMA to contract into), so
+// every lane rounds the same on any x86-64 and the result does not depend on the lane count.
+typedef double Lane __attribute__((vector_size(16)));
+constexpr int kLanes = 2;
+
+struct Lane3 {
+  Lane x, y, z;
+};
+inline Lane load(const double* p) {
+  Lane v;
+  std::memcpy(&v, p, sizeof v);
+  return v;
+}
+inline void store(double* p, Lane v) { std::memcpy(p, &v, sizeof v); }
+inline Lane3 operator+(const Lane3& a, const Lane3& b) { return {a.x + b.x, a.y + b.y, a.z + b.z}; }
+inline Lane3 operator-(const Lane3& a, const Lane3& b) { return {a.x - b.x, a.y - b.y, a.z - b.z}; }
+// a × b with one side the same in every lane.
+inline Lane3 cross(const Vec3& a, const Lane3& b) {
+  return {a.y() * b.z - a.z() * b.y, a.z() * b.x - a.x() * b.z, a.x() * b.y - a.y() * b.x};
+}
+inline Lane3 cross(const Lane3& a, const Vec3& b) {
+  return {a.y * b.z() - a.z * b.y(), a.z * b.x() - a.x * b.z(), a.x * b.y() - a.y * b.x()};
+}
+inline Lane3 cross(const Lane3& a, const Lane3& b) {
+  return {a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x};
+}
+inline Lane3 times(const Mat3& E, const Lane3& w) {
+  return {E(0, 0) * w.x + E(0, 1) * w.y + E(0, 2) * w.z, E(1, 0) * w.x + E(1, 1) * w.y + E(1, 2) * w.z,
+          E(2, 0) * w.x + E(2, 1) * w.y + E(2, 2) * w.z};
+}
+
+// Row(z, x) = zᵀ K(x) of inertiaRegressorRow for lanes z = (z1, z2) and an x common to all lanes.
+inline void row(const Lane3& z1, const Lane3& z2, const Vec6& x, Lane* r) {
+  const Vec3 w = x.head<3>(), nu = x.tail<3>();
+  const Lane3 hc = cross(nu, z1) + cross(z2, w);
+  r[0] = z2.x * nu.x() + z2.y * nu.y() + z2.z * nu.z();
+  r[1] = hc.x, r[2] = hc.y, r[3] = hc.z;
+  r[4] = z1.x * w.x(), r[5] = z1.y * w.y(), r[6] = z1.z * w.z();
+  r[7] = z1.x * w.y() + z1.y * w.x();
+  r[8] = z1.x * w.z() + z1.z * w.x();
+  r[9] = z1.y * w.z() + z1.z * w.y();
+}
 
 // The forward sweep of Φ(q, q̇, ζ, ζ̇): v (q̇), u (ζ; = v when same), u̇ (ζ̇, with the gravity of the base), and the
 // pure gravity acceleration a^g when `gravity` (the momentum regressors'). rd.X_up must be current.
@@ -46,12 +90,84 @@ void slotineLiSweep(const Model& model, RegressorData& rd, const VecIn& qd, cons
   }
 }
 
-// Φ[k, (i, ·)] for the carried axis z of joint k, body i's v, u, u̇ and a = u̇ − ½ v × u (the comment in regressor()).
-Row slotineLiRow(const Vec6& z, const Vec6& v, const Vec6& u, const Vec6& ud, const Vec6& a, bool same) {
-  if (same)  // u = v: the two cross terms are equal
-    return inertiaRegressorRow(z, ud) - inertiaRegressorRow(crossMotion(v, z), v);
-  return inertiaRegressorRow(z, a) -
-         0.5 * (inertiaRegressorRow(crossMotion(v, z), u) + inertiaRegressorRow(crossMotion(u, z), v));
+// What bodyRows computes: Φ (Slotine–Li), Φ1 and Φ2 (momentum), Φ_G (gravity).
+enum Parts : unsigned { kPhi = 1, kMomentum = 2, kGravity = 4 };
+
+// Lanes r[0..9] of rows k0, k0 + 1 into the columns dst[l] (rows k0… of a column-major matrix; none when null),
+// rows ≤ i only.
+inline void storeRows(const Lane* r, double* const* dst, int k0, int i) {
+  for (int l = 0; l < 10; ++l) {
+    if (!dst[l]) continue;
+    if (k0 + 1 <= i) store(dst[l] + k0, r[l]);
+    else dst[l][k0] = r[l][0];
+  }
+}
+
+// Carries the axes up to body i (s_k ← X_up[i] s_k, and v_k × s_k likewise when kMomentum, for k < i), sets
+// joint i's own, and writes body i's rows for k ≤ i to dst: 40 column pointers, Φ's parameters l = 0…9 at dst[l],
+// Φ1's at dst[10 + l], Φ2's at dst[20 + l], Φ_G's at dst[30 + l] (rows 0…i of each; null: not wanted). Φ[k, (i, ·)]
+// = Row(z̃, u̇ − ½ v × u) − ½ [Row(v × z̃, u) + Row(u × z̃, v)] (the comment in regressor()); when `same` (u = v)
+// the cross terms are equal: Row(z̃, u̇) − Row(v × z̃, v). Φ1 = Row(z̃, v), Φ2 = Row(t̃, v), Φ_G = Row(z̃, a^g).
+template <unsigned P>
+void bodyRows(RegressorData& rd, int i, bool same, double* const* dst) {
+  const int ld = static_cast<int>(rd.axes.rows());
+  double* ax = rd.axes.data();
+  const Transform& X = rd.X_up[i];
+  for (int k0 = 0; k0 < i; k0 += kLanes) {  // carry: lanes ≥ i of the last chunk are overwritten or unused
+    for (int h = 0; h < ((P & kMomentum) ? 2 : 1); ++h) {
+      double* c = ax + 6 * h * ld + k0;
+      const Lane3 w{load(c), load(c + ld), load(c + 2 * ld)}, t{load(c + 3 * ld), load(c + 4 * ld), load(c + 5 * ld)};
+      const Lane3 o1 = times(X.E, w), o2 = times(X.E, t - cross(X.r, w));
+      store(c, o1.x), store(c + ld, o1.y), store(c + 2 * ld, o1.z);
+      store(c + 3 * ld, o2.x), store(c + 4 * ld, o2.y), store(c + 5 * ld, o2.z);
+    }
+  }
+  const Vec6& s = rd.S[i];
+  const Vec6& v = rd.v[i];
+  for (int a = 0; a < 6; ++a) ax[a * ld + i] = s[a];
+  if (P & kMomentum) {
+    const Vec6 t = crossMotion(v, s);
+    for (int a = 0; a < 6; ++a) ax[(6 + a) * ld + i] = t[a];
+  }
+  if (!dst) return;
+  const Vec6& u = rd.u[i];
+  const Vec6& ud = rd.ud[i];
+  const Vec6 acc = ud - 0.5 * crossMotion(v, u);
+  const Vec3 vw = v.head<3>(), vv = v.tail<3>(), uw = u.head<3>(), uv = u.tail<3>();
+  for (int k0 = 0; k0 <= i; k0 += kLanes) {
+    const double* c = ax + k0;
+    const Lane3 z1{load(c), load(c + ld), load(c + 2 * ld)}, z2{load(c + 3 * ld), load(c + 4 * ld), load(c + 5 * ld)};
+    Lane r[10];
+    if (P & kPhi) {
+      Lane ra[10], rb[10];
+      // v × z̃ (crossMotion with v common to the lanes)
+      const Lane3 vz1 = cross(vw, z1), vz2 = cross(vw, z2) + cross(vv, z1);
+      if (same) {
+        row(z1, z2, ud, ra);
+        row(vz1, vz2, v, rb);
+        for (int l = 0; l < 10; ++l) r[l] = ra[l] - rb[l];
+      } else {
+        const Lane3 uz1 = cross(uw, z1), uz2 = cross(uw, z2) + cross(uv, z1);
+        row(z1, z2, acc, ra);
+        row(vz1, vz2, u, rb);
+        row(uz1, uz2, v, r);
+        for (int l = 0; l < 10; ++l) r[l] = ra[l] - 0.5 * (rb[l] + r[l]);
+      }
+      storeRows(r, dst, k0, i);
+    }
+    if (P & kMomentum) {
+      const double* t = ax + 6 * ld + k0;
+      const Lane3 t1{load(t), load(t + ld), load(t + 2 * ld)}, t2{load(t + 3 * ld), load(t + 4 * ld), load(t + 5 * ld)};
+      row(z1, z2, v, r);
+      storeRows(r, dst + 10, k0, i);
+      row(t1, t2, v, r);
+      storeRows(r, dst + 20, k0, i);
+    }
+    if (P & (kMomentum | kGravity)) {
+      row(z1, z2, rd.ag[i], r);
+      storeRows(r, dst + 30, k0, i);
+    }
+  }
 }
 }  // namespace
 
@@ -68,12 +184,8 @@ const MatrixX& regressor(const Model& model, RegressorData& rd, const VecIn& q, 
   // Φ[k, (i, ·)] = Row(z̃, u̇ − ½ v × u) − ½ [Row(v × z̃, u) + Row(u × z̃, v)],  Row(z, x) = zᵀ K(x).
   rd.Y.setZero();
   for (int i = 0; i < n; ++i) {
-    for (int k = 0; k < i; ++k) rd.Sk[k] = rd.X_up[i].apply(rd.Sk[k]);
-    rd.Sk[i] = rd.S[i];
-    const Vec6& v = rd.v[i];
-    const Vec6& u = rd.u[i];
-    const Vec6 a = rd.ud[i] - 0.5 * crossMotion(v, u);
-    for (int k = 0; k <= i; ++k) rd.Y.block<1, 10>(k, 10 * i) = slotineLiRow(rd.Sk[k], v, u, rd.ud[i], a, same);
+    for (int l = 0; l < 10; ++l) rd.dst[l] = &rd.Y(0, 10 * i + l);
+    bodyRows<kPhi>(rd, i, same, rd.dst.data());
   }
   for (int j = 0; j < rd.n_a; ++j) rd.Y(j, 10 * n + j) = zetad[j];  // rotor: I_a,j ζ̇_j
   return rd.Y;
@@ -94,17 +206,12 @@ void momentumRegressors(const Model& model, RegressorData& rd, const VecIn& q, c
   // (NOTES §3, E3): carry s_k and v_k × s_k up to body i. Blocks k > i are zero from construction and never
   // written.
   for (int i = 0; i < n; ++i) {
-    for (int k = 0; k < i; ++k) {
-      rd.Sk[k] = rd.X_up[i].apply(rd.Sk[k]);
-      rd.Tk[k] = rd.X_up[i].apply(rd.Tk[k]);
+    for (int l = 0; l < 10; ++l) {
+      rd.dst[10 + l] = &rd.Y1(0, 10 * i + l);
+      rd.dst[20 + l] = &rd.Y2(0, 10 * i + l);
+      rd.dst[30 + l] = &rd.YG(0, 10 * i + l);
     }
-    rd.Sk[i] = rd.S[i];
-    rd.Tk[i] = crossMotion(rd.v[i], rd.S[i]);
-    for (int k = 0; k <= i; ++k) {
-      rd.Y1.block<1, 10>(k, 10 * i) = inertiaRegressorRow(rd.Sk[k], rd.v[i]);
-      rd.Y2.block<1, 10>(k, 10 * i) = inertiaRegressorRow(rd.Tk[k], rd.v[i]);
-      rd.YG.block<1, 10>(k, 10 * i) = inertiaRegressorRow(rd.Sk[k], rd.ag[i]);
-    }
+    bodyRows<kMomentum>(rd, i, false, rd.dst.data());
   }
   for (int j = 0; j < rd.n_a; ++j) rd.Y1(j, 10 * n + j) = qd[j];  // rotor momentum I_a,j q̇_j; Φ2, Φ_G: 0
 }
@@ -118,9 +225,8 @@ const MatrixX& gravityRegressor(const Model& model, RegressorData& rd, const Vec
   rd.YG.setZero();
   for (int i = 0; i < n; ++i) {
     rd.ag[i] = rd.X_up[i].apply(i == 0 ? ag0 : rd.ag[i - 1]);
-    for (int k = 0; k < i; ++k) rd.Sk[k] = rd.X_up[i].apply(rd.Sk[k]);
-    rd.Sk[i] = rd.S[i];
-    for (int k = 0; k <= i; ++k) rd.YG.block<1, 10>(k, 10 * i) = inertiaRegressorRow(rd.Sk[k], rd.ag[i]);
+    for (int l = 0; l < 10; ++l) rd.dst[30 + l] = &rd.YG(0, 10 * i + l);
+    bodyRows<kGravity>(rd, i, false, rd.dst.data());
   }
   return rd.YG;
 }
@@ -148,33 +254,19 @@ void controlAndMomentumRegressors(const Model& model, RegressorData& rd, const B
   slotineLiSweep(model, rd, qd, zeta, zetad, same, true);
   int p = 0;  // bp.selected is ascending: body i's selected columns are the run [p0, p)
   for (int i = 0; i < n; ++i) {
-    for (int k = 0; k < i; ++k) {
-      rd.Sk[k] = rd.X_up[i].apply(rd.Sk[k]);
-      rd.Tk[k] = rd.X_up[i].apply(rd.Tk[k]);
-    }
-    rd.Sk[i] = rd.S[i];
-    rd.Tk[i] = crossMotion(rd.v[i], rd.S[i]);
+    // Every body carries the axes; only one with a selected column writes its rows.
     const int p0 = p;
     while (p < m && bp.selected[static_cast<std::size_t>(p)] < 10 * (i + 1)) ++p;
-    if (p == p0) continue;
-    const Vec6& v = rd.v[i];
-    const Vec6& u = rd.u[i];
-    const Vec6 a = rd.ud[i] - 0.5 * crossMotion(v, u);
-    for (int k = 0; k <= i; ++k) {
-      const Vec6& z = rd.Sk[k];
-      const Row y = slotineLiRow(z, v, u, rd.ud[i], a, same);
-      const Row y1 = inertiaRegressorRow(z, v), y2 = inertiaRegressorRow(rd.Tk[k], v),
-                yg = inertiaRegressorRow(z, rd.ag[i]);
-      for (int c = p0; c < p; ++c) {
-        const int l = bp.selected[static_cast<std::size_t>(c)] - 10 * i;
-        Y(k, c) = y[l];
-        mom.P1(k, c) = y1[l];
-        mom.P2(k, c) = y2[l];
-        mom.PG(k, c) = yg[l];
+    std::fill(rd.dst.begin(), rd.dst.end(), nullptr);
+    for (int c = p0; c < p; ++c) {
+      const int l = bp.selected[static_cast<std::size_t>(c)] - 10 * i;
+      double* out[4] = {&Y(0, c), &mom.P1(0, c), &mom.P2(0, c), &mom.PG(0, c)};
+      for (int h = 0; h < 4; ++h) {
+        rd.dst[10 * h + l] = out[h];
+        for (int k = i + 1; k < n; ++k) out[h][k] = 0.0;  // rows below the body's joint (a few: no memset)
       }
     }
-    for (int c = p0; c < p; ++c)  // rows below the body's joint: zero (a loop: a few entries, not a memset call)
-      for (int k = i + 1; k < n; ++k) Y(k, c) = mom.P1(k, c) = mom.P2(k, c) = mom.PG(k, c) = 0.0;
+    bodyRows<kPhi | kMomentum>(rd, i, same, p > p0 ? rd.dst.data() : nullptr);
   }
   for (; p < m; ++p) {  // armature columns 10n + j: ζ̇_j in Φ, q̇_j in Φ1, both in row j
     const int j = bp.selected[static_cast<std::size_t>(p)] - 10 * n;

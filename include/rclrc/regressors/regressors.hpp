@@ -21,7 +21,12 @@ struct RegressorData {
   MatrixX Yfric;     ///< friction regressor [diag(q̇), diag(s(q̇)), I] (n × 3n)
   // Workspace.
   std::vector<Transform> X_up;
-  std::vector<Vec6> S, v, u, ud, ag, Sk, Tk;
+  std::vector<Vec6> S, v, u, ud, ag;
+  /// The carried axes in lanes, one row per joint k (rows padded to a multiple of 4): columns 0–5 hold
+  /// s_k carried up to the current body i, 6–11 hold v_k × s_k likewise.
+  MatrixX axes;
+  /// Where body i's rows go: Φ's 10 columns, then Φ1's, Φ2's, Φ_G's (null: not written).
+  std::vector<double*> dst;
 };
 
 /// Φ(q, q̇, ζ, ζ̇) into rd.Y, with the Christoffel-consistent body block
