@@ -76,6 +76,12 @@ else()
   list(REMOVE_ITEM RCLRC_SOURCES ${_rclrc_avx2_src})
   set(_rclrc_avx2 OFF)
 endif()
+# The regressors zero a few rows below each joint per column: GCC turns those short loops into memset calls
+# (2–3 % of a control step), so not in this file.
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/src/regressors/regressors.cpp
+    PROPERTIES COMPILE_OPTIONS "-fno-tree-loop-distribute-patterns")
+endif()
 add_library(rclrc SHARED ${RCLRC_SOURCES})
 if(_rclrc_avx2)
   target_compile_definitions(rclrc PRIVATE RCLRC_AVX2_KERNELS)

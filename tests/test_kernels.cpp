@@ -60,7 +60,8 @@ TEST(Kernels, CholSolveMatchesEigen) {
       for (int i = j; i < N; ++i) Lbig(i, j) = L(i, j);
     const VectorX b = randomMatrix(N, 1, rng);
     VectorX x = b;
-    kernels::cholSolveAvx2(N, Lbig.data(), N + 2, x.data());
+    const VectorX inv = L.diagonal().cwiseInverse();
+    kernels::cholSolveAvx2(N, Lbig.data(), N + 2, inv.data(), x.data());
     const VectorX ref = A.llt().solve(b);
     EXPECT_LE((x - ref).norm(), 1e-13 * ref.norm()) << N;
     EXPECT_LE((A * x - b).norm(), 1e-12 * b.norm()) << N;

@@ -97,6 +97,16 @@ TEST(Regressors, OnePassEqualsSeparateCallsBitForBit) {
         EXPECT_TRUE(mom.P2 == ref.P2) << m.name;
         EXPECT_TRUE(mom.PG == ref.PG) << m.name;
         EXPECT_TRUE(mom.Pfr == ref.Pfr) << m.name;
+        // The workspaces swapped: each one has just run the other kind of call, and the results are the same.
+        MatrixX Y3 = MatrixX::Constant(n, N, 1e300), Y4 = MatrixX::Constant(n, N, -1e300);
+        BaseMomentumRegressors mom3(n, bp.m);
+        mom3.P1.setConstant(1e300);
+        mom3.P2.setConstant(-7.0);
+        mom3.PG.setConstant(3.0);
+        controlAndMomentumRegressors(m, rd1, bp, q, qd, zeta, zd, Y3, mom3);
+        controlRegressor(m, rd2, bp, q, qd, zeta, zd, Y4);
+        EXPECT_TRUE(Y3 == Yref && Y4 == Yref) << m.name << " same=" << same;
+        EXPECT_TRUE(mom3.P1 == ref.P1 && mom3.P2 == ref.P2 && mom3.PG == ref.PG) << m.name;
       }
     }
   }

@@ -71,9 +71,24 @@ bool withinBound(const VecIn& qd, const VectorX& bound) noexcept {
   return true;
 }
 
-// Finite and at most kMaxFilteredMagnitude (a NaN fails the comparison).
+// Number of entries not at most kMaxFilteredMagnitude in magnitude (a NaN fails the comparison). A count, so that
+// the loop vectorizes (Eigen's .all() over a comparison is a scalar loop with an early exit: 4 % of a step).
+long outOfBound(const double* x, Eigen::Index size) noexcept {
+  long bad = 0;
+  for (Eigen::Index i = 0; i < size; ++i) bad += !(std::abs(x[i]) <= kMaxFilteredMagnitude);
+  return bad;
+}
+
+// x.allFinite() as a count, so that it vectorizes (Eigen's allFinite is a scalar loop with an early exit).
+bool finite(const VectorX& x) noexcept {
+  long bad = 0;
+  for (Eigen::Index i = 0; i < x.size(); ++i) bad += !(x[i] - x[i] == 0.0);  // NaN and ±Inf give NaN
+  return bad == 0;
+}
+
+// Finite and at most kMaxFilteredMagnitude.
 bool boundedSample(const MatrixX& phi, const VectorX& tau) noexcept {
-  return (phi.array().abs() <= kMaxFilteredMagnitude).all() && (tau.array().abs() <= kMaxFilteredMagnitude).all();
+  return outOfBound(phi.data(), phi.size()) + outOfBound(tau.data(), tau.size()) == 0;
 }
 
 // The config, validated before any member allocates (dt: 1e-7 gave a bare std::bad_alloc from the memory).
@@ -231,7 +246,7 @@ Status AdaptiveController::step(const Measurement& meas, const Reference& ref, C
   tmpN_.noalias() = Y_next_.transpose() * es_next_;  // Φᵀ e_s
   // Learns from the torque applied over the last period (the limited command); nothing is committed unless
   // the torque and everything adapt() computes are finite.
-  if (!tau_.allFinite() || !tmpN_.allFinite() || !adapt(meas, tau_prev_, mom != nullptr)) {
+  if (!finite(tau_) || !finite(tmpN_) || !adapt(meas, tau_prev_, mom != nullptr)) {
     cmd.tau = tau_prev_;
     return Status::NonFiniteResult;
   }
@@ -278,7 +293,7 @@ bool AdaptiveController::adapt(const Measurement& meas, const Eigen::Ref<const V
   if (!cfg_.explicit_update) {  // the part of the law's right-hand side known before the memory takes the sample
     rhs_ = gW_;  // Γ⁻¹ Ŵ_k, computed when Ŵ_k was
     rhs_ += T * tmpN_;
-    if (!rhs_.allFinite()) return false;
+    if (!finite(rhs_)) return false;
   }
   const bool accept = meas.qd.norm() >= cfg_.accept_min_speed;
   // With the q̇-noise compensation each sample brings its bias correction Z (C += T(Φ_fᵀΦ_f − ZᵀZ)).
@@ -372,9 +387,9 @@ bool AdaptiveController::adapt(const Measurement& meas, const Eigen::Ref<const V
     if (b) W_next_ += (T * kappa) * *b;
     active_.solveInPlace(W_next_);
   }
-  if (!W_next_.allFinite()) return false;
+  if (!finite(W_next_)) return false;
   applyGinv(W_next_, gW_next_);  // the next step's Γ⁻¹Ŵ, and the projection's metric
-  if (!gW_next_.allFinite()) return false;
+  if (!finite(gW_next_)) return false;
   project(W_next_, gW_next_);
   // Commit: the filters' prepared sample and the new estimate.
   if (filtered) filt_->commit();

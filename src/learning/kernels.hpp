@@ -27,10 +27,10 @@ inline bool syrkLowerApplies(int n, int N) noexcept {
 void syrkLowerAvx2(int N, int n, double alpha, const double* Phi, int ldp, double* C, int ldc) noexcept;
 
 /// b ← (L Lᵀ)⁻¹ b for a lower-triangular L (N × N column-major, leading dimension ldl, nonzero diagonal; the
-/// strict upper triangle is not read), in blocks of 4 columns: each block's 4 × 4 triangle by its reciprocal
-/// diagonal, then the forward solve's rank-4 update below it and the backward solve's four dot products (four
+/// strict upper triangle is not read) and inv_diag[j] = 1 / L(j, j) (kept by the factor: 2N divisions fewer per
+/// solve), in blocks of 4 columns: each block's 4 × 4 triangle by the reciprocal diagonal, then the forward solve's rank-4 update below it and the backward solve's four dot products (four
 /// partial sums each, added in a fixed order). Deterministic. Only call when avx2() is true.
-void cholSolveAvx2(int N, const double* L, int ldl, double* b) noexcept;
+void cholSolveAvx2(int N, const double* L, int ldl, const double* inv_diag, double* b) noexcept;
 
 
 /// Widest panel the two Cholesky panel kernels take.

@@ -116,17 +116,17 @@ void syrkLowerAvx2(int N, int n, double alpha, const double* Phi, int ldp, doubl
   }
 }
 
-void cholSolveAvx2(int N, const double* L, int ldl, double* b) noexcept {
-  // Blocks of 4 columns: the short serial chain (a 4 × 4 triangle with the block's reciprocal diagonal, whose four
-  // divisions depend on L alone and overlap the chain) is separated from the long, independent vector work (a
+void cholSolveAvx2(int N, const double* L, int ldl, const double* inv_diag, double* b) noexcept {
+  // Blocks of 4 columns: the short serial chain (a 4 × 4 triangle with the block's reciprocal diagonal, kept by the
+  // factor) is separated from the long, independent vector work (a
   // rank-4 update below the block going forward, four dot products sharing their loads of x going backward), so
   // the solve makes N/4 passes over b instead of N and has no division on its dependency chain.
   auto col = [L, ldl](int j) { return L + static_cast<long>(j) * ldl; };
   // Forward, L y = b.
   for (int j0 = 0; j0 < N; j0 += 4) {
     const int jb = N - j0 < 4 ? N - j0 : 4;
-    double inv[4] = {1.0, 1.0, 1.0, 1.0}, y[4] = {0.0, 0.0, 0.0, 0.0};
-    for (int k = 0; k < jb; ++k) inv[k] = 1.0 / col(j0 + k)[j0 + k];
+    const double* inv = inv_diag + j0;
+    double y[4] = {0.0, 0.0, 0.0, 0.0};
     for (int k = 0; k < jb; ++k) {  // y_j = (b_j − Σ_{p<k} y_p L_{j, j0+p}) / L_jj
       const int j = j0 + k;
       double v = b[j];
@@ -153,8 +153,8 @@ void cholSolveAvx2(int N, const double* L, int ldl, double* b) noexcept {
   // Backward, Lᵀ x = y: x_j = (y_j − Σ_{i>j} L_ij x_i) / L_jj, blocks from the last one up.
   for (int j0 = (N - 1) / 4 * 4; j0 >= 0; j0 -= 4) {
     const int jb = N - j0 < 4 ? N - j0 : 4;
-    double inv[4] = {1.0, 1.0, 1.0, 1.0}, dot[4] = {0.0, 0.0, 0.0, 0.0};
-    for (int k = 0; k < jb; ++k) inv[k] = 1.0 / col(j0 + k)[j0 + k];
+    const double* inv = inv_diag + j0;
+    double dot[4] = {0.0, 0.0, 0.0, 0.0};
     if (jb == 4) {  // Σ_{i ≥ j0+4} L_{i, j0+k} x_i for the four columns at once (one load of x each)
       const double *l0 = col(j0), *l1 = col(j0 + 1), *l2 = col(j0 + 2), *l3 = col(j0 + 3);
       __m256d a0 = _mm256_setzero_pd(), a1 = a0, a2 = a0, a3 = a0;

@@ -16,6 +16,7 @@ StagedCholesky::StagedCholesky(int N, int stages, int panel) : panel_(panel) {
   if (panel < 1)
     throw std::invalid_argument("StagedCholesky: panel must be >= 1, got " + std::to_string(panel));
   L_ = MatrixX::Zero(N, N);
+  inv_diag_ = VectorX::Zero(N);
   // Work of panel [j, j+b) in multiply-adds: left-looking update (N-j) j b, diagonal block b³/6, solve below
   // (N-j-b) b²/2, plus a fixed overhead of about 20 b² per panel (kernel calls, scalar diagonal block; fitted
   // to timings for N = 64, b = 8). Stages end at the panel boundary where the running work comes closest to
@@ -75,6 +76,7 @@ bool StagedCholesky::factorPanel(int j, int b) noexcept {
     if (!(d > 0.0) || !std::isfinite(d)) return false;
     d = std::sqrt(d);
     L_(c, c) = d;
+    inv_diag_[c] = 1.0 / d;
     for (int r = c + 1; r < j + b; ++r) {
       double v = L_(r, c);
       for (int k = j; k < c; ++k) v -= L_(r, k) * L_(c, k);
@@ -116,7 +118,8 @@ StagedCholesky::State StagedCholesky::finish() noexcept {
 void StagedCholesky::solveInPlace(Eigen::Ref<VectorX> b) const noexcept {
   assert(ready() && b.size() == L_.rows());
   if (kernels::avx2() && b.innerStride() == 1) {  // Eigen's triangular solves are a sixth of the step (issue #12)
-    kernels::cholSolveAvx2(static_cast<int>(L_.rows()), L_.data(), static_cast<int>(L_.outerStride()), b.data());
+    kernels::cholSolveAvx2(static_cast<int>(L_.rows()), L_.data(), static_cast<int>(L_.outerStride()),
+                           inv_diag_.data(), b.data());
     return;
   }
   L_.triangularView<Eigen::Lower>().solveInPlace(b);
@@ -124,7 +127,7 @@ void StagedCholesky::solveInPlace(Eigen::Ref<VectorX> b) const noexcept {
 }
 
 std::size_t StagedCholesky::memoryBytes() const noexcept {
-  return sizeof(*this) + sizeof(double) * static_cast<std::size_t>(L_.size()) +
+  return sizeof(*this) + sizeof(double) * static_cast<std::size_t>(L_.size() + inv_diag_.size()) +
          sizeof(int) * stage_end_.capacity();
 }
 

@@ -176,6 +176,7 @@ const MatrixX& regressor(const Model& model, RegressorData& rd, const VecIn& q, 
   const int n = rd.n;
   assert(q.size() == n && qd.size() == n && zeta.size() == n && zetad.size() == n);
   computeJointTransforms(model, q, rd.X_up);
+  std::fill(rd.dst.begin(), rd.dst.end(), nullptr);  // no part is written unless its columns are set below
   const bool same = (zeta.data() == qd.data()) || zeta == qd;
   slotineLiSweep(model, rd, qd, zeta, zetad, same, false);
   // Φ[k, (i, l)] = s_kᵀ X*_{i→k} F_i(:, l) with the body block
@@ -195,6 +196,7 @@ void momentumRegressors(const Model& model, RegressorData& rd, const VecIn& q, c
   const int n = rd.n;
   assert(q.size() == n && qd.size() == n);
   computeJointTransforms(model, q, rd.X_up);
+  std::fill(rd.dst.begin(), rd.dst.end(), nullptr);  // no part is written unless its columns are set below
   Vec6 ag0 = Vec6::Zero();
   ag0.tail<3>() = -model.gravity;
   for (int i = 0; i < n; ++i) {
@@ -220,6 +222,7 @@ const MatrixX& gravityRegressor(const Model& model, RegressorData& rd, const Vec
   const int n = rd.n;
   assert(q.size() == n);
   computeJointTransforms(model, q, rd.X_up);
+  std::fill(rd.dst.begin(), rd.dst.end(), nullptr);  // no part is written unless its columns are set below
   Vec6 ag0 = Vec6::Zero();
   ag0.tail<3>() = -model.gravity;
   rd.YG.setZero();
@@ -249,6 +252,7 @@ void controlAndMomentumRegressors(const Model& model, RegressorData& rd, const B
   assert(q.size() == n && qd.size() == n && zeta.size() == n && zetad.size() == n);
   assert(Y.rows() == n && Y.cols() == m + 3 * n && mom.P1.rows() == n && mom.P1.cols() == m);
   computeJointTransforms(model, q, rd.X_up);
+  std::fill(rd.dst.begin(), rd.dst.end(), nullptr);  // no part is written unless its columns are set below
   const bool same = (zeta.data() == qd.data()) || zeta == qd;
   // The sweeps of regressor() and momentumRegressors(), with the same expressions (hence the same rounding).
   slotineLiSweep(model, rd, qd, zeta, zetad, same, true);
@@ -257,16 +261,16 @@ void controlAndMomentumRegressors(const Model& model, RegressorData& rd, const B
     // Every body carries the axes; only one with a selected column writes its rows.
     const int p0 = p;
     while (p < m && bp.selected[static_cast<std::size_t>(p)] < 10 * (i + 1)) ++p;
-    std::fill(rd.dst.begin(), rd.dst.end(), nullptr);
     for (int c = p0; c < p; ++c) {
       const int l = bp.selected[static_cast<std::size_t>(c)] - 10 * i;
       double* out[4] = {&Y(0, c), &mom.P1(0, c), &mom.P2(0, c), &mom.PG(0, c)};
-      for (int h = 0; h < 4; ++h) {
-        rd.dst[10 * h + l] = out[h];
-        for (int k = i + 1; k < n; ++k) out[h][k] = 0.0;  // rows below the body's joint (a few: no memset)
-      }
+      for (int h = 0; h < 4; ++h) rd.dst[10 * h + l] = out[h];
+      // Rows below the body's joint (a few: this file is built without GCC's loop-to-memset, CMakeLists.txt).
+      for (int k = i + 1; k < n; ++k) out[0][k] = out[1][k] = out[2][k] = out[3][k] = 0.0;
     }
     bodyRows<kPhi | kMomentum>(rd, i, same, p > p0 ? rd.dst.data() : nullptr);
+    for (int c = p0; c < p; ++c)  // back to none for the next body
+      for (int h = 0; h < 4; ++h) rd.dst[10 * h + bp.selected[static_cast<std::size_t>(c)] - 10 * i] = nullptr;
   }
   for (; p < m; ++p) {  // armature columns 10n + j: ζ̇_j in Φ, q̇_j in Φ1, both in row j
     const int j = bp.selected[static_cast<std::size_t>(p)] - 10 * n;

@@ -50,6 +50,7 @@ class StagedCholesky {
   bool factorPanel(int j, int b) noexcept;
 
   MatrixX L_;
+  VectorX inv_diag_;  // 1 / L(j, j), for the solve
   int panel_;
   std::vector<int> stage_end_;  // first panel column after each stage
   int stage_ = 0;
