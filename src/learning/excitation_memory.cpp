@@ -57,6 +57,13 @@ bool MinEigenTracker::rejectByRayleigh(const MatrixX& A, double shift) noexcept 
   return x_.dot(y_) <= shift;  // λ_min(A) ≤ xᵀAx for unit x
 }
 
+bool MinEigenTracker::rejectByRayleighSum(const MatrixX& A, const MatrixX& B, double shift) noexcept {
+  assert(kernels::avx2() && A.rows() == x_.size() && B.rows() == x_.size() && A.outerStride() == B.outerStride());
+  kernels::symvLowerSumAvx2(static_cast<int>(A.rows()), A.data(), B.data(), static_cast<int>(A.outerStride()),
+                            x_.data(), y_.data());
+  return x_.dot(y_) <= shift;
+}
+
 void MinEigenTracker::beginCertify(const MatrixX& A, double shift) noexcept {
   assert(A.rows() == x_.size() && A.cols() == x_.size());
   chol_.start(A, shift);
@@ -313,14 +320,20 @@ bool ExcitationMemory::push(const Eigen::Ref<const MatrixX>& Phi_f, const Eigen:
   if (!accept || pushes_ % opt_.check_every != 0) return false;
   // Data selection (eq. (9)): keep Θ_k if λ_min(Θ_k) > σ_e. Certify first (cheap on failure).
   ++checks_;
-  assembleLower();  // the Rayleigh test, the Cholesky and the eigensolver read the lower triangle only
   const double bar = selectionBar();
   cand_bar_ = bar;  // the bar of this check: the certificate is of Θ_k − bar·I
   cand_push_ = pushes_;
-  if (version_ > 0 && tracker_.rejectByRayleigh(theta_, bar)) {
-    ++quick_rejections_;
-    return false;
+  if (version_ > 0) {
+    // Most checks end here: with the AVX2 kernels the Rayleigh test reads (S + E) + C as it goes, and Θ_k is
+    // assembled only for a candidate (the assembly was a fifth of a checking push).
+    const bool fused = kernels::avx2() && theta_stale_;
+    if (!fused) assembleLower();
+    if (fused ? tracker_.rejectByRayleighSum(SE_, C_, bar) : tracker_.rejectByRayleigh(theta_, bar)) {
+      ++quick_rejections_;
+      return false;
+    }
   }
+  assembleLower();  // the Cholesky and the eigensolver read the lower triangle only
   // The candidate, kept while its evaluation runs (Θ_k moves on): the assembled lower triangle changes
   // places with the candidate buffer (no copy); the Θ_k cache is re-assembled when next needed.
   cand_.swap(theta_);

@@ -51,6 +51,7 @@ void cholPanelUpdateAvx2(int, int, int, double*, int) noexcept {}
 void cholPanelSolveAvx2(int, int, int, double*, int) noexcept {}
 void compensatedShiftAvx2(int, double*, double*, double*, double*, double*, bool) noexcept {}
 void symvLowerAvx2(int, const double*, int, const double*, double*) noexcept {}
+void symvLowerSumAvx2(int, const double*, const double*, int, const double*, double*) noexcept {}
 #endif
 
 }  // namespace rclrc::kernels

@@ -294,24 +294,29 @@ void compensatedShiftAvx2(int m, double* s, double* e, double* se, double* slot,
     compensatedShiftGeneric(m - k, s + k, e + k, se + k, slot + k, block + k, remove);
 }
 
-void symvLowerAvx2(int N, const double* A, int lda, const double* x, double* y) noexcept {
-  // Column by column: y(j) += A(j:N, j) · x(j:N) (the diagonal and the lower part, four partial sums), and
-  // y(j+1:N) += A(j+1:N, j) x_j (the upper part, by symmetry).
+namespace {
+// Column by column: y(j) += A(j:N, j) · x(j:N) (the diagonal and the lower part, four partial sums), and
+// y(j+1:N) += A(j+1:N, j) x_j (the upper part, by symmetry). With B, the entries are A(i, j) + B(i, j).
+template <bool kSum>
+inline void symvLower(int N, const double* A, const double* B, int lda, const double* x, double* y) noexcept {
   for (int i = 0; i < N; ++i) y[i] = 0.0;
   for (int j = 0; j < N; ++j) {
     const double* a = A + static_cast<long>(j) * lda;
+    const double* b = kSum ? B + static_cast<long>(j) * lda : nullptr;
+    auto at = [a, b](int i) { return kSum ? a[i] + b[i] : a[i]; };
     const double xj = x[j];
-    double dot = a[j] * xj;
+    double dot = at(j) * xj;
     int i = j + 1;
     // scalar head up to a multiple of 4
     for (; i < N && (i & 3); ++i) {
-      dot = std::fma(a[i], x[i], dot);
-      y[i] = std::fma(a[i], xj, y[i]);
+      const double aij = at(i);
+      dot = std::fma(aij, x[i], dot);
+      y[i] = std::fma(aij, xj, y[i]);
     }
     __m256d acc = _mm256_setzero_pd();
     const __m256d xv = _mm256_set1_pd(xj);
     for (; i + 4 <= N; i += 4) {
-      const __m256d av = _mm256_loadu_pd(a + i);
+      const __m256d av = kSum ? _mm256_add_pd(_mm256_loadu_pd(a + i), _mm256_loadu_pd(b + i)) : _mm256_loadu_pd(a + i);
       acc = _mm256_fmadd_pd(av, _mm256_loadu_pd(x + i), acc);
       _mm256_storeu_pd(y + i, _mm256_fmadd_pd(av, xv, _mm256_loadu_pd(y + i)));
     }
@@ -319,11 +324,21 @@ void symvLowerAvx2(int N, const double* A, int lda, const double* x, double* y) 
     _mm256_store_pd(part, acc);
     double tail = 0.0;
     for (; i < N; ++i) {
-      tail = std::fma(a[i], x[i], tail);
-      y[i] = std::fma(a[i], xj, y[i]);
+      const double aij = at(i);
+      tail = std::fma(aij, x[i], tail);
+      y[i] = std::fma(aij, xj, y[i]);
     }
     y[j] += dot + ((part[0] + part[1]) + (part[2] + part[3]) + tail);
   }
+}
+}  // namespace
+
+void symvLowerAvx2(int N, const double* A, int lda, const double* x, double* y) noexcept {
+  symvLower<false>(N, A, nullptr, lda, x, y);
+}
+
+void symvLowerSumAvx2(int N, const double* A, const double* B, int ld, const double* x, double* y) noexcept {
+  symvLower<true>(N, A, B, ld, x, y);
 }
 
 }  // namespace rclrc::kernels

@@ -41,6 +41,9 @@ class MinEigenTracker {
   explicit MinEigenTracker(int N, int max_iterations = 20, double tolerance = 1e-10, int stages = 1);
 
   bool rejectByRayleigh(const MatrixX& A, double shift) noexcept;
+  /// rejectByRayleigh(A + B, shift) without forming A + B: the same bits (kernels::symvLowerSumAvx2). Only
+  /// with the AVX2 kernels (kernels::avx2()), A and B of equal leading dimension.
+  bool rejectByRayleighSum(const MatrixX& A, const MatrixX& B, double shift) noexcept;
   bool certifyAbove(const MatrixX& A, double shift) noexcept;
   double refine(const MatrixX& A, double shift) noexcept;
   double eigensolverMin(const MatrixX& A) noexcept;
