@@ -69,11 +69,13 @@ configure_file(cmake/builtin_models_text.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/gene
 # load time when the CPU has it; the rest of the build stays baseline x86-64.
 option(RCLRC_SIMD_DISPATCH "AVX2 + FMA variants of the hot learning kernels, chosen at run time" ON)
 set(_rclrc_avx2_src ${CMAKE_CURRENT_SOURCE_DIR}/src/learning/kernels_avx2.cpp)
+set(_rclrc_avx512_src ${CMAKE_CURRENT_SOURCE_DIR}/src/learning/kernels_avx512.cpp)  # the rank update alone
 if(RCLRC_SIMD_DISPATCH AND CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")
   set_source_files_properties(${_rclrc_avx2_src} PROPERTIES COMPILE_OPTIONS "-mavx2;-mfma")
+  set_source_files_properties(${_rclrc_avx512_src} PROPERTIES COMPILE_OPTIONS "-mavx512f;-mavx2;-mfma")
   set(_rclrc_avx2 ON)
 else()
-  list(REMOVE_ITEM RCLRC_SOURCES ${_rclrc_avx2_src})
+  list(REMOVE_ITEM RCLRC_SOURCES ${_rclrc_avx2_src} ${_rclrc_avx512_src})
   set(_rclrc_avx2 OFF)
 endif()
 # The regressors zero a few rows below each joint per column: GCC turns those short loops into memset calls
@@ -84,7 +86,7 @@ if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
 endif()
 add_library(rclrc SHARED ${RCLRC_SOURCES})
 if(_rclrc_avx2)
-  target_compile_definitions(rclrc PRIVATE RCLRC_AVX2_KERNELS)
+  target_compile_definitions(rclrc PRIVATE RCLRC_AVX2_KERNELS RCLRC_AVX512_KERNELS)
 endif()
 add_library(rclrc::rclrc ALIAS rclrc)
 target_include_directories(rclrc PUBLIC

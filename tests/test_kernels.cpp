@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Cholesky>
+#include <cstdio>
 #include <random>
 
 #include "../src/learning/kernels.hpp"
@@ -24,8 +25,8 @@ MatrixX randomMatrix(int rows, int cols, std::mt19937& rng) {
 TEST(Kernels, SyrkLowerMatchesEigen) {
   if (!kernels::avx2()) GTEST_SKIP() << "no AVX2 variant here (" << kernels::variant() << ")";
   std::mt19937 rng(42);
-  int cases = 0;
-  for (int N : {1, 2, 3, 4, 5, 7, 8, 15, 16, 17, 31, 33, 64, 65, 70})
+  int cases = 0, wide = 0;
+  for (int N : {1, 2, 3, 4, 5, 7, 8, 9, 15, 16, 17, 31, 33, 40, 41, 64, 65, 70})
     for (int n : {1, 2, 6, 7, 12}) {
       if (n * N > kernels::kSyrkMaxScratch) continue;
       const MatrixX Pbig = randomMatrix(n + 3, N, rng);  // Φ = its first n rows: leading dimension n + 3
@@ -34,6 +35,12 @@ TEST(Kernels, SyrkLowerMatchesEigen) {
       const MatrixX before = Cbig;
       ref.selfadjointView<Eigen::Lower>().rankUpdate(P.transpose(), 0.37);
       kernels::syrkLowerAvx2(N, n, 0.37, Pbig.data(), n + 3, Cbig.data(), N + 5);
+      if (kernels::avx512()) {  // the AVX-512 variant: the same bits, inside and outside the lower triangle
+        MatrixX C512 = before;
+        kernels::syrkLowerAvx512(N, n, 0.37, Pbig.data(), n + 3, C512.data(), N + 5);
+        ASSERT_TRUE(C512 == Cbig) << N << "x" << n;
+        ++wide;
+      }
       for (int j = 0; j < N; ++j)
         for (int i = 0; i < N + 5; ++i) {
           if (i >= N || i < j) {  // outside the lower triangle: untouched, bit for bit
@@ -46,6 +53,8 @@ TEST(Kernels, SyrkLowerMatchesEigen) {
       ++cases;
     }
   EXPECT_GT(cases, 60);
+  if (!kernels::avx512()) std::printf("no AVX-512F variant here (%s): only the AVX2 one checked\n", kernels::variant());
+  else EXPECT_EQ(wide, cases);
 }
 
 TEST(Kernels, CholSolveMatchesEigen) {

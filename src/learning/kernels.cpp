@@ -16,13 +16,26 @@ bool choose() noexcept {
 #endif
 }
 const bool kAvx2 = choose();
+bool choose512() noexcept {
+#if defined(RCLRC_AVX512_KERNELS)
+  const char* env = std::getenv("RCLRC_SIMD");  // "avx2": the AVX2 kernels alone
+  if (!kAvx2 || (env && std::strcmp(env, "avx2") == 0)) return false;
+  return __builtin_cpu_supports("avx512f");
+#else
+  return false;
+#endif
+}
+const bool kAvx512 = choose512();
 }  // namespace
 
 bool avx2() noexcept {
   return kAvx2;
 }
+bool avx512() noexcept {
+  return kAvx512;
+}
 const char* variant() noexcept {
-  return kAvx2 ? "avx2+fma" : "generic";
+  return kAvx512 ? "avx512f+avx2+fma" : kAvx2 ? "avx2+fma" : "generic";
 }
 
 
@@ -52,6 +65,9 @@ void cholPanelSolveAvx2(int, int, int, double*, int) noexcept {}
 void compensatedShiftAvx2(int, double*, double*, double*, double*, double*, bool) noexcept {}
 void symvLowerAvx2(int, const double*, int, const double*, double*) noexcept {}
 void symvLowerSumAvx2(int, const double*, const double*, int, const double*, double*) noexcept {}
+#endif
+#if !defined(RCLRC_AVX512_KERNELS)
+void syrkLowerAvx512(int, int, double, const double*, int, double*, int) noexcept {}  // never called
 #endif
 
 }  // namespace rclrc::kernels

@@ -8,7 +8,10 @@ namespace rclrc::kernels {
 /// True when the AVX2 + FMA kernels are compiled in and the CPU has them, and the environment variable
 /// RCLRC_SIMD is not "generic" (read once, at library load). Deterministic for one build on one machine.
 bool avx2() noexcept;
-/// "avx2+fma" or "generic": what avx2() chose (for benchmarks and `rclrc info`).
+/// True when, in addition, the AVX-512F rank update is compiled in and the CPU has AVX-512F, and RCLRC_SIMD is
+/// not "avx2" (nor "generic"). It gives the same bits as the AVX2 one.
+bool avx512() noexcept;
+/// "avx512f+avx2+fma", "avx2+fma" or "generic": what avx2() and avx512() chose (benchmarks, `rclrc info`).
 const char* variant() noexcept;
 
 /// Largest n·N the AVX2 rank update transposes on the stack (16 KiB), and its largest n; larger problems take
@@ -25,6 +28,9 @@ inline bool syrkLowerApplies(int n, int N) noexcept {
 /// with leading dimension ldc; Φ is n × N column-major with leading dimension ldp; n·N ≤ kSyrkMaxScratch, n ≤ kMaxRows. Each
 /// element is a fused multiply-add chain over r = 0…n−1 in that order. Only call when avx2() is true.
 void syrkLowerAvx2(int N, int n, double alpha, const double* Phi, int ldp, double* C, int ldc) noexcept;
+/// syrkLowerAvx2 with 8-double vectors and write masks: the same contract and the same bits. Only call when
+/// avx512() is true.
+void syrkLowerAvx512(int N, int n, double alpha, const double* Phi, int ldp, double* C, int ldc) noexcept;
 
 /// b ← (L Lᵀ)⁻¹ b for a lower-triangular L (N × N column-major, leading dimension ldl, nonzero diagonal; the
 /// strict upper triangle is not read) and inv_diag[j] = 1 / L(j, j) (kept by the factor: 2N divisions fewer per
