@@ -11,7 +11,7 @@ bool avx2() noexcept;
 /// True when, in addition, the AVX-512F rank update is compiled in and the CPU has AVX-512F, and RCLRC_SIMD is
 /// not "avx2" (nor "generic"). It gives the same bits as the AVX2 one.
 bool avx512() noexcept;
-/// "avx512f+avx2+fma", "avx2+fma" or "generic": what avx2() and avx512() chose (benchmarks, `rclrc info`).
+/// "avx512f+avx2+fma", "avx2+fma" or "generic": what avx2() and avx512() chose (rclrc_bench's context).
 const char* variant() noexcept;
 
 /// Largest n·N the AVX2 rank update transposes on the stack (16 KiB), and its largest n; larger problems take

@@ -1,7 +1,7 @@
 #include "rclrc/regressors/regressors.hpp"
 
-#include <cassert>
 #include <algorithm>
+#include <cassert>
 #include <cstring>
 
 #include "rclrc/dynamics/dynamics.hpp"
@@ -32,7 +32,7 @@ RegressorData::RegressorData(const Model& model)
 namespace {
 // The rows Φ[k, (i, ·)] of one body i for all k ≤ i at once, one joint k per lane (issue #12): a GCC vector of
 // two doubles, compiled to plain SSE2 multiplies and adds (the baseline build has no FMA to contract into), so
-// every lane rounds the same on any x86-64 and the result does not depend on the lane count.
+// every lane rounds as the scalar expressions (in the same order) would, on any x86-64.
 typedef double Lane __attribute__((vector_size(16)));
 constexpr int kLanes = 2;
 
@@ -53,9 +53,6 @@ inline Lane3 cross(const Vec3& a, const Lane3& b) {
 }
 inline Lane3 cross(const Lane3& a, const Vec3& b) {
   return {a.y * b.z() - a.z * b.y(), a.z * b.x() - a.x * b.z(), a.x * b.y() - a.y * b.x()};
-}
-inline Lane3 cross(const Lane3& a, const Lane3& b) {
-  return {a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x};
 }
 inline Lane3 times(const Mat3& E, const Lane3& w) {
   return {E(0, 0) * w.x + E(0, 1) * w.y + E(0, 2) * w.z, E(1, 0) * w.x + E(1, 1) * w.y + E(1, 2) * w.z,

@@ -22,8 +22,8 @@ struct RegressorData {
   // Workspace.
   std::vector<Transform> X_up;
   std::vector<Vec6> S, v, u, ud, ag;
-  /// The carried axes in lanes, one row per joint k (rows padded to a multiple of 4): columns 0–5 hold
-  /// s_k carried up to the current body i, 6–11 hold v_k × s_k likewise.
+  /// The carried axes, one row per joint k (rows padded to a multiple of 4: whole vectors of lanes): columns
+  /// 0–5 hold s_k carried up to the current body i, 6–11 hold v_k × s_k likewise.
   MatrixX axes;
   /// Where body i's rows go: Φ's 10 columns, then Φ1's, Φ2's, Φ_G's (null: not written).
   std::vector<double*> dst;
