@@ -71,24 +71,24 @@ bool withinBound(const VecIn& qd, const VectorX& bound) noexcept {
   return true;
 }
 
-// Number of entries not at most kMaxFilteredMagnitude in magnitude (a NaN fails the comparison). A count, so that
-// the loop vectorizes (Eigen's .all() over a comparison is a scalar loop with an early exit: 4 % of a step).
-long outOfBound(const double* x, Eigen::Index size) noexcept {
+// Whether ok(x[i]) holds for every entry, as a count of failures, so that the loop vectorizes (Eigen's allFinite
+// and .all() over a comparison are scalar loops with an early exit: 4–5 % of a step).
+template <class Ok>
+long failures(const double* x, Eigen::Index size, Ok ok) noexcept {
   long bad = 0;
-  for (Eigen::Index i = 0; i < size; ++i) bad += !(std::abs(x[i]) <= kMaxFilteredMagnitude);
+  for (Eigen::Index i = 0; i < size; ++i) bad += !ok(x[i]);
   return bad;
 }
 
-// x.allFinite() as a count, so that it vectorizes (Eigen's allFinite is a scalar loop with an early exit).
+// x.allFinite(): NaN and ±Inf give x − x = NaN.
 bool finite(const VectorX& x) noexcept {
-  long bad = 0;
-  for (Eigen::Index i = 0; i < x.size(); ++i) bad += !(x[i] - x[i] == 0.0);  // NaN and ±Inf give NaN
-  return bad == 0;
+  return failures(x.data(), x.size(), [](double v) { return v - v == 0.0; }) == 0;
 }
 
-// Finite and at most kMaxFilteredMagnitude.
+// Finite and at most kMaxFilteredMagnitude (a NaN fails the comparison).
 bool boundedSample(const MatrixX& phi, const VectorX& tau) noexcept {
-  return outOfBound(phi.data(), phi.size()) + outOfBound(tau.data(), tau.size()) == 0;
+  const auto ok = [](double v) { return std::abs(v) <= kMaxFilteredMagnitude; };
+  return failures(phi.data(), phi.size(), ok) + failures(tau.data(), tau.size(), ok) == 0;
 }
 
 // The config, validated before any member allocates (dt: 1e-7 gave a bare std::bad_alloc from the memory).

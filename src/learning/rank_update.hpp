@@ -16,9 +16,9 @@ inline void rankUpdateLower(MatrixX& C, const Eigen::Ref<const MatrixX>& P, doub
       syrkLowerAvx512(N, n, alpha, P.data(), ldp, C.data(), ldc);
     else
       syrkLowerAvx2(N, n, alpha, P.data(), ldp, C.data(), ldc);
-  }
-  else
+  } else {
     C.selfadjointView<Eigen::Lower>().rankUpdate(P.transpose(), alpha);
+  }
 }
 
 }  // namespace rclrc::kernels
