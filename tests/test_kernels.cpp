@@ -26,7 +26,7 @@ TEST(Kernels, SyrkLowerMatchesEigen) {
   if (!kernels::avx2()) GTEST_SKIP() << "no AVX2 variant here (" << kernels::variant() << ")";
   std::mt19937 rng(42);
   int cases = 0, wide = 0;
-  for (int N : {1, 2, 3, 4, 5, 7, 8, 9, 15, 16, 17, 31, 33, 40, 41, 64, 65, 70})
+  for (int N : {1, 2, 3, 4, 5, 7, 8, 9, 15, 16, 17, 31, 33, 40, 41, 64, 65, 70, 130, 200})
     for (int n : {1, 2, 6, 7, 12}) {
       if (n * N > kernels::kSyrkMaxScratch) continue;
       const MatrixX Pbig = randomMatrix(n + 3, N, rng);  // Φ = its first n rows: leading dimension n + 3

@@ -14,8 +14,8 @@ bool avx512() noexcept;
 /// "avx512f+avx2+fma", "avx2+fma" or "generic": what avx2() and avx512() chose (rclrc_bench's context).
 const char* variant() noexcept;
 
-/// Largest n·N the AVX2 rank update transposes on the stack (16 KiB), and its largest n; larger problems take
-/// the generic path.
+/// Largest n·N the AVX2 rank update transposes on the stack (16 KiB; the AVX-512 one keeps Φᵀ and αΦᵀ with rows
+/// padded to 8, 2 × 18 KiB), and its largest n; larger problems take the generic path.
 constexpr int kSyrkMaxScratch = 2048;
 constexpr int kMaxRows = 32;
 
@@ -28,8 +28,8 @@ inline bool syrkLowerApplies(int n, int N) noexcept {
 /// with leading dimension ldc; Φ is n × N column-major with leading dimension ldp; n·N ≤ kSyrkMaxScratch, n ≤ kMaxRows. Each
 /// element is a fused multiply-add chain over r = 0…n−1 in that order. Only call when avx2() is true.
 void syrkLowerAvx2(int N, int n, double alpha, const double* Phi, int ldp, double* C, int ldc) noexcept;
-/// syrkLowerAvx2 with 8-double vectors and write masks: the same contract and the same bits. Only call when
-/// avx512() is true.
+/// syrkLowerAvx2 with 8-double vectors and write masks, the columns in groups of 2, 4 or 8 so that 8 to 16
+/// element chains run at once: the same contract and the same bits. Only call when avx512() is true.
 void syrkLowerAvx512(int N, int n, double alpha, const double* Phi, int ldp, double* C, int ldc) noexcept;
 
 /// b ← (L Lᵀ)⁻¹ b for a lower-triangular L (N × N column-major, leading dimension ldl, nonzero diagonal; the

@@ -8,97 +8,100 @@
 namespace rclrc::kernels {
 
 namespace {
-// Lanes i + k with lo <= i + k < hi.
-__mmask8 lanes8(int i, int lo, int hi) noexcept {
-  unsigned m = 0;
-  for (int k = 0; k < 8; ++k)
-    if (i + k >= lo && i + k < hi) m |= 1u << k;
-  return static_cast<__mmask8>(m);
+// Lanes i + k with lo <= i + k < hi, as a write mask.
+inline __mmask8 lanes8(int i, int lo, int hi) noexcept {
+  const int a = lo - i, b = hi - i;
+  const unsigned above = a <= 0 ? 0xFFu : a >= 8 ? 0u : (0xFFu << a) & 0xFFu;
+  const unsigned below = b >= 8 ? 0xFFu : b <= 0 ? 0u : (1u << b) - 1u;
+  return static_cast<__mmask8>(above & below);
+}
+
+// Columns j … j + CW − 1 of one 8-column block (j % CW == 0, CW ≤ 8), rows i0 … i0 + 8V − 1: CW × V independent
+// chains over r, so that the fused multiply-adds of different elements overlap (an element's chain is n deep,
+// 4 cycles a link; 8 to 16 chains keep both FMA pipes busy, where one column pair of the last rows had 2).
+// Vector 0 is masked to the lower triangle, vector V − 1 to the rows < N; a column ≥ N has empty masks, which
+// the caller only lets happen with V = 1 (the last block of 8 columns, one vector), so that no unmasked access
+// of such a column exists.
+template <int CW, int V>
+inline void group(int N, int n, int j, int i0, const double* PT, int ldt, const double* s, double* C,
+                  long ldc) noexcept {
+  __m512d acc[CW][V];
+  double* c[CW];
+  __mmask8 first[CW], last[CW];  // masks of vectors 0 and V − 1 (the diagonal block, the rows ≥ N)
+  for (int t = 0; t < CW; ++t) {
+    c[t] = C + static_cast<long>(j + t < N ? j + t : j) * ldc + i0;
+    first[t] = j + t < N ? lanes8(i0, j + t, N) : __mmask8(0);
+    last[t] = V == 1 ? first[t] : j + t < N ? lanes8(i0 + 8 * (V - 1), 0, N) : __mmask8(0);
+  }
+  for (int t = 0; t < CW; ++t)
+    for (int v = 0; v < V; ++v)
+      acc[t][v] = v == 0 ? _mm512_maskz_loadu_pd(first[t], c[t])
+                  : v == V - 1 ? _mm512_maskz_loadu_pd(last[t], c[t] + 8 * v)
+                               : _mm512_loadu_pd(c[t] + 8 * v);
+  for (int r = 0; r < n; ++r) {
+    __m512d p[V];
+    for (int v = 0; v < V; ++v) p[v] = _mm512_load_pd(PT + r * ldt + i0 + 8 * v);
+    for (int t = 0; t < CW; ++t) {
+      const __m512d x = _mm512_set1_pd(s[r * ldt + t]);
+      for (int v = 0; v < V; ++v) acc[t][v] = _mm512_fmadd_pd(x, p[v], acc[t][v]);
+    }
+  }
+  for (int t = 0; t < CW; ++t)
+    for (int v = 0; v < V; ++v) {
+      if (v == 0) _mm512_mask_storeu_pd(c[t], first[t], acc[t][v]);
+      else if (v == V - 1) _mm512_mask_storeu_pd(c[t] + 8 * v, last[t], acc[t][v]);
+      else _mm512_storeu_pd(c[t] + 8 * v, acc[t][v]);
+    }
+}
+
+// V vectors of CW columns, V = 1 … VMAX chosen at run time.
+template <int CW, int VMAX>
+inline void groupUpTo(int V, int N, int n, int j, int i0, const double* PT, int ldt, const double* s, double* C,
+                      long ldc) noexcept {
+  if constexpr (VMAX >= 1) {
+    if (V == VMAX) group<CW, VMAX>(N, n, j, i0, PT, ldt, s, C, ldc);
+    else groupUpTo<CW, VMAX - 1>(V, N, n, j, i0, PT, ldt, s, C, ldc);
+  }
 }
 }  // namespace
 
 void syrkLowerAvx512(int N, int n, double alpha, const double* Phi, int ldp, double* C, int ldc) noexcept {
-  // As syrkLowerAvx2: Φᵀ on the stack (column r = row r of Φ, contiguous), columns of C in pairs sharing every
-  // load of Φᵀ, 32 rows × 2 columns = 8 accumulators; the pair's first vector (across the diagonal) and the last
-  // rows go through write masks, which AVX-512 makes as cheap as plain loads and stores.
-  alignas(64) double PT[kSyrkMaxScratch];
-  for (int r = 0; r < n; ++r)
-    for (int i = 0; i < N; ++i) PT[r * N + i] = Phi[i * ldp + r];
-  double s0[kMaxRows], s1[kMaxRows];  // α Φ(r, j), α Φ(r, j + 1)
-  auto masked2 = [&](double* c0, double* c1, int i, __mmask8 m0, __mmask8 m1) {
-    __m512d a = _mm512_maskz_loadu_pd(m0, c0 + i), b = _mm512_maskz_loadu_pd(m1, c1 + i);
+  // The columns of C go in groups that share every load of Φᵀ: pairs while the columns are long (in chunks of
+  // up to 8 vectors), 4 and 8 columns in the last blocks, so that a group has 8 to 16 independent accumulators.
+  // Each element is the same fused chain as in syrkLowerAvx2 (the same bits).
+  // Φᵀ and αΦᵀ on the stack, row r = row r of Φ (contiguous, padded with zeros to a multiple of 8: aligned,
+  // unmasked loads), gathered 8 columns at a time.
+  alignas(64) double PT[kSyrkMaxScratch + 8 * kMaxRows], SA[kSyrkMaxScratch + 8 * kMaxRows];
+  const int ldt = (N + 7) & ~7;
+  const __m256i idx = _mm256_mullo_epi32(_mm256_set1_epi32(ldp), _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7));
+  const __m512d va = _mm512_set1_pd(alpha);
+  for (int i = 0; i < N; i += 8) {
+    const __mmask8 m = lanes8(i, 0, N);
+    const double* base = Phi + static_cast<long>(i) * ldp;
     for (int r = 0; r < n; ++r) {
-      const __m512d p = _mm512_maskz_loadu_pd(m0, PT + r * N + i);  // m1 ⊆ m0
-      a = _mm512_fmadd_pd(_mm512_set1_pd(s0[r]), p, a);
-      b = _mm512_fmadd_pd(_mm512_set1_pd(s1[r]), p, b);
-    }
-    _mm512_mask_storeu_pd(c0 + i, m0, a);
-    _mm512_mask_storeu_pd(c1 + i, m1, b);
-  };
-  int j = 0;
-  for (; j + 1 < N; j += 2) {
-    double* c0 = C + static_cast<long>(j) * ldc;
-    double* c1 = c0 + ldc;
-    for (int r = 0; r < n; ++r) {
-      s0[r] = alpha * Phi[static_cast<long>(j) * ldp + r];
-      s1[r] = alpha * Phi[static_cast<long>(j + 1) * ldp + r];
-    }
-    int i = j & ~7;
-    masked2(c0, c1, i, lanes8(i, j, N), lanes8(i, j + 1, N));  // the head vector, across the diagonal
-    i += 8;
-    for (; i + 32 <= N; i += 32) {
-      __m512d a0 = _mm512_loadu_pd(c0 + i), a1 = _mm512_loadu_pd(c0 + i + 8), a2 = _mm512_loadu_pd(c0 + i + 16),
-              a3 = _mm512_loadu_pd(c0 + i + 24);
-      __m512d b0 = _mm512_loadu_pd(c1 + i), b1 = _mm512_loadu_pd(c1 + i + 8), b2 = _mm512_loadu_pd(c1 + i + 16),
-              b3 = _mm512_loadu_pd(c1 + i + 24);
-      for (int r = 0; r < n; ++r) {
-        const double* p = PT + r * N + i;
-        const __m512d x0 = _mm512_set1_pd(s0[r]), x1 = _mm512_set1_pd(s1[r]);
-        const __m512d p0 = _mm512_loadu_pd(p), p1 = _mm512_loadu_pd(p + 8), p2 = _mm512_loadu_pd(p + 16),
-                      p3 = _mm512_loadu_pd(p + 24);
-        a0 = _mm512_fmadd_pd(x0, p0, a0);
-        a1 = _mm512_fmadd_pd(x0, p1, a1);
-        a2 = _mm512_fmadd_pd(x0, p2, a2);
-        a3 = _mm512_fmadd_pd(x0, p3, a3);
-        b0 = _mm512_fmadd_pd(x1, p0, b0);
-        b1 = _mm512_fmadd_pd(x1, p1, b1);
-        b2 = _mm512_fmadd_pd(x1, p2, b2);
-        b3 = _mm512_fmadd_pd(x1, p3, b3);
-      }
-      _mm512_storeu_pd(c0 + i, a0);
-      _mm512_storeu_pd(c0 + i + 8, a1);
-      _mm512_storeu_pd(c0 + i + 16, a2);
-      _mm512_storeu_pd(c0 + i + 24, a3);
-      _mm512_storeu_pd(c1 + i, b0);
-      _mm512_storeu_pd(c1 + i + 8, b1);
-      _mm512_storeu_pd(c1 + i + 16, b2);
-      _mm512_storeu_pd(c1 + i + 24, b3);
-    }
-    for (; i + 8 <= N; i += 8) {
-      __m512d a = _mm512_loadu_pd(c0 + i), b = _mm512_loadu_pd(c1 + i);
-      for (int r = 0; r < n; ++r) {
-        const __m512d p = _mm512_loadu_pd(PT + r * N + i);
-        a = _mm512_fmadd_pd(_mm512_set1_pd(s0[r]), p, a);
-        b = _mm512_fmadd_pd(_mm512_set1_pd(s1[r]), p, b);
-      }
-      _mm512_storeu_pd(c0 + i, a);
-      _mm512_storeu_pd(c1 + i, b);
-    }
-    if (i < N) {  // the last rows
-      const __mmask8 m = lanes8(i, i, N);
-      masked2(c0, c1, i, m, m);
+      const __m512d p = _mm512_mask_i32gather_pd(_mm512_setzero_pd(), m, idx, base + r, 8);
+      _mm512_store_pd(PT + r * ldt + i, p);
+      _mm512_store_pd(SA + r * ldt + i, _mm512_mul_pd(va, p));  // α Φ(r, i), rounded as the scalar product
     }
   }
-  if (j < N) {  // the last column of an odd N: from its diagonal on
-    double* c0 = C + static_cast<long>(j) * ldc;
-    for (int r = 0; r < n; ++r) s0[r] = alpha * Phi[static_cast<long>(j) * ldp + r];
-    for (int i = j & ~7; i < N; i += 8) {
-      const __mmask8 m = lanes8(i, j, N);
-      __m512d a = _mm512_maskz_loadu_pd(m, c0 + i);
-      for (int r = 0; r < n; ++r)
-        a = _mm512_fmadd_pd(_mm512_set1_pd(s0[r]), _mm512_maskz_loadu_pd(m, PT + r * N + i), a);
-      _mm512_mask_storeu_pd(c0 + i, m, a);
+  for (int j = 0; j < N;) {
+    const int i0 = j & ~7;
+    const int nv = (N - i0 + 7) / 8;  // vectors from the diagonal block down
+    const int cw = nv >= 4 ? 2 : nv >= 2 ? 4 : 8;
+    const double* s = SA + j;
+    if (cw == 2) {  // rows in chunks of up to 8 vectors: 16 accumulators
+      for (int i = i0, left = nv; left > 0;) {
+        const int V = left < 8 ? left : 8;
+        groupUpTo<2, 8>(V, N, n, j, i, PT, ldt, s, C, ldc);
+        i += 8 * V;
+        left -= V;
+      }
+    } else if (cw == 4) {
+      groupUpTo<4, 3>(nv, N, n, j, i0, PT, ldt, s, C, ldc);
+    } else {
+      group<8, 1>(N, n, j, i0, PT, ldt, s, C, ldc);
     }
+    j += cw;
   }
 }
 
