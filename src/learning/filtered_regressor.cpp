@@ -25,8 +25,7 @@ AccelerationFreeFilteredRegressor::AccelerationFreeFilteredRegressor(const Model
       X_next_(n_, m_),
       Xfr_next_(n_, 3 * n_),
       cur_(n_, m_),
-      prev_(n_, m_),
-      drive_(n_, m_) {}
+      prev_(n_, m_) {}
 
 void AccelerationFreeFilteredRegressor::prepare(const Eigen::Ref<const VectorX>& q,
                                                 const Eigen::Ref<const VectorX>& qd,
@@ -52,13 +51,33 @@ void AccelerationFreeFilteredRegressor::prepareGiven(const Eigen::Ref<const Vect
     Xfr_next_.setZero();
     tau_next_.setZero();
   } else {
-    // Drive over the period just measured: −α_d Φ1_{k-1} − ½(Φ2_{k-1}+Φ2_k) + ½(Φ_G,k-1 + Φ_G,k).
-    drive_ = -ad * prev_.P1 - 0.5 * (prev_.P2 + cur_.P2) + 0.5 * (prev_.PG + cur_.PG);
-    blendInto(X_next_, X_, drive_, g);
-    if (a_rep_ != ad)  // a new step length: re-express y = a Φ1 P_m + X with the new α_d (header)
-      X_next_ += ((1.0 - g) * (a_rep_ - ad)) * prev_.P1;
-    blendInto(Xfr_next_, Xfr_, 0.5 * (prev_.Pfr + cur_.Pfr), g);
+    // Drive over the period just measured, −α_d Φ1_{k-1} − ½(Φ2_{k-1}+Φ2_k) + ½(Φ_G,k-1 + Φ_G,k), blended into
+    // X, and the new Φ_f columns α_d Φ1_k + X: one pass over the n × m elements, each with the operations (and
+    // the rounding) of the Eigen expressions it replaces.
+    const double c = a_rep_ != ad ? (1.0 - g) * (a_rep_ - ad) : 0.0;  // a new step length: re-express y (header)
+    const bool restate = a_rep_ != ad;
+    const double *p1 = prev_.P1.data(), *p2 = prev_.P2.data(), *q2 = cur_.P2.data(), *pg = prev_.PG.data(),
+                 *qg = cur_.PG.data(), *q1 = cur_.P1.data(), *x = X_.data();
+    double *xn = X_next_.data(), *phi = phi_next_.data();  // the first m columns of phi_next_ (column-major)
+    const Eigen::Index nm = static_cast<Eigen::Index>(n_) * m_;
+    for (Eigen::Index k = 0; k < nm; ++k) {
+      const double d = (-ad * p1[k] - 0.5 * (p2[k] + q2[k])) + 0.5 * (pg[k] + qg[k]);
+      double v = x[k] + g * (d - x[k]);
+      if (restate) v += c * p1[k];
+      xn[k] = v;
+      phi[k] = ad * q1[k] + v;
+    }
+    const double *pf = prev_.Pfr.data(), *qf = cur_.Pfr.data(), *xf = Xfr_.data();
+    double *xfn = Xfr_next_.data(), *phf = phi + nm;  // the last 3n columns
+    const Eigen::Index nf = static_cast<Eigen::Index>(n_) * 3 * n_;
+    for (Eigen::Index k = 0; k < nf; ++k) {
+      const double v = xf[k] + g * (0.5 * (pf[k] + qf[k]) - xf[k]);
+      xfn[k] = v;
+      phf[k] = v;
+    }
     blendInto(tau_next_, tau_f_, tau_prev, g);
+    a_next_ = ad;
+    return;
   }
   a_next_ = ad;
   phi_next_.leftCols(m_) = ad * cur_.P1 + X_next_;

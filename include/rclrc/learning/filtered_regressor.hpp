@@ -119,7 +119,6 @@ class AccelerationFreeFilteredRegressor final : public FilteredRegressorBase {
   MatrixX X_next_, Xfr_next_;         // their values after the prepared sample
   double a_next_ = 0.0;
   BaseMomentumRegressors cur_, prev_;  // Φ1 P_m, Φ2 P_m, Φ_G P_m, Φ_fric at k and k − 1
-  MatrixX drive_;                     // n × m scratch
   double a_rep_ = 0.0;                // the α_d of the representation Φ_f = a Φ1 P_m + X
 };
 
