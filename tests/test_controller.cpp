@@ -14,6 +14,7 @@
 
 #include "alloc_guard.hpp"
 #include "rclrc/control/controller.hpp"
+#include "rclrc/learning/staged_cholesky.hpp"
 #include "rclrc/dynamics/dynamics.hpp"
 #include "rclrc/model/loaders.hpp"
 #include "rclrc/simulation/simulator.hpp"
@@ -97,12 +98,14 @@ TEST_P(AdaptiveKinds, NoAllocAfterWarmUp) {
   const std::int64_t adopted0 = ctrl.adoptedSelection(), certified0 = ctrl.memory().certified();
   long allocations = 0;
   bool ok = true, rejected = true;
+  int by_inverse = 0;  // steps whose law solved through L⁻¹ (inside the guard: forming it allocates nothing)
   VectorX fast_qd = r.qd, huge_qdd = r.qdd_d;
   {
     test::AllocGuard guard;
     for (; k < 13000; ++k) {
       r.at(k);
       ok = ok && stepWith(ctrl, r, cmd) == Status::Ok;
+      by_inverse += ctrl.solvesByInverse();
       if (k % 997 == 0) {  // the rejection paths allocate nothing either
         fast_qd = r.qd;
         fast_qd[1] = 1e6;
@@ -124,6 +127,9 @@ TEST_P(AdaptiveKinds, NoAllocAfterWarmUp) {
     // adopted by the law.
     EXPECT_GT(ctrl.memory().certified(), certified0);
     EXPECT_GT(ctrl.adoptedSelection(), adopted0);
+    if (StagedCholesky(8).inverseStages() > 0) {
+      EXPECT_GT(by_inverse, 0);
+    }
   }
 }
 
@@ -139,10 +145,14 @@ TEST(AdaptiveController, NewThetaEAdoptedAfterSpreadSteps) {
     Command cmd(m.dof());
     std::int64_t waiting = -1;  // a selection not adopted yet
     int since = 0, adoptions = 0;
+    // After adoption, the factor in use forms L⁻¹ (where the AVX2 kernels can) in the periods with neither a
+    // newer selection nor a spread check in progress; the solve then goes through it.
+    const bool inverse = StagedCholesky(8).inverseStages() > 0;
+    int since_adopt = -1, by_inverse = 0;
     for (int k = 0; k < 8000; ++k) {
       r.at(k);
       const std::int64_t v0 = ctrl.memory().selectionVersion();
-      const bool was_adopted = ctrl.adoptedSelection() >= 0;
+      const bool was_adopted = ctrl.adoptedSelection() >= 0, was_by_inverse = ctrl.solvesByInverse();
       ASSERT_EQ(stepWith(ctrl, r, cmd), Status::Ok);
       const std::int64_t v = ctrl.memory().selectionVersion();
       if (!was_adopted) {  // before IE and the first step after it (factored in full at once)
@@ -157,17 +167,31 @@ TEST(AdaptiveController, NewThetaEAdoptedAfterSpreadSteps) {
           EXPECT_LT(ctrl.adoptedSelection(), waiting) << "step " << k;
         } else {
           EXPECT_EQ(ctrl.adoptedSelection(), waiting) << "step " << k;
+          EXPECT_FALSE(ctrl.solvesByInverse()) << "step " << k;  // a fresh factor
           waiting = -1;
           ++adoptions;
+          since_adopt = 0;
         }
+      } else if (since_adopt >= 0) {  // once formed, L⁻¹ stays in use until the next adoption
+        if (since_adopt++ > 0 && was_by_inverse) {
+          EXPECT_TRUE(ctrl.solvesByInverse()) << "step " << k;
+        }
+        if (!inverse) {
+          EXPECT_FALSE(ctrl.solvesByInverse());
+        }
+        by_inverse += ctrl.solvesByInverse();
       }
       if (v != v0) {
+        since_adopt = -1;
         ASSERT_EQ(waiting, -1) << "a selection while another is being factored (step " << k << ")";
         waiting = v;
         since = 0;
       }
     }
     EXPECT_GT(adoptions, 50) << spread;
+    if (inverse) {
+      EXPECT_GT(by_inverse, 1000) << spread;
+    }
   }
 }
 

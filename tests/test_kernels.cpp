@@ -77,6 +77,45 @@ TEST(Kernels, CholSolveMatchesEigen) {
   }
 }
 
+TEST(Kernels, LowerInverseMatchesEigen) {
+  // Z = L⁻¹ in column ranges of every alignment (whole, by 8, by 3, one column), written whole with exact zeros
+  // above the diagonal, against Eigen's triangular solve; then b ← Zᵀ(Z b) against the Cholesky solve, for sizes
+  // with every tail of the 4-wide and 32-row loops and leading dimensions larger than N.
+  if (!kernels::avx2()) GTEST_SKIP() << "no AVX2 variant here (" << kernels::variant() << ")";
+  std::mt19937 rng(13);
+  for (int N : {1, 2, 3, 4, 5, 7, 8, 9, 17, 31, 32, 33, 36, 64, 65, 70, 130}) {
+    const MatrixX G = randomMatrix(N, N, rng);
+    const MatrixX A = G * G.transpose() + N * MatrixX::Identity(N, N);
+    const MatrixX L = A.llt().matrixL();
+    const VectorX inv = L.diagonal().cwiseInverse();
+    MatrixX Lbig = randomMatrix(N + 2, N, rng);  // garbage above the diagonal and below row N
+    for (int j = 0; j < N; ++j)
+      for (int i = j; i < N; ++i) Lbig(i, j) = L(i, j);
+    const MatrixX Zref = L.triangularView<Eigen::Lower>().solve(MatrixX::Identity(N, N));
+    for (int step : {N, 8, 3, 1}) {
+      MatrixX Zbig = randomMatrix(N + 1, N, rng);  // leading dimension N + 1, garbage everywhere first
+      const MatrixX before = Zbig;
+      for (int c0 = 0; c0 < N; c0 += step)
+        kernels::lowerInverseColumnsAvx2(N, Lbig.data(), N + 2, inv.data(), c0, std::min(N, c0 + step), Zbig.data(),
+                                         N + 1);
+      for (int j = 0; j < N; ++j) {
+        ASSERT_EQ(Zbig(N, j), before(N, j)) << N;  // the row past N is not written
+        for (int i = 0; i < j; ++i) ASSERT_EQ(Zbig(i, j), 0.0) << N << " (" << i << "," << j << ")";
+      }
+      const MatrixX Z = Zbig.topRows(N);
+      EXPECT_LE((Z - Zref).cwiseAbs().maxCoeff(), 1e-14 * Zref.cwiseAbs().maxCoeff()) << N << " by " << step;
+      const VectorX b = randomMatrix(N, 1, rng);
+      VectorX x = b;
+      kernels::lowerInverseSolveAvx2(N, Zbig.data(), N + 1, x.data());
+      const VectorX ref = A.llt().solve(b);
+      EXPECT_LE((x - ref).norm(), 1e-13 * ref.norm()) << N;
+      VectorX x2 = b;  // deterministic
+      kernels::lowerInverseSolveAvx2(N, Zbig.data(), N + 1, x2.data());
+      EXPECT_TRUE(x2 == x) << N;
+    }
+  }
+}
+
 
 TEST(Kernels, CholPanelKernelsMatchEigen) {
   // The panel update and the solve below a diagonal block, against Eigen's block product and triangular solve,

@@ -59,6 +59,63 @@ TEST(StagedCholesky, FactorEqualsLltForAnySplit) {
   }
 }
 
+TEST(StagedCholesky, InverseStagesFormLInverse) {
+  // start(A, s, true): the factor is ready after its stages, as without the flag, and solves by substitution;
+  // advanceInverse() then forms Z = L⁻¹ in inverseStages() stages (where the AVX2 kernels are present), which
+  // equals Eigen's L⁻¹, after which the solve goes through Z and agrees with the substitutions to rounding.
+  for (const int N : {1, 5, 8, 9, 17, 64, 65}) {
+    const MatrixX A = randomSpd(N, 20 + N);
+    const VectorX b = VectorX::LinSpaced(N, -1.0, 2.0);
+    for (const int stages : {1, 2, 4, 100}) {
+      StagedCholesky c(N, stages), plain(N, stages);
+      plain.start(A);
+      ASSERT_EQ(plain.finish(), State::Ready);
+      EXPECT_FALSE(plain.inversePending());
+      VectorX xref = b;
+      plain.solveInPlace(xref);
+      const int inv = c.inverseStages();
+      c.start(A, 0.0, true);
+      EXPECT_FALSE(c.inversePending());  // not before the factor is ready
+      c.advanceInverse();                // a no-op then
+      EXPECT_EQ(c.inverseStagesDone(), 0);
+      for (int s = 1; s < c.stages(); ++s) ASSERT_EQ(c.advance(), State::Factoring);
+      ASSERT_EQ(c.advance(), State::Ready) << N;
+      VectorX x0 = b;  // ready, no inverse yet: the substitutions, bit for bit
+      c.solveInPlace(x0);
+      EXPECT_TRUE(x0 == xref) << N;
+      if (inv == 0) {  // no AVX2 kernels: the inverse is never formed
+        EXPECT_FALSE(c.inversePending());
+        EXPECT_FALSE(c.hasInverse());
+        continue;
+      }
+      EXPECT_LE(inv, std::min(c.stages(), (N + 7) / 8));
+      for (int s = 0; s < inv; ++s) {
+        ASSERT_TRUE(c.inversePending()) << N << " " << s;
+        EXPECT_FALSE(c.hasInverse());
+        c.advanceInverse();
+        EXPECT_EQ(c.inverseStagesDone(), s + 1);
+      }
+      EXPECT_FALSE(c.inversePending());
+      ASSERT_TRUE(c.hasInverse());
+      const MatrixX L = c.matrixL().triangularView<Eigen::Lower>();
+      const MatrixX Zref = L.triangularView<Eigen::Lower>().solve(MatrixX::Identity(N, N));
+      EXPECT_LE((c.inverseL() - Zref).cwiseAbs().maxCoeff(), 1e-12 * Zref.cwiseAbs().maxCoeff()) << N;
+      VectorX x = b;
+      c.solveInPlace(x);
+      EXPECT_LE((x - xref).norm(), 1e-9 * xref.norm()) << N;  // cond(A) = 1e4
+      EXPECT_LE((A * x - b).norm(), 1e-10 * b.norm() * 1e4) << N;
+      // A restart drops the inverse: the substitutions again, bit for bit.
+      c.start(A);
+      EXPECT_FALSE(c.hasInverse());
+      ASSERT_EQ(c.finish(), State::Ready);
+      EXPECT_FALSE(c.inversePending());
+      VectorX x3 = b;
+      c.solveInPlace(x3);
+      EXPECT_TRUE(x3 == xref) << N;
+    }
+  }
+}
+
 TEST(StagedCholesky, StagePlanCoversEveryPanelOnce) {
   for (const int N : {1, 7, 64, 100})
     for (const int stages : {1, 2, 4, 6, 50})
@@ -115,9 +172,10 @@ TEST(StagedCholesky, NoAllocStartAdvanceSolveAndSwap) {
   {
     test::AllocGuard guard;
     for (int r = 0; r < 10; ++r) {
-      a.start(A, 0.5);
+      a.start(A, 0.5, r % 2 == 1);  // every other one with L⁻¹
       while (a.advance() == State::Factoring) {
       }
+      while (a.inversePending()) a.advanceInverse();
       a.solveInPlace(x);
       std::swap(a, b);
     }

@@ -198,8 +198,8 @@ void AdaptiveController::reset() noexcept {
   factored_excited_ = false;
 }
 
-bool AdaptiveController::factorNow() noexcept {
-  active_.start(A_);
+bool AdaptiveController::factorNow(bool inverse) noexcept {
+  active_.start(A_, 0.0, inverse);
   // Γ⁻¹ + TκQ is SPD (Γ⁻¹ > 0, Q ⪰ 0); in floating point it can fail only if TκQ swamps Γ⁻¹ by ~1e16.
   return active_.finish() == StagedCholesky::State::Ready;
 }
@@ -320,7 +320,7 @@ bool AdaptiveController::adapt(const Measurement& meas, const Eigen::Ref<const V
   } else {
     // Semi-implicit law (NOTES §7): refactor Γ⁻¹ + TκQ only when Q changes.
     const VectorX* b = nullptr;
-    bool refactor = false;
+    bool refactor = false, refactor_inverse = false;
     if (usesMemory()) {
       const bool ex = memory_.excited();
       if (guarded) {  // before IE with the compensation: Γ⁻¹ alone (the Slotine–Li step), factored once
@@ -335,11 +335,12 @@ bool AdaptiveController::adapt(const Measurement& meas, const Eigen::Ref<const V
         b = &memory_.n();
         refactor = true;
         factored_excited_ = false;
-      } else if (!factored_excited_) {  // first step after IE: factor in full, as every step before IE did
+      } else if (!factored_excited_) {  // first step after IE: factor in full (L⁻¹ follows, as for staged ones)
         A_ = Ginv_;
         A_.noalias() += (T * kappa) * memory_.thetaE();
         b_e_ = memory_.nE();
         refactor = true;
+        refactor_inverse = true;
         factored_excited_ = true;
         factored_version_ = memory_.selectionVersion();
         b = &b_e_;
@@ -351,7 +352,7 @@ bool AdaptiveController::adapt(const Measurement& meas, const Eigen::Ref<const V
         if (pending_version_ < 0 && !selected && factored_version_ != v && failed_version_ != v) {
           A_ = Ginv_;
           A_.noalias() += (T * kappa) * memory_.thetaE();
-          pending_.start(A_);
+          pending_.start(A_, 0.0, true);  // L⁻¹ after adoption: this factor serves many steps
           pending_b_ = memory_.nE();
           pending_version_ = v;
         }
@@ -366,6 +367,11 @@ bool AdaptiveController::adapt(const Measurement& meas, const Eigen::Ref<const V
             failed_version_ = pending_version_;              // keep the current pair; do not retry this Θ_e
             pending_version_ = -1;
           }
+        } else if (!memory_.evaluating()) {
+          // Neither a newer factor nor a spread check in progress (the periods that do the least): the factor
+          // in use forms its L⁻¹, a stage a period. The solve then takes two mat-vecs (it changes rounding
+          // only). A newer selection starts its factor without waiting.
+          active_.advanceInverse();
         }
         b = &b_e_;
       }
@@ -377,7 +383,7 @@ bool AdaptiveController::adapt(const Measurement& meas, const Eigen::Ref<const V
       kernels::rankUpdateLower(A_, phiF, T * kappa);
       refactor = true;
     }
-    if (refactor && !factorNow()) {
+    if (refactor && !factorNow(refactor_inverse)) {
       plain_factored_ = false;
       return false;
     }

@@ -60,6 +60,8 @@ void compensatedShiftGeneric(int m, double* s, double* e, double* se, double* sl
 // Never called: avx2() is false.
 void syrkLowerAvx2(int, int, double, const double*, int, double*, int) noexcept {}
 void cholSolveAvx2(int, const double*, int, const double*, double*) noexcept {}
+void lowerInverseColumnsAvx2(int, const double*, int, const double*, int, int, double*, int) noexcept {}
+void lowerInverseSolveAvx2(int, const double*, int, double*) noexcept {}
 void cholPanelUpdateAvx2(int, int, int, double*, int) noexcept {}
 void cholPanelSolveAvx2(int, int, int, double*, int) noexcept {}
 void compensatedShiftAvx2(int, double*, double*, double*, double*, double*, bool) noexcept {}

@@ -39,6 +39,17 @@ void syrkLowerAvx512(int N, int n, double alpha, const double* Phi, int ldp, dou
 void cholSolveAvx2(int N, const double* L, int ldl, const double* inv_diag, double* b) noexcept;
 
 
+/// Largest N for which StagedCholesky forms the inverse factor (lowerInverseSolveAvx2 keeps N doubles on the stack).
+constexpr int kMaxInverseN = 512;
+/// Columns c0 … c1 − 1 of Z = L⁻¹ for a lower-triangular L (as in cholSolveAvx2: N × N column-major, leading
+/// dimension ldl, inv_diag[j] = 1 / L(j, j)), written whole: 0 above the diagonal. Z is N × N column-major with
+/// leading dimension ldz. Deterministic. Only call when avx2() is true.
+void lowerInverseColumnsAvx2(int N, const double* L, int ldl, const double* inv_diag, int c0, int c1, double* Z,
+                             int ldz) noexcept;
+/// b ← Zᵀ(Z b) = (L Lᵀ)⁻¹ b with Z = L⁻¹ from lowerInverseColumnsAvx2 (every column, zeros above the diagonal
+/// read as such), N ≤ kMaxInverseN. Deterministic. Only call when avx2() is true.
+void lowerInverseSolveAvx2(int N, const double* Z, int ldz, double* b) noexcept;
+
 /// Widest panel the two Cholesky panel kernels take.
 constexpr int kMaxPanel = 16;
 

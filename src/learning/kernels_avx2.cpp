@@ -189,6 +189,86 @@ void cholSolveAvx2(int N, const double* L, int ldl, const double* inv_diag, doub
   }
 }
 
+void lowerInverseColumnsAvx2(int N, const double* L, int ldl, const double* inv_diag, int c0, int c1, double* Z,
+                             int ldz) noexcept {
+  // Columns c … c + 7 at a time, right-looking: row p of the block is final once the columns before p have
+  // been subtracted from it; it is scaled by 1 / L(p, p) and then subtracted from the rows below, the 8 column
+  // updates sharing every load of L(:, p). Above its diagonal a column is 0, so its updates add exact zeros.
+  for (int c = c0; c < c1; c += 8) {
+    const int cb = c1 - c < 8 ? c1 - c : 8;
+    double* z[8];
+    for (int t = 0; t < cb; ++t) {
+      z[t] = Z + static_cast<long>(c + t) * ldz;
+      for (int i = 0; i < N; ++i) z[t][i] = i == c + t ? 1.0 : 0.0;
+    }
+    for (int p = c; p < N; ++p) {
+      __m256d zp[8];
+      double zs[8];
+      for (int t = 0; t < cb; ++t) {
+        zs[t] = z[t][p] * inv_diag[p];
+        z[t][p] = zs[t];
+        zp[t] = _mm256_set1_pd(-zs[t]);
+      }
+      const double* l = L + static_cast<long>(p) * ldl;
+      int i = p + 1;
+      for (; i + 4 <= N; i += 4) {
+        const __m256d li = _mm256_loadu_pd(l + i);
+        for (int t = 0; t < cb; ++t)
+          _mm256_storeu_pd(z[t] + i, _mm256_fmadd_pd(zp[t], li, _mm256_loadu_pd(z[t] + i)));
+      }
+      for (; i < N; ++i)
+        for (int t = 0; t < cb; ++t) z[t][i] = std::fma(-zs[t], l[i], z[t][i]);
+    }
+  }
+}
+
+void lowerInverseSolveAvx2(int N, const double* Z, int ldz, double* b) noexcept {
+  // y = Z b, the rows in chunks of 32 (8 accumulators, the columns k ≤ the chunk's last row; Z's zeros above
+  // the diagonal add exact zeros), then x = Zᵀ y, four columns at a time sharing their loads of y (four partial
+  // sums each, added in a fixed order). No element waits for another: two mat-vecs instead of two substitutions.
+  double y[kMaxInverseN];
+  int i0 = 0;
+  for (; i0 + 4 <= N; i0 += 32) {
+    const int nv = (N - i0) / 4 < 8 ? (N - i0) / 4 : 8;  // whole vectors in this chunk
+    const int kend = i0 + 4 * nv;
+    __m256d acc[8];
+    for (int v = 0; v < 8; ++v) acc[v] = _mm256_setzero_pd();
+    for (int k = 0; k < kend; ++k) {
+      const __m256d bk = _mm256_set1_pd(b[k]);
+      const double* zk = Z + static_cast<long>(k) * ldz + i0;
+      for (int v = 0; v < nv; ++v) acc[v] = _mm256_fmadd_pd(_mm256_loadu_pd(zk + 4 * v), bk, acc[v]);
+    }
+    for (int v = 0; v < nv; ++v) _mm256_storeu_pd(y + i0 + 4 * v, acc[v]);
+    if (nv < 8) {
+      i0 = kend;
+      break;
+    }
+  }
+  for (int i = i0; i < N; ++i) {  // the last rows (N mod 4)
+    double a = 0.0;
+    for (int k = 0; k <= i; ++k) a = std::fma(Z[static_cast<long>(k) * ldz + i], b[k], a);
+    y[i] = a;
+  }
+  for (int k0 = 0; k0 < N; k0 += 4) {
+    const int kb = N - k0 < 4 ? N - k0 : 4;
+    const double* z[4];
+    for (int t = 0; t < 4; ++t) z[t] = Z + static_cast<long>(t < kb ? k0 + t : k0) * ldz;
+    __m256d a[4] = {_mm256_setzero_pd(), _mm256_setzero_pd(), _mm256_setzero_pd(), _mm256_setzero_pd()};
+    int i = k0;
+    for (; i + 4 <= N; i += 4) {
+      const __m256d yi = _mm256_loadu_pd(y + i);
+      for (int t = 0; t < 4; ++t) a[t] = _mm256_fmadd_pd(_mm256_loadu_pd(z[t] + i), yi, a[t]);
+    }
+    alignas(32) double part[4][4];
+    for (int t = 0; t < 4; ++t) _mm256_store_pd(part[t], a[t]);
+    for (int t = 0; t < kb; ++t) {
+      double d = (part[t][0] + part[t][1]) + (part[t][2] + part[t][3]);
+      for (int r = i; r < N; ++r) d = std::fma(z[t][r], y[r], d);
+      b[k0 + t] = d;
+    }
+  }
+}
+
 
 namespace {
 // Rows i … i + 4V − 1 of the panel columns c … c + CB − 1: L(r, c + t) −= Σ_{k<K} L(r, k) L(c + t, k), each

@@ -46,14 +46,31 @@ StagedCholesky::StagedCholesky(int N, int stages, int panel) : panel_(panel) {
     }
     if (end) stage_end_.push_back(left == 0 ? N : starts[static_cast<std::size_t>(p + 1)]);
   }
+  // The inverse's plan: as many stages, blocks of 8 columns of about (N − c)² 8 / 2 multiply-adds each, every
+  // stage ending at the block boundary where the running work first reaches its share.
+  if (kernels::avx2() && N <= kernels::kMaxInverseN) {
+    Z_ = MatrixX::Zero(N, N);
+    const int S2 = std::min(S, (N + 7) / 8);
+    double inv_total = 0.0;
+    for (int c = 0; c < N; c += 8) inv_total += double(N - c) * (N - c);
+    double acc = 0.0;
+    for (int c = 0; c < N; c += 8) {
+      acc += double(N - c) * (N - c);
+      const int next = std::min(c + 8, N);
+      const int done = static_cast<int>(inv_stage_end_.size());
+      const bool last = next == N;
+      if (last || (done < S2 - 1 && acc >= inv_total * (done + 1) / S2)) inv_stage_end_.push_back(next);
+    }
+  }
 }
 
-void StagedCholesky::start(const Eigen::Ref<const MatrixX>& A, double shift) noexcept {
+void StagedCholesky::start(const Eigen::Ref<const MatrixX>& A, double shift, bool inverse) noexcept {
   assert(A.rows() == L_.rows() && A.cols() == L_.cols());
   const Eigen::Index N = L_.rows();
   for (Eigen::Index j = 0; j < N; ++j) L_.col(j).tail(N - j) = A.col(j).tail(N - j);
   L_.diagonal().array() -= shift;
-  stage_ = 0;
+  stage_ = inv_stage_ = 0;
+  want_inverse_ = inverse && !inv_stage_end_.empty();
   state_ = State::Factoring;
 }
 
@@ -110,6 +127,15 @@ StagedCholesky::State StagedCholesky::advance() noexcept {
   return state_;
 }
 
+void StagedCholesky::advanceInverse() noexcept {
+  if (!inversePending()) return;
+  const int c0 = inv_stage_ == 0 ? 0 : inv_stage_end_[static_cast<std::size_t>(inv_stage_ - 1)];
+  const int c1 = inv_stage_end_[static_cast<std::size_t>(inv_stage_)];
+  kernels::lowerInverseColumnsAvx2(static_cast<int>(L_.rows()), L_.data(), static_cast<int>(L_.outerStride()),
+                                   inv_diag_.data(), c0, c1, Z_.data(), static_cast<int>(Z_.outerStride()));
+  ++inv_stage_;
+}
+
 StagedCholesky::State StagedCholesky::finish() noexcept {
   while (state_ == State::Factoring) advance();
   return state_;
@@ -117,6 +143,11 @@ StagedCholesky::State StagedCholesky::finish() noexcept {
 
 void StagedCholesky::solveInPlace(Eigen::Ref<VectorX> b) const noexcept {
   assert(ready() && b.size() == L_.rows());
+  if (hasInverse() && b.innerStride() == 1) {  // hasInverse() implies the AVX2 kernels
+    kernels::lowerInverseSolveAvx2(static_cast<int>(L_.rows()), Z_.data(), static_cast<int>(Z_.outerStride()),
+                                   b.data());
+    return;
+  }
   if (kernels::avx2() && b.innerStride() == 1) {  // Eigen's triangular solves are a sixth of the step (issue #12)
     kernels::cholSolveAvx2(static_cast<int>(L_.rows()), L_.data(), static_cast<int>(L_.outerStride()),
                            inv_diag_.data(), b.data());
@@ -127,8 +158,8 @@ void StagedCholesky::solveInPlace(Eigen::Ref<VectorX> b) const noexcept {
 }
 
 std::size_t StagedCholesky::memoryBytes() const noexcept {
-  return sizeof(*this) + sizeof(double) * static_cast<std::size_t>(L_.size() + inv_diag_.size()) +
-         sizeof(int) * stage_end_.capacity();
+  return sizeof(*this) + sizeof(double) * static_cast<std::size_t>(L_.size() + inv_diag_.size() + Z_.size()) +
+         sizeof(int) * (stage_end_.capacity() + inv_stage_end_.capacity());
 }
 
 }  // namespace rclrc

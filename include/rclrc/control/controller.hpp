@@ -8,7 +8,9 @@
 // slotine_li. Bounded work per step: a λ_min check of the excitation memory and the refactorization of Γ⁻¹ +
 // TκΘ_e after a new Θ_e are each spread over spread_steps periods (config). A newly selected (Θ_e, N_e) is
 // used once its factor is complete: the refactorization starts in the period after the selection and takes
-// spread_steps periods; until then the previous, consistent pair (Θ_e, N_e) and its factor stay in use.
+// spread_steps periods; until then the previous, consistent pair (Θ_e, N_e) and its factor stay in use. The
+// factor in use then forms L⁻¹ over as many periods (where the AVX2 kernels can, and while no newer factor is
+// in progress), after which the law's solve is two mat-vecs instead of two substitutions.
 // Before IE (ξ = N_k − Θ_k Ŵ, a new matrix each period) and for carc, the factorization is done in full every
 // period.
 //
@@ -111,6 +113,8 @@ class AdaptiveController final : public Controller {
   const ControllerConfig& config() const noexcept { return cfg_; }
   /// memory().selectionVersion() of the Θ_e the learning law uses now (-1: none yet, e.g. before IE).
   std::int64_t adoptedSelection() const noexcept { return factored_excited_ ? factored_version_ : -1; }
+  /// True when the law's solve goes through L⁻¹ of the factor in use (StagedCholesky::hasInverse()).
+  bool solvesByInverse() const noexcept { return active_.hasInverse(); }
   /// The true estimate vector of a model's parameters in this controller's ordering: [P_p W_link; W_fric].
   VectorX trueParameters(const Model& plant) const;
   /// The projection set (ControllerConfig::projection_scale): center W_nom (the controller's model's own
@@ -140,7 +144,7 @@ class AdaptiveController final : public Controller {
   std::unique_ptr<QdNoiseCompensation> noise_;  // ControllerConfig::qd_noise (nullptr: off)
   bool plain_factored_ = false;                 // active_ holds the factor of Γ⁻¹ alone (the PD guard)
   bool noise_in_filter_ = false;                // the filter evaluates noise_ (and corrects Φ2's mean)
-  bool factorNow() noexcept;           // active_ ← Cholesky of A_, in full; false if it failed
+  bool factorNow(bool inverse = false) noexcept;  // active_ ← Cholesky of A_, in full; false if it failed
   // Filters, memory and law for one sample; tmpN_ holds the tracking term T-less (Φᵀ e_s, or 0). Returns
   // false (nothing committed but what the header says) if a computed quantity is not finite.
   // momentum_given: the filter's Φ1, Φ2, Φ_G, Φ_fric of meas are already in its momentumInput() (step()'s pass).

@@ -17,6 +17,12 @@ namespace rclrc {
 /// the stages balance well. The factorization fails at the first pivot that is not positive and finite:
 /// that is the certificate λ_min(A) ≤ s (to rounding), found early when the failing pivot comes early.
 ///
+/// With `inverse` set in start() (and the AVX2 kernels present, N ≤ kernels::kMaxInverseN), a ready factor can
+/// go on to form Z = L⁻¹ column block by column block (N³/6 multiply-adds, in up to stages() stages of about
+/// equal work, advanceInverse()); once Z is complete, solveInPlace() is b ← Zᵀ(Z b): two mat-vecs whose elements
+/// do not wait on each other, where the two substitutions are chains of N dependent steps (issue #12: the law's
+/// solve was an eighth of the control step). Until then it solves by substitution; the two differ by rounding.
+///
 /// No method allocates after construction; copies between objects of equal N do not allocate.
 class StagedCholesky {
  public:
@@ -24,8 +30,9 @@ class StagedCholesky {
 
   explicit StagedCholesky(int N, int stages = 1, int panel = 8);
 
-  /// Begin factoring A - shift·I (reads the lower triangle of A, N×N). Discards any previous factor.
-  void start(const Eigen::Ref<const MatrixX>& A, double shift = 0.0) noexcept;
+  /// Begin factoring A - shift·I (reads the lower triangle of A, N×N); with `inverse`, the ready factor may
+  /// then form L⁻¹ (see above). Discards any previous factor and inverse.
+  void start(const Eigen::Ref<const MatrixX>& A, double shift = 0.0, bool inverse = false) noexcept;
   /// Factor the next stage; returns the state after it (Factoring until the last stage, then Ready, or
   /// Failed). A no-op outside Factoring.
   State advance() noexcept;
@@ -42,6 +49,22 @@ class StagedCholesky {
   int size() const noexcept { return static_cast<int>(L_.rows()); }
   int stages() const noexcept { return static_cast<int>(stage_end_.size()); }
   int stagesDone() const noexcept { return stage_; }
+
+  /// Stages of L⁻¹ after start(A, s, true): 0 where the kernels cannot form it (then `inverse` is ignored).
+  int inverseStages() const noexcept { return static_cast<int>(inv_stage_end_.size()); }
+  int inverseStagesDone() const noexcept { return inv_stage_; }
+  /// True when the factor is ready, was started with `inverse`, and L⁻¹ is not complete yet.
+  bool inversePending() const noexcept {
+    return state_ == State::Ready && want_inverse_ && inv_stage_ < inverseStages();
+  }
+  /// Form the next stage of L⁻¹; a no-op unless inversePending().
+  void advanceInverse() noexcept;
+  /// True when L⁻¹ is complete: solveInPlace() then goes through it.
+  bool hasInverse() const noexcept {
+    return state_ == State::Ready && want_inverse_ && inv_stage_ == inverseStages();
+  }
+  /// Z = L⁻¹ (lower, zeros above the diagonal); meaningful when hasInverse().
+  const MatrixX& inverseL() const noexcept { return Z_; }
   /// Column after the last panel of each stage (increasing, the last is N).
   const std::vector<int>& stageEnds() const noexcept { return stage_end_; }
   std::size_t memoryBytes() const noexcept;
@@ -51,9 +74,12 @@ class StagedCholesky {
 
   MatrixX L_;
   VectorX inv_diag_;  // 1 / L(j, j), for the solve
+  MatrixX Z_;         // L⁻¹ when want_inverse_ (allocated at construction where the kernels can form it)
   int panel_;
-  std::vector<int> stage_end_;  // first panel column after each stage
-  int stage_ = 0;
+  std::vector<int> stage_end_;      // first panel column after each stage
+  std::vector<int> inv_stage_end_;  // first column of Z after each inverse stage
+  int stage_ = 0, inv_stage_ = 0;
+  bool want_inverse_ = false;
   State state_ = State::Empty;
 };
 
