@@ -2,6 +2,33 @@
 
 namespace rclrc {
 
+namespace {
+// The acceleration-free filter's n × m part, element k of the column-major arrays: the drive
+// −α_d Φ1_{k-1} − ½(Φ2_{k-1}+Φ2_k) + ½(Φ_G,k-1 + Φ_G,k) blended into X (plus c Φ1_{k-1} after a new step
+// length), and the new Φ_f columns α_d Φ1_k + X, with the operations and rounding of the Eigen expressions this
+// replaces. A free function with restrict pointers, so that GCC vectorizes it (as a member's loop it did not).
+void driveAndBlend(Eigen::Index nm, double ad, double g, bool restate, double c, const double* __restrict p1,
+                   const double* __restrict p2, const double* __restrict q2, const double* __restrict pg,
+                   const double* __restrict qg, const double* __restrict q1, const double* __restrict x,
+                   double* __restrict xn, double* __restrict phi) noexcept {
+  if (!restate) {
+    for (Eigen::Index k = 0; k < nm; ++k) {
+      const double d = (-ad * p1[k] - 0.5 * (p2[k] + q2[k])) + 0.5 * (pg[k] + qg[k]);
+      const double v = x[k] + g * (d - x[k]);
+      xn[k] = v;
+      phi[k] = ad * q1[k] + v;
+    }
+  } else {
+    for (Eigen::Index k = 0; k < nm; ++k) {
+      const double d = (-ad * p1[k] - 0.5 * (p2[k] + q2[k])) + 0.5 * (pg[k] + qg[k]);
+      const double v = (x[k] + g * (d - x[k])) + c * p1[k];
+      xn[k] = v;
+      phi[k] = ad * q1[k] + v;
+    }
+  }
+}
+}  // namespace
+
 FilteredRegressorBase::FilteredRegressorBase(const Model& model, const BaseParameters& bp, double alpha,
                                              double dt)
     : model_(model),
@@ -51,24 +78,17 @@ void AccelerationFreeFilteredRegressor::prepareGiven(const Eigen::Ref<const Vect
     Xfr_next_.setZero();
     tau_next_.setZero();
   } else {
-    // Drive over the period just measured, −α_d Φ1_{k-1} − ½(Φ2_{k-1}+Φ2_k) + ½(Φ_G,k-1 + Φ_G,k), blended into
-    // X, and the new Φ_f columns α_d Φ1_k + X: one pass over the n × m elements, each with the operations (and
-    // the rounding) of the Eigen expressions it replaces.
-    const double c = a_rep_ != ad ? (1.0 - g) * (a_rep_ - ad) : 0.0;  // a new step length: re-express y (header)
-    const bool restate = a_rep_ != ad;
-    const double *p1 = prev_.P1.data(), *p2 = prev_.P2.data(), *q2 = cur_.P2.data(), *pg = prev_.PG.data(),
-                 *qg = cur_.PG.data(), *q1 = cur_.P1.data(), *x = X_.data();
-    double *xn = X_next_.data(), *phi = phi_next_.data();  // the first m columns of phi_next_ (column-major)
+    // Drive over the period just measured, blended into X, and the new Φ_f columns: one pass over the n × m
+    // elements (driveAndBlend), one over the friction columns.
     const Eigen::Index nm = static_cast<Eigen::Index>(n_) * m_;
-    for (Eigen::Index k = 0; k < nm; ++k) {
-      const double d = (-ad * p1[k] - 0.5 * (p2[k] + q2[k])) + 0.5 * (pg[k] + qg[k]);
-      double v = x[k] + g * (d - x[k]);
-      if (restate) v += c * p1[k];
-      xn[k] = v;
-      phi[k] = ad * q1[k] + v;
-    }
-    const double *pf = prev_.Pfr.data(), *qf = cur_.Pfr.data(), *xf = Xfr_.data();
-    double *xfn = Xfr_next_.data(), *phf = phi + nm;  // the last 3n columns
+    const double c = a_rep_ != ad ? (1.0 - g) * (a_rep_ - ad) : 0.0;  // a new step length: re-express y (header)
+    driveAndBlend(nm, ad, g, a_rep_ != ad, c, prev_.P1.data(), prev_.P2.data(), cur_.P2.data(), prev_.PG.data(),
+                  cur_.PG.data(), cur_.P1.data(), X_.data(), X_next_.data(), phi_next_.data());
+    const double* __restrict pf = prev_.Pfr.data();
+    const double* __restrict qf = cur_.Pfr.data();
+    const double* __restrict xf = Xfr_.data();
+    double* __restrict xfn = Xfr_next_.data();
+    double* __restrict phf = phi_next_.data() + nm;  // the last 3n columns
     const Eigen::Index nf = static_cast<Eigen::Index>(n_) * 3 * n_;
     for (Eigen::Index k = 0; k < nf; ++k) {
       const double v = xf[k] + g * (0.5 * (pf[k] + qf[k]) - xf[k]);
