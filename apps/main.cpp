@@ -106,8 +106,8 @@ int runReproduce(const std::string& robot_name, rclrc::StudyConfig cfg, const st
   bool diverged = false;
   for (const auto& c : r.controllers)
     if (!c.finite) {
-      std::fprintf(stderr, "rclrc: %s diverged at t = %.3f s (non-finite status, torque or estimate); its numbers "
-                   "after that are null in summary.json\n", c.name.c_str(), c.diverged_at);
+      std::fprintf(stderr, "rclrc: %s diverged at t = %.3f s (%s); its numbers after that are null in summary.json\n",
+                   c.name.c_str(), c.diverged_at, c.stopped_by);
       diverged = true;
     }
   if (diverged) return kExitDiverged;  // no figures of a diverged run

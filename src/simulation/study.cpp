@@ -144,6 +144,7 @@ void runOne(const Model& plant, const Model& plant_after, const Model& ctrl_mode
     if (st != Status::Ok) {
       res.finite = false;
       res.diverged_at = t;
+      res.stopped_by = toString(st);
       break;
     }
     if (cmd.saturated) ++res.saturated_steps;
@@ -182,6 +183,7 @@ void runOne(const Model& plant, const Model& plant_after, const Model& ctrl_mode
     if (!cmd.tau.allFinite() || !Wh.allFinite()) {
       res.finite = false;
       res.diverged_at = t;
+      res.stopped_by = "non-finite torque or estimate";
       break;
     }
     sim.step(cmd.tau);

@@ -59,6 +59,7 @@ struct ControllerResult {
   long saturated_steps = 0;          ///< control steps in which the command was clamped to ±tau_max
   bool finite = true;
   double diverged_at = NAN;  ///< time [s] of the step whose status, torque or estimate was not finite
+  const char* stopped_by = "";  ///< why: the step's Status (toString), or "non-finite torque or estimate"
   /// Payload study: link error against the plant's parameters after the change at t_c + 10, 40, 80 s.
   double payload_link_error_rel[3] = {NAN, NAN, NAN};
   /// With expiry_rate or restart_threshold set: the excitation memory's restarts and largest restart
