@@ -127,7 +127,7 @@ TEST_P(AdaptiveKinds, NoAllocAfterWarmUp) {
     // adopted by the law.
     EXPECT_GT(ctrl.memory().certified(), certified0);
     EXPECT_GT(ctrl.adoptedSelection(), adopted0);
-    if (StagedCholesky(8).inverseStages() > 0) {
+    if (StagedCholesky(8, 1, 8, true).inverseStages() > 0) {
       EXPECT_GT(by_inverse, 0);
     }
   }
@@ -147,7 +147,7 @@ TEST(AdaptiveController, NewThetaEAdoptedAfterSpreadSteps) {
     int since = 0, adoptions = 0;
     // After adoption, the factor in use forms L⁻¹ (where the AVX2 kernels can) in the periods with neither a
     // newer selection nor a spread check in progress; the solve then goes through it.
-    const bool inverse = StagedCholesky(8).inverseStages() > 0;
+    const bool inverse = StagedCholesky(8, 1, 8, true).inverseStages() > 0;
     int since_adopt = -1, by_inverse = 0;
     for (int k = 0; k < 8000; ++k) {
       r.at(k);

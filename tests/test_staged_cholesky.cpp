@@ -67,8 +67,9 @@ TEST(StagedCholesky, InverseStagesFormLInverse) {
     const MatrixX A = randomSpd(N, 20 + N);
     const VectorX b = VectorX::LinSpaced(N, -1.0, 2.0);
     for (const int stages : {1, 2, 4, 100}) {
-      StagedCholesky c(N, stages), plain(N, stages);
-      plain.start(A);
+      StagedCholesky c(N, stages, 8, true), plain(N, stages);
+      EXPECT_EQ(plain.inverseStages(), 0);  // not inverse-capable: no L⁻¹ buffer, the flag is ignored
+      plain.start(A, 0.0, true);
       ASSERT_EQ(plain.finish(), State::Ready);
       EXPECT_FALSE(plain.inversePending());
       VectorX xref = b;
@@ -166,7 +167,7 @@ TEST(StagedCholesky, FailsIffShiftReachesLambdaMin) {
 TEST(StagedCholesky, NoAllocStartAdvanceSolveAndSwap) {
   const int N = 64;
   const MatrixX A = randomSpd(N, 8);
-  StagedCholesky a(N, 4), b(N, 4);
+  StagedCholesky a(N, 4, 8, true), b(N, 4, 8, true);
   VectorX x = VectorX::Ones(N);
   long allocations = 0;
   {

@@ -124,8 +124,8 @@ AdaptiveController::AdaptiveController(const Model& model, const ControllerConfi
       memory_(model.dof(), bp_.m + 3 * model.dof(),
               memoryOptions(checked(config, model.dof(), bp_.m + 3 * model.dof()))),
       // Same stage plan for both: they trade places on adoption (finish() runs every stage of active_).
-      active_(bp_.m + 3 * model.dof(), config.spread_steps >= 1 ? config.spread_steps : 1),
-      pending_(bp_.m + 3 * model.dof(), config.spread_steps >= 1 ? config.spread_steps : 1) {
+      active_(bp_.m + 3 * model.dof(), config.spread_steps >= 1 ? config.spread_steps : 1, 8, true),
+      pending_(bp_.m + 3 * model.dof(), config.spread_steps >= 1 ? config.spread_steps : 1, 8, true) {
   m_ = bp_.m;
   N_ = m_ + 3 * n_;  // cfg_ was validated in memory_'s initializer
   if (cfg_.kind == ControllerKind::Clrc)

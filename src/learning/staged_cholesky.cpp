@@ -9,7 +9,7 @@
 
 namespace rclrc {
 
-StagedCholesky::StagedCholesky(int N, int stages, int panel) : panel_(panel) {
+StagedCholesky::StagedCholesky(int N, int stages, int panel, bool inverse_capable) : panel_(panel) {
   if (N < 1) throw std::invalid_argument("StagedCholesky: N must be >= 1, got " + std::to_string(N));
   if (stages < 1)
     throw std::invalid_argument("StagedCholesky: stages must be >= 1, got " + std::to_string(stages));
@@ -48,7 +48,7 @@ StagedCholesky::StagedCholesky(int N, int stages, int panel) : panel_(panel) {
   }
   // The inverse's plan: as many stages, blocks of 8 columns of about (N − c)² 8 / 2 multiply-adds each, every
   // stage ending at the block boundary where the running work first reaches its share.
-  if (kernels::avx2() && N <= kernels::kMaxInverseN) {
+  if (inverse_capable && kernels::avx2() && N <= kernels::kMaxInverseN) {
     Z_ = MatrixX::Zero(N, N);
     const int S2 = std::min(S, (N + 7) / 8);
     double inv_total = 0.0;

@@ -17,7 +17,8 @@ namespace rclrc {
 /// the stages balance well. The factorization fails at the first pivot that is not positive and finite:
 /// that is the certificate λ_min(A) ≤ s (to rounding), found early when the failing pivot comes early.
 ///
-/// With `inverse` set in start() (and the AVX2 kernels present, N ≤ kernels::kMaxInverseN), a ready factor can
+/// Constructed with `inverse_capable` (and where the AVX2 kernels are present, N ≤ kernels::kMaxInverseN; the
+/// N × N buffer of L⁻¹ exists only then) and started with `inverse`, a ready factor can
 /// go on to form Z = L⁻¹ column block by column block (N³/6 multiply-adds, in up to stages() stages of about
 /// equal work, advanceInverse()); once Z is complete, solveInPlace() is b ← Zᵀ(Z b): two mat-vecs whose elements
 /// do not wait on each other, where the two substitutions are chains of N dependent steps (issue #12: the law's
@@ -28,7 +29,7 @@ class StagedCholesky {
  public:
   enum class State { Empty, Factoring, Ready, Failed };
 
-  explicit StagedCholesky(int N, int stages = 1, int panel = 8);
+  explicit StagedCholesky(int N, int stages = 1, int panel = 8, bool inverse_capable = false);
 
   /// Begin factoring A - shift·I (reads the lower triangle of A, N×N); with `inverse`, the ready factor may
   /// then form L⁻¹ (see above). Discards any previous factor and inverse.
@@ -50,7 +51,8 @@ class StagedCholesky {
   int stages() const noexcept { return static_cast<int>(stage_end_.size()); }
   int stagesDone() const noexcept { return stage_; }
 
-  /// Stages of L⁻¹ after start(A, s, true): 0 where the kernels cannot form it (then `inverse` is ignored).
+  /// Stages of L⁻¹ after start(A, s, true): 0 unless inverse-capable where the kernels can form it (then
+  /// `inverse` is ignored).
   int inverseStages() const noexcept { return static_cast<int>(inv_stage_end_.size()); }
   int inverseStagesDone() const noexcept { return inv_stage_; }
   /// True when the factor is ready, was started with `inverse`, and L⁻¹ is not complete yet.
@@ -74,7 +76,7 @@ class StagedCholesky {
 
   MatrixX L_;
   VectorX inv_diag_;  // 1 / L(j, j), for the solve
-  MatrixX Z_;         // L⁻¹ when want_inverse_ (allocated at construction where the kernels can form it)
+  MatrixX Z_;         // L⁻¹ when want_inverse_ (allocated at construction when inverse-capable)
   int panel_;
   std::vector<int> stage_end_;      // first panel column after each stage
   std::vector<int> inv_stage_end_;  // first column of Z after each inverse stage
