@@ -9,8 +9,9 @@
 // TκΘ_e after a new Θ_e are each spread over spread_steps periods (config). A newly selected (Θ_e, N_e) is
 // used once its factor is complete: the refactorization starts in the period after the selection and takes
 // spread_steps periods; until then the previous, consistent pair (Θ_e, N_e) and its factor stay in use. The
-// factor in use then forms L⁻¹ over as many periods (where the AVX2 kernels can, and while no newer factor is
-// in progress), after which the law's solve is two mat-vecs instead of two substitutions.
+// factor in use then forms L⁻¹ (where the AVX2 kernels can), a stage in each period with neither a newer
+// factor nor a spread check in progress, after which the law's solve is two mat-vecs instead of two
+// substitutions.
 // Before IE (ξ = N_k − Θ_k Ŵ, a new matrix each period) and for carc, the factorization is done in full every
 // period.
 //
@@ -24,8 +25,9 @@
 // checked before anything changes; the new estimate is solved into a scratch vector and committed with the
 // filters only if it is finite. A failure returns Status::NonFiniteResult and the last valid command, with
 // Ŵ, the filters and the last command unchanged. Only a failure of the law's solve itself — after the
-// memory took the (checked, finite) sample — leaves that sample in the excitation window; with the
-// validated gain ranges of ControllerConfig::validate it is not reachable (docs/safeguards.md).
+// memory took the (checked, finite) sample — leaves that sample in the excitation window (and the stages of a
+// factor in progress, or of L⁻¹, done); with the validated gain ranges of ControllerConfig::validate it is not
+// reachable (docs/safeguards.md).
 // After every update Ŵ is projected onto the ball of ControllerConfig::projection_scale (on by default).
 #include <cmath>
 #include <memory>

@@ -17,12 +17,12 @@ namespace rclrc {
 /// the stages balance well. The factorization fails at the first pivot that is not positive and finite:
 /// that is the certificate λ_min(A) ≤ s (to rounding), found early when the failing pivot comes early.
 ///
-/// Constructed with `inverse_capable` (and where the AVX2 kernels are present, N ≤ kernels::kMaxInverseN; the
-/// N × N buffer of L⁻¹ exists only then) and started with `inverse`, a ready factor can
-/// go on to form Z = L⁻¹ column block by column block (N³/6 multiply-adds, in up to stages() stages of about
-/// equal work, advanceInverse()); once Z is complete, solveInPlace() is b ← Zᵀ(Z b): two mat-vecs whose elements
-/// do not wait on each other, where the two substitutions are chains of N dependent steps (issue #12: the law's
-/// solve was an eighth of the control step). Until then it solves by substitution; the two differ by rounding.
+/// Constructed with `inverse_capable` (where the AVX2 kernels are present and N ≤ kernels::kMaxInverseN; the
+/// N × N buffer of L⁻¹ exists only then) and started with `inverse`, a ready factor can go on to form Z = L⁻¹,
+/// block of 8 columns by block (N³/6 multiply-adds, in up to stages() stages of about equal work,
+/// advanceInverse()). Once Z is complete, solveInPlace() is b ← Zᵀ(Z b): two mat-vecs whose elements do not wait
+/// on each other, where the two substitutions are chains of N dependent steps (issue #12: the law's solve was an
+/// eighth of the control step). Until then it solves by substitution; the two differ by rounding.
 ///
 /// No method allocates after construction; copies between objects of equal N do not allocate.
 class StagedCholesky {
