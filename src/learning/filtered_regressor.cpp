@@ -11,20 +11,12 @@ void driveAndBlend(Eigen::Index nm, double ad, double g, bool restate, double c,
                    const double* __restrict p2, const double* __restrict q2, const double* __restrict pg,
                    const double* __restrict qg, const double* __restrict q1, const double* __restrict x,
                    double* __restrict xn, double* __restrict phi) noexcept {
-  if (!restate) {
-    for (Eigen::Index k = 0; k < nm; ++k) {
-      const double d = (-ad * p1[k] - 0.5 * (p2[k] + q2[k])) + 0.5 * (pg[k] + qg[k]);
-      const double v = x[k] + g * (d - x[k]);
-      xn[k] = v;
-      phi[k] = ad * q1[k] + v;
-    }
-  } else {
-    for (Eigen::Index k = 0; k < nm; ++k) {
-      const double d = (-ad * p1[k] - 0.5 * (p2[k] + q2[k])) + 0.5 * (pg[k] + qg[k]);
-      const double v = (x[k] + g * (d - x[k])) + c * p1[k];
-      xn[k] = v;
-      phi[k] = ad * q1[k] + v;
-    }
+  for (Eigen::Index k = 0; k < nm; ++k) {
+    const double d = (-ad * p1[k] - 0.5 * (p2[k] + q2[k])) + 0.5 * (pg[k] + qg[k]);
+    double v = x[k] + g * (d - x[k]);
+    if (restate) v += c * p1[k];  // loop-invariant: GCC unswitches it
+    xn[k] = v;
+    phi[k] = ad * q1[k] + v;
   }
 }
 }  // namespace
@@ -77,30 +69,18 @@ void AccelerationFreeFilteredRegressor::prepareGiven(const Eigen::Ref<const Vect
     X_next_ = -ad * cur_.P1;  // carries the −w(t) Φ1(0) term (E1/E2)
     Xfr_next_.setZero();
     tau_next_.setZero();
+    phi_next_.leftCols(m_) = ad * cur_.P1 + X_next_;
   } else {
-    // Drive over the period just measured, blended into X, and the new Φ_f columns: one pass over the n × m
-    // elements (driveAndBlend), one over the friction columns.
-    const Eigen::Index nm = static_cast<Eigen::Index>(n_) * m_;
-    const double c = a_rep_ != ad ? (1.0 - g) * (a_rep_ - ad) : 0.0;  // a new step length: re-express y (header)
-    driveAndBlend(nm, ad, g, a_rep_ != ad, c, prev_.P1.data(), prev_.P2.data(), cur_.P2.data(), prev_.PG.data(),
-                  cur_.PG.data(), cur_.P1.data(), X_.data(), X_next_.data(), phi_next_.data());
-    const double* __restrict pf = prev_.Pfr.data();
-    const double* __restrict qf = cur_.Pfr.data();
-    const double* __restrict xf = Xfr_.data();
-    double* __restrict xfn = Xfr_next_.data();
-    double* __restrict phf = phi_next_.data() + nm;  // the last 3n columns
-    const Eigen::Index nf = static_cast<Eigen::Index>(n_) * 3 * n_;
-    for (Eigen::Index k = 0; k < nf; ++k) {
-      const double v = xf[k] + g * (0.5 * (pf[k] + qf[k]) - xf[k]);
-      xfn[k] = v;
-      phf[k] = v;
-    }
+    // Drive over the period just measured, blended into X, and the new Φ_f columns in one pass over the n × m
+    // elements; a new step length re-expresses y = a Φ1 P_m + X with the new α_d (header).
+    const bool restate = a_rep_ != ad;
+    driveAndBlend(static_cast<Eigen::Index>(n_) * m_, ad, g, restate, (1.0 - g) * (a_rep_ - ad), prev_.P1.data(),
+                  prev_.P2.data(), cur_.P2.data(), prev_.PG.data(), cur_.PG.data(), cur_.P1.data(), X_.data(),
+                  X_next_.data(), phi_next_.data());
+    blendInto(Xfr_next_, Xfr_, 0.5 * (prev_.Pfr + cur_.Pfr), g);
     blendInto(tau_next_, tau_f_, tau_prev, g);
-    a_next_ = ad;
-    return;
   }
   a_next_ = ad;
-  phi_next_.leftCols(m_) = ad * cur_.P1 + X_next_;
   phi_next_.rightCols(3 * n_) = Xfr_next_;
 }
 

@@ -13,6 +13,24 @@ __m256i lanes(int i, int lo, int hi) noexcept {
   auto on = [&](int k) { return (i + k >= lo && i + k < hi) ? -1LL : 0LL; };
   return _mm256_setr_epi64x(on(0), on(1), on(2), on(3));
 }
+
+// out[t] = Σ_{i0 ≤ i < N} c[t][i] x[i] for four columns at once, sharing every load of x: four partial sums per
+// column, added as (p0 + p1) + (p2 + p3), then the rows past the last whole vector one by one (a fixed order).
+void dots4(const double* const c[4], const double* x, int i0, int N, double out[4]) noexcept {
+  __m256d a[4] = {_mm256_setzero_pd(), _mm256_setzero_pd(), _mm256_setzero_pd(), _mm256_setzero_pd()};
+  int i = i0;
+  for (; i + 4 <= N; i += 4) {
+    const __m256d xi = _mm256_loadu_pd(x + i);
+    for (int t = 0; t < 4; ++t) a[t] = _mm256_fmadd_pd(_mm256_loadu_pd(c[t] + i), xi, a[t]);
+  }
+  alignas(32) double part[4][4];
+  for (int t = 0; t < 4; ++t) _mm256_store_pd(part[t], a[t]);
+  for (int t = 0; t < 4; ++t) {
+    double d = (part[t][0] + part[t][1]) + (part[t][2] + part[t][3]);
+    for (int r = i; r < N; ++r) d = std::fma(c[t][r], x[r], d);
+    out[t] = d;
+  }
+}
 }  // namespace
 
 void syrkLowerAvx2(int N, int n, double alpha, const double* Phi, int ldp, double* C, int ldc) noexcept {
@@ -156,28 +174,8 @@ void cholSolveAvx2(int N, const double* L, int ldl, const double* inv_diag, doub
     const double* inv = inv_diag + j0;
     double dot[4] = {0.0, 0.0, 0.0, 0.0};
     if (jb == 4) {  // Σ_{i ≥ j0+4} L_{i, j0+k} x_i for the four columns at once (one load of x each)
-      const double *l0 = col(j0), *l1 = col(j0 + 1), *l2 = col(j0 + 2), *l3 = col(j0 + 3);
-      __m256d a0 = _mm256_setzero_pd(), a1 = a0, a2 = a0, a3 = a0;
-      int i = j0 + 4;
-      for (; i + 4 <= N; i += 4) {
-        const __m256d x = _mm256_loadu_pd(b + i);
-        a0 = _mm256_fmadd_pd(_mm256_loadu_pd(l0 + i), x, a0);
-        a1 = _mm256_fmadd_pd(_mm256_loadu_pd(l1 + i), x, a1);
-        a2 = _mm256_fmadd_pd(_mm256_loadu_pd(l2 + i), x, a2);
-        a3 = _mm256_fmadd_pd(_mm256_loadu_pd(l3 + i), x, a3);
-      }
-      alignas(32) double part[4][4];
-      _mm256_store_pd(part[0], a0);
-      _mm256_store_pd(part[1], a1);
-      _mm256_store_pd(part[2], a2);
-      _mm256_store_pd(part[3], a3);
-      for (int k = 0; k < 4; ++k) dot[k] = (part[k][0] + part[k][1]) + (part[k][2] + part[k][3]);
-      for (; i < N; ++i) {
-        dot[0] = std::fma(l0[i], b[i], dot[0]);
-        dot[1] = std::fma(l1[i], b[i], dot[1]);
-        dot[2] = std::fma(l2[i], b[i], dot[2]);
-        dot[3] = std::fma(l3[i], b[i], dot[3]);
-      }
+      const double* const l[4] = {col(j0), col(j0 + 1), col(j0 + 2), col(j0 + 3)};
+      dots4(l, b, j0 + 4, N, dot);
     }
     for (int k = jb - 1; k >= 0; --k) {  // the block's own triangle, bottom up
       const int j = j0 + k;
@@ -249,23 +247,13 @@ void lowerInverseSolveAvx2(int N, const double* Z, int ldz, double* b) noexcept 
     for (int k = 0; k <= i; ++k) a = std::fma(Z[static_cast<long>(k) * ldz + i], b[k], a);
     y[i] = a;
   }
-  for (int k0 = 0; k0 < N; k0 += 4) {
+  for (int k0 = 0; k0 < N; k0 += 4) {  // columns past N (the last block) are column k0 again, their sums unused
     const int kb = N - k0 < 4 ? N - k0 : 4;
     const double* z[4];
     for (int t = 0; t < 4; ++t) z[t] = Z + static_cast<long>(t < kb ? k0 + t : k0) * ldz;
-    __m256d a[4] = {_mm256_setzero_pd(), _mm256_setzero_pd(), _mm256_setzero_pd(), _mm256_setzero_pd()};
-    int i = k0;
-    for (; i + 4 <= N; i += 4) {
-      const __m256d yi = _mm256_loadu_pd(y + i);
-      for (int t = 0; t < 4; ++t) a[t] = _mm256_fmadd_pd(_mm256_loadu_pd(z[t] + i), yi, a[t]);
-    }
-    alignas(32) double part[4][4];
-    for (int t = 0; t < 4; ++t) _mm256_store_pd(part[t], a[t]);
-    for (int t = 0; t < kb; ++t) {
-      double d = (part[t][0] + part[t][1]) + (part[t][2] + part[t][3]);
-      for (int r = i; r < N; ++r) d = std::fma(z[t][r], y[r], d);
-      b[k0 + t] = d;
-    }
+    double d[4];
+    dots4(z, y, k0, N, d);
+    for (int t = 0; t < kb; ++t) b[k0 + t] = d[t];
   }
 }
 
