@@ -122,6 +122,12 @@ void ControllerConfig::validate(int n, int N) const {
   if (!W0.allFinite()) bad("W0", "non-finite entry");
   if (qd_bound.size() != 0) vec(qd_bound, "qd_bound", n);
   if (qd_noise.size() != 0) checkQdNoise(qd_noise, n);
+  if (!std::isfinite(reversal_weight_speed) || reversal_weight_speed < 0.0)
+    bad("reversal_weight_speed", "must be a finite number >= 0 [rad/s] (0: off)");
+  if (!std::isfinite(reversal_weight_power) || !(reversal_weight_power > 0.0) || reversal_weight_power > 16.0)
+    bad("reversal_weight_power", "must be a number in (0, 16]");
+  if (reversal_weight_speed > 0.0 && qd_noise.size() != 0 && qd_noise.cwiseAbs().maxCoeff() > 0.0)
+    bad("reversal_weight_speed", "cannot be combined with qd_noise (its bias correction assumes unweighted rows)");
   if (!std::isfinite(projection_scale) || projection_scale < 0.0)
     bad("projection_scale", "must be a finite number >= 0 (0: no projection)");
 
@@ -210,6 +216,8 @@ ControllerConfig parseImpl(const std::string& text, const Model& model, int N, c
                                    "torque_rate_limit",
                                    "qd_bound",
                                    "qd_noise",
+                                   "reversal_weight_speed",
+                                   "reversal_weight_power",
                                    "projection_scale"};
   std::set<std::string> seen;
   for (const auto& kv : root) {
@@ -233,6 +241,8 @@ ControllerConfig parseImpl(const std::string& text, const Model& model, int N, c
                           {"sigma", &c.sigma},
                           {"accept_min_speed", &c.accept_min_speed},
                           {"selection_margin", &c.selection_margin},
+                          {"reversal_weight_speed", &c.reversal_weight_speed},
+                          {"reversal_weight_power", &c.reversal_weight_power},
                           {"projection_scale", &c.projection_scale}})
     if (root[key]) *dst = number(root[key], src, key);
   for (auto [key, dst] :

@@ -140,6 +140,12 @@ AdaptiveController::AdaptiveController(const Model& model, const ControllerConfi
                                                                        : NoiseFilterKind::AccelerationFree,
                                      cfg_.filter_order, cfg_.alpha, cfg_.lambda_d, cfg_.dt);
   noise_in_filter_ = filt_->setNoiseCompensation(noise_.get());
+  if (usesMemory() && cfg_.reversal_weight_speed > 0.0) {
+    rev_ = std::make_unique<ReversalWeights>(cfg_.alpha, cfg_.dt, cfg_.filter_order, cfg_.reversal_weight_speed,
+                                             cfg_.reversal_weight_power, n_);
+    phi_w_ = MatrixX::Zero(n_, bp_.m + 3 * n_);
+    tau_w_ = VectorX::Zero(n_);
+  }
   W_ = cfg_.W0;
   rhs_ = xi_ = tmpN_ = b_e_ = pending_b_ = W_next_ = gW_next_ = dW_ = VectorX::Zero(N_);
   Y_ = Y_next_ = MatrixX::Zero(n_, N_);
@@ -187,6 +193,7 @@ void AdaptiveController::project(VectorX& W, VectorX& gW) noexcept {
 
 void AdaptiveController::reset() noexcept {
   filt_->reset();
+  if (rev_) rev_->reset();
   memory_.reset();
   W_ = cfg_.W0;
   applyGinv(W_, gW_);
@@ -268,6 +275,10 @@ Status AdaptiveController::learn(const Measurement& meas, const Eigen::Ref<const
       filt_->prepare(meas.q, meas.qd, tau_applied, cfg_.dt);
       if (!boundedSample(filt_->candidatePhiF(), filt_->candidateTauF())) return Status::NonFiniteResult;
       filt_->commit();
+      if (rev_) {  // the weights' filter stays in step with the regressor's
+        rev_->prepare(meas.qd, cfg_.dt);
+        rev_->commit();
+      }
     }
     return Status::Ok;
   }
@@ -298,7 +309,16 @@ bool AdaptiveController::adapt(const Measurement& meas, const Eigen::Ref<const V
   const bool accept = meas.qd.norm() >= cfg_.accept_min_speed;
   // With the q̇-noise compensation each sample brings its bias correction Z (C += T(Φ_fᵀΦ_f − ZᵀZ)).
   if (noise_ && !noise_in_filter_) noise_->evaluate(meas.q, memory_.pushes());  // else prepare() did
-  const bool selected = usesMemory() && memory_.push(phiF, tauF, accept, noise_ ? &noise_->lastRows() : nullptr);
+  const MatrixX* pushPhi = &phiF;
+  const VectorX* pushTau = &tauF;
+  if (rev_) {  // rows near a reversal weighted down (ReversalWeights): the memory takes D^½ Φ_f, D^½ τ_f
+    rev_->prepare(meas.qd, cfg_.dt);
+    rev_->apply(phiF, tauF, phi_w_, tau_w_);
+    pushPhi = &phi_w_;
+    pushTau = &tau_w_;
+  }
+  const bool selected =
+      usesMemory() && memory_.push(*pushPhi, *pushTau, accept, noise_ ? &noise_->lastRows() : nullptr);
   // PD guard: a compensated Θ_k can be indefinite, so before IE (no certified Θ_e) the law uses no window data.
   const bool guarded = noise_ && !memory_.excited();
 
@@ -399,6 +419,7 @@ bool AdaptiveController::adapt(const Measurement& meas, const Eigen::Ref<const V
   project(W_next_, gW_next_);
   // Commit: the filters' prepared sample and the new estimate.
   if (filtered) filt_->commit();
+  if (rev_) rev_->commit();
   W_.swap(W_next_);
   gW_.swap(gW_next_);
   return true;

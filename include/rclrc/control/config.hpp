@@ -70,6 +70,13 @@ struct ControllerConfig {
   /// only a certified positive-definite Θ_e enters the law). Estimate σ at rest or from the second difference of
   /// q̇ (README).
   VectorX qd_noise;
+  /// Row weights near velocity reversals (ReversalWeights; README Robustness): the memory takes row j of
+  /// (Φ_f, τ_f) with weight (1 − z_j)^p, z_j = L^r[exp(−(q̇_j/v_0)²)] the filtered share of samples near a reversal
+  /// of joint j, so that Θ = Σ T Φ_fᵀ D Φ_f (weighted least squares; the identity, hence the law's stability
+  /// argument, holds row by row). reversal_weight_speed v_0 [rad/s or m/s], 0: off (the default); a few times the
+  /// q̇ noise's σ. Used by rclrc and clrc (the excitation memory); not combined with qd_noise.
+  double reversal_weight_speed = 0.0;
+  double reversal_weight_power = 3.0;  ///< p
   /// Parameter projection (robust-adaptive safeguard, docs/safeguards.md): after every update Ŵ is projected,
   /// in the Γ⁻¹ metric, onto the ball ‖Ŵ − W_nom‖_Γ⁻¹ ≤ projection_scale · ‖W_nom‖_Γ⁻¹ around the controller's
   /// own model parameters W_nom. Projection in that metric never increases ½W̃ᵀΓ⁻¹W̃ when the true parameters

@@ -37,6 +37,7 @@
 #include "rclrc/learning/excitation_memory.hpp"
 #include "rclrc/learning/filtered_regressor.hpp"
 #include "rclrc/learning/noise_compensation.hpp"
+#include "rclrc/learning/reversal_weights.hpp"
 
 namespace rclrc {
 
@@ -131,6 +132,8 @@ class AdaptiveController final : public Controller {
   const VectorX& speedBound() const noexcept { return qd_bound_; }
   /// The q̇-noise compensation in use (ControllerConfig::qd_noise), nullptr when off.
   const QdNoiseCompensation* noiseCompensation() const noexcept { return noise_.get(); }
+  /// The row weights near reversals in use (ControllerConfig::reversal_weight_speed), nullptr when off.
+  const ReversalWeights* reversalWeights() const noexcept { return rev_.get(); }
 
  private:
   bool usesMemory() const noexcept {
@@ -146,6 +149,9 @@ class AdaptiveController final : public Controller {
   std::unique_ptr<QdNoiseCompensation> noise_;  // ControllerConfig::qd_noise (nullptr: off)
   bool plain_factored_ = false;                 // active_ holds the factor of Γ⁻¹ alone (the PD guard)
   bool noise_in_filter_ = false;                // the filter evaluates noise_ (and corrects Φ2's mean)
+  std::unique_ptr<ReversalWeights> rev_;        // ControllerConfig::reversal_weight_speed (nullptr: off)
+  MatrixX phi_w_;                               // D^½ Φ_f, D^½ τ_f: the weighted sample the memory takes
+  VectorX tau_w_;
   bool factorNow(bool inverse = false) noexcept;  // active_ ← Cholesky of A_, in full; false if it failed
   // Filters, memory and law for one sample; tmpN_ holds the tracking term T-less (Φᵀ e_s, or 0). Returns
   // false (nothing committed but what the header says) if a computed quantity is not finite.

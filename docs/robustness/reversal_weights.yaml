@@ -1,0 +1,4 @@
+# Controller config: rows near velocity reversals weighted down (README Robustness, "Row weights near
+# reversals"); everything else the default. rclrc reproduce --config docs/robustness/reversal_weights.yaml
+reversal_weight_speed: 0.03
+reversal_weight_power: 3

@@ -1,0 +1,54 @@
+#include "rclrc/learning/reversal_weights.hpp"
+
+#include <cmath>
+#include <stdexcept>
+
+namespace rclrc {
+
+ReversalWeights::ReversalWeights(double alpha, double dt, int order, double speed, double power, int n)
+    : lpf_(alpha, dt), order_(order), v0_(speed), p_(power) {
+  if (order != 1 && order != 2) throw std::invalid_argument("ReversalWeights: order must be 1 or 2");
+  if (!std::isfinite(speed) || !(speed > 0.0))
+    throw std::invalid_argument("ReversalWeights: speed must be a finite number > 0");
+  if (!std::isfinite(power) || !(power > 0.0))
+    throw std::invalid_argument("ReversalWeights: power must be a finite number > 0");
+  if (n < 1) throw std::invalid_argument("ReversalWeights: n must be >= 1");
+  z_ = z_next_ = Eigen::MatrixXd::Zero(n, order);
+  root_w_ = VectorX::Ones(n);
+}
+
+void ReversalWeights::prepare(const Eigen::Ref<const VectorX>& qd, double step) noexcept {
+  const double g = lpf_.gainFor(step);
+  for (Eigen::Index j = 0; j < z_.rows(); ++j) {
+    const double v = qd[j] / v0_;
+    double u = std::exp(-v * v);  // the indicator of a reversal, in [0, 1]
+    for (int s = 0; s < order_; ++s) {
+      // Each stage as the learning filter's (ZOH blend); stage s + 1 takes stage s's new value, as L² does.
+      const double x = started_ ? z_(j, s) + g * (u - z_(j, s)) : u;
+      z_next_(j, s) = x;
+      u = x;
+    }
+    const double rest = 1.0 - u;  // u ∈ [0, 1]: a convex blend of values in [0, 1]
+    root_w_[j] = rest > 0.0 ? std::pow(rest, 0.5 * p_) : 0.0;
+  }
+}
+
+void ReversalWeights::apply(const MatrixX& phi, const VectorX& tau, MatrixX& phi_out,
+                            VectorX& tau_out) const noexcept {
+  phi_out = root_w_.asDiagonal() * phi;  // sizes fixed at construction: no allocation
+  tau_out = root_w_.cwiseProduct(tau);
+}
+
+void ReversalWeights::commit() noexcept {
+  z_ = z_next_;
+  started_ = true;
+}
+
+void ReversalWeights::reset() noexcept {
+  started_ = false;
+  z_.setZero();
+  z_next_.setZero();
+  root_w_.setOnes();
+}
+
+}  // namespace rclrc

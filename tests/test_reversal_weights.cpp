@@ -1,0 +1,294 @@
+// Row weights of the learning data near velocity reversals (ReversalWeights, README Robustness): the filtered
+// indicator against its closed form, the weighted identity, the controller's memory against Σ T Φ_fᵀ D Φ_f
+// summed independently, and the real-time contract with the weights on (no allocation, a rejected input
+// changes nothing, reset, determinism), and the configuration.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstring>
+#include <limits>
+#include <random>
+#include <string>
+
+#include "alloc_guard.hpp"
+#include "rclrc/control/config.hpp"
+#include "rclrc/control/controller.hpp"
+#include "rclrc/learning/reversal_weights.hpp"
+#include "rclrc/model/loaders.hpp"
+#include "test_helpers.hpp"
+
+namespace rclrc {
+namespace {
+
+// Templates, so that no vector is copied into a matrix (the allocation guard counts copies).
+template <class A, class B>
+bool bitEqual(const A& a, const B& b) {
+  return a.rows() == b.rows() && a.cols() == b.cols() &&
+         std::memcmp(a.data(), b.data(), sizeof(double) * static_cast<std::size_t>(a.size())) == 0;
+}
+
+// Order 2, indicator 1 for the first sample (q̇ = 0) and 0 after it (q̇ far from zero): the stages are
+// z1_k = β^k and z2_k = β^k (1 + k g) (z2 takes z1's new value), so w_k = (1 − β^k (1 + k g))^p.
+TEST(ReversalWeights, StepResponseMatchesClosedForm) {
+  const double alpha = 10.0, T = 1e-3, p = 3.0, v0 = 0.03;
+  const double beta = std::exp(-alpha * T), g = 1.0 - beta;
+  ReversalWeights w(alpha, T, 2, v0, p, 2);
+  VectorX qd = VectorX::Zero(2);
+  w.prepare(qd, T);
+  EXPECT_EQ(w.rootWeights()[0], 0.0);  // a reversal with no history: the row does not count
+  w.commit();
+  qd << 5.0, -5.0;  // exp(−(5/0.03)²) is 0 in double
+  for (int k = 1; k <= 2000; ++k) {
+    w.prepare(qd, T);
+    w.commit();
+    const double z2 = std::pow(beta, k) * (1.0 + k * g);
+    const double expect = std::pow(1.0 - z2, 0.5 * p);
+    ASSERT_NEAR(w.rootWeights()[0], expect, 1e-12) << k;
+    ASSERT_EQ(w.rootWeights()[0], w.rootWeights()[1]) << k;  // the sign of q̇ does not matter
+    ASSERT_NEAR(w.share()[0], z2, 1e-12) << k;
+  }
+  EXPECT_GT(w.rootWeights()[0], 1.0 - 1e-6);  // 2 s after the reversal the row counts in full
+
+  // Order 1: z_k = β^k.
+  ReversalWeights w1(alpha, T, 1, v0, 2.0, 1);
+  VectorX q1 = VectorX::Zero(1);
+  w1.prepare(q1, T);
+  w1.commit();
+  q1[0] = 1.0;
+  for (int k = 1; k <= 100; ++k) {
+    w1.prepare(q1, T);
+    w1.commit();
+    ASSERT_NEAR(w1.rootWeights()[0], 1.0 - std::pow(beta, k), 1e-12) << k;
+  }
+}
+
+TEST(ReversalWeights, PrepareLeavesTheCommittedStateAndResetForgets) {
+  ReversalWeights w(10.0, 1e-3, 2, 0.03, 3.0, 3);
+  VectorX qd(3);
+  qd << 0.01, -0.2, 0.0;
+  for (int k = 0; k < 50; ++k) {
+    w.prepare(qd, 1e-3);
+    w.commit();
+  }
+  const VectorX z = w.share(), r = w.rootWeights();
+  VectorX other(3);
+  other << 1.0, 0.0, -0.02;
+  w.prepare(other, 1e-3);  // a prepared sample that is never committed
+  EXPECT_TRUE((w.share() - z).isZero(0.0));
+  w.prepare(qd, 1e-3);
+  w.commit();
+  ReversalWeights fresh(10.0, 1e-3, 2, 0.03, 3.0, 3);
+  for (int k = 0; k < 51; ++k) {
+    fresh.prepare(qd, 1e-3);
+    fresh.commit();
+  }
+  EXPECT_TRUE((w.share() - fresh.share()).isZero(0.0));
+  EXPECT_TRUE((w.rootWeights() - fresh.rootWeights()).isZero(0.0));
+  w.reset();
+  ReversalWeights again(10.0, 1e-3, 2, 0.03, 3.0, 3);
+  w.prepare(other, 1e-3);
+  again.prepare(other, 1e-3);
+  EXPECT_TRUE((w.rootWeights() - again.rootWeights()).isZero(0.0));
+  // Weights lie in [0, 1] for any speeds.
+  std::mt19937 rng(3);
+  std::normal_distribution<double> nd(0.0, 0.05);
+  for (int k = 0; k < 2000; ++k) {
+    for (int j = 0; j < 3; ++j) other[j] = nd(rng);
+    w.prepare(other, 1e-3);
+    w.commit();
+    ASSERT_TRUE((w.rootWeights().array() >= 0.0).all() && (w.rootWeights().array() <= 1.0).all()) << k;
+  }
+}
+
+// D^½ Φ W = D^½ τ whenever Φ W = τ: the weighting keeps the filtered identity row by row.
+TEST(ReversalWeights, WeightedRowsKeepTheIdentity) {
+  const int n = 4, N = 9;
+  ReversalWeights w(10.0, 1e-3, 2, 0.05, 3.0, n);
+  VectorX qd(n);
+  qd << 0.0, 0.02, 0.5, -0.04;
+  for (int k = 0; k < 30; ++k) {
+    w.prepare(qd, 1e-3);
+    w.commit();
+  }
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  MatrixX phi(n, N), phi_w(n, N);
+  VectorX W(N), tau_w(n);
+  for (int i = 0; i < phi.size(); ++i) phi.data()[i] = u(rng);
+  for (int i = 0; i < N; ++i) W[i] = u(rng);
+  const VectorX tau = phi * W;
+  w.apply(phi, tau, phi_w, tau_w);
+  EXPECT_LE((phi_w * W - tau_w).cwiseAbs().maxCoeff(), 1e-14);
+  for (int j = 0; j < n; ++j) {
+    EXPECT_EQ(phi_w.row(j), (w.rootWeights()[j] * phi.row(j)).eval()) << j;
+  }
+  EXPECT_GT(w.rootWeights()[2], 0.999);  // the fast joint counts in full, the slow ones less
+  EXPECT_LT(w.rootWeights()[0], 0.01);
+}
+
+TEST(ReversalWeights, BadArgumentsThrow) {
+  EXPECT_THROW(ReversalWeights(10.0, 1e-3, 3, 0.03, 3.0, 2), std::invalid_argument);
+  EXPECT_THROW(ReversalWeights(10.0, 1e-3, 2, 0.0, 3.0, 2), std::invalid_argument);
+  EXPECT_THROW(ReversalWeights(10.0, 1e-3, 2, 0.03, -1.0, 2), std::invalid_argument);
+  EXPECT_THROW(ReversalWeights(10.0, 1e-3, 2, std::nan(""), 3.0, 2), std::invalid_argument);
+  EXPECT_THROW(ReversalWeights(10.0, 1e-3, 2, 0.03, 3.0, 0), std::invalid_argument);
+}
+
+Model pandaSmooth() {
+  Model m = Model::panda();
+  m.friction.smoothing = VectorX::Constant(m.dof(), 0.01);
+  m.finalize();
+  return m;
+}
+
+// Reference and a lagging measured state whose joint speeds cross zero (multi-sines).
+struct Motion {
+  explicit Motion(const Model& m) : model(m), q(m.dof()), qd(m.dof()), q_d(m.dof()), qd_d(m.dof()), qdd_d(m.dof()) {}
+  void at(int k) {
+    const double t = 1e-3 * k;
+    for (int j = 0; j < model.dof(); ++j) {
+      const double w1 = 0.9 + 0.31 * j, w2 = 2.3 + 0.17 * j, p1 = w1 * t + 0.4 * j, p2 = w2 * t + 1.1 * j;
+      q_d[j] = model.home[j] + 0.5 * std::sin(p1) + 0.2 * std::sin(p2);
+      qd_d[j] = 0.5 * w1 * std::cos(p1) + 0.2 * w2 * std::cos(p2);
+      qdd_d[j] = -0.5 * w1 * w1 * std::sin(p1) - 0.2 * w2 * w2 * std::sin(p2);
+      q[j] = q_d[j] - 0.01 * std::sin(1.3 * t + j);
+      qd[j] = qd_d[j] - 0.013 * std::cos(1.3 * t + j);
+    }
+  }
+  const Model& model;
+  VectorX q, qd, q_d, qd_d, qdd_d;
+};
+
+ControllerConfig weightedConfig(const Model& m, ControllerKind kind) {
+  ControllerConfig c = ControllerConfig::paperDefaults(m, computeBaseParameters(m).m + 3 * m.dof(), kind);
+  c.tau_d = 4.0;  // the window fills and slides within the test
+  c.reversal_weight_speed = 0.05;
+  return c;
+}
+
+class WeightedKinds : public ::testing::TestWithParam<ControllerKind> {};
+
+// The memory's Θ and N are Σ T Φ_fᵀ D Φ_f and Σ T Φ_fᵀ D τ_f over the window, D from an independent run of the
+// weights on the same speeds; the weights are not trivial along the way (rows near reversals count less).
+TEST_P(WeightedKinds, MemoryHoldsTheWeightedSums) {
+  const Model m = pandaSmooth();
+  const int n = m.dof();
+  const ControllerConfig cfg = weightedConfig(m, GetParam());
+  AdaptiveController ctrl(m, cfg);
+  ASSERT_NE(ctrl.reversalWeights(), nullptr);
+  ReversalWeights w(cfg.alpha, cfg.dt, cfg.filter_order, cfg.reversal_weight_speed, cfg.reversal_weight_power, n);
+  const int N = ctrl.numParameters();
+  MatrixX Th = MatrixX::Zero(N, N), ThU = MatrixX::Zero(N, N);
+  VectorX Nv = VectorX::Zero(N);
+  Motion r(m);
+  Command cmd(n);
+  double smallest = 1.0;
+  for (int k = 0; k < 3000; ++k) {  // 3 s: inside the 4 s window, no block has left it
+    r.at(k);
+    ASSERT_EQ(ctrl.step(Measurement{r.q, r.qd}, Reference{r.q_d, r.qd_d, r.qdd_d}, cmd), Status::Ok);
+    w.prepare(r.qd, cfg.dt);
+    w.commit();
+    const VectorX d = w.rootWeights().cwiseAbs2();
+    smallest = std::min(smallest, d.minCoeff());
+    const MatrixX& P = ctrl.filteredRegressor();
+    Th.noalias() += cfg.dt * P.transpose() * d.asDiagonal() * P;
+    ThU.noalias() += cfg.dt * P.transpose() * P;
+    Nv.noalias() += cfg.dt * P.transpose() * d.asDiagonal() * ctrl.filteredTorque();
+  }
+  EXPECT_LT(smallest, 0.5);  // some rows count less than half
+  const double scale = Th.cwiseAbs().maxCoeff();
+  EXPECT_LE((ctrl.memory().theta() - Th).cwiseAbs().maxCoeff(), 1e-10 * scale);
+  EXPECT_LE((ctrl.memory().n() - Nv).cwiseAbs().maxCoeff(), 1e-10 * Nv.cwiseAbs().maxCoeff());
+  EXPECT_GT((ctrl.memory().theta() - ThU).cwiseAbs().maxCoeff(), 1e-3 * scale);  // and it is not unweighted
+  EXPECT_TRUE(ctrl.reversalWeights()->rootWeights().isApprox(w.rootWeights(), 0.0));
+}
+
+TEST_P(WeightedKinds, NoAllocRejectedInputAndReset) {
+  const Model m = pandaSmooth();
+  const int n = m.dof();
+  const ControllerConfig cfg = weightedConfig(m, GetParam());
+  AdaptiveController a(m, cfg), ref(m, cfg);
+  Motion r(m);
+  Command ca(n), cr(n);
+  int k = 0;
+  auto valid = [&](int steps) {
+    for (int i = 0; i < steps; ++i, ++k) {
+      r.at(k);
+      ASSERT_EQ(a.step(Measurement{r.q, r.qd}, Reference{r.q_d, r.qd_d, r.qdd_d}, ca), Status::Ok);
+      ASSERT_EQ(ref.step(Measurement{r.q, r.qd}, Reference{r.q_d, r.qd_d, r.qdd_d}, cr), Status::Ok);
+      ASSERT_TRUE(bitEqual(ca.tau, cr.tau)) << "step " << k;
+      ASSERT_TRUE(bitEqual(a.estimate(), ref.estimate())) << "step " << k;
+    }
+  };
+  valid(1000);
+  long allocations = 0;
+  bool rejected = true;
+  VectorX share = a.reversalWeights()->share(), bad = r.qd;  // sized before the guard
+  MatrixX theta = a.memory().theta();
+  {
+    test::AllocGuard guard;
+    for (int round = 0; round < 8; ++round) {
+      // A q̇ with a NaN, and one beyond qd_bound: refused, and the weights' state is what it was.
+      share = a.reversalWeights()->share();
+      theta = a.memory().theta();
+      r.at(k);
+      bad = r.qd;
+      bad[round % n] = round % 2 ? std::numeric_limits<double>::quiet_NaN() : 1e6;
+      const Status st = a.step(Measurement{r.q, bad}, Reference{r.q_d, r.qd_d, r.qdd_d}, ca);
+      rejected = rejected && (st == Status::NonFinite || st == Status::OutOfRange) &&
+                 bitEqual(a.reversalWeights()->share(), share) && bitEqual(a.memory().theta(), theta);
+      valid(400);  // then every output bit for bit that of a controller that never saw it
+    }
+    allocations = guard.count();
+  }
+  EXPECT_TRUE(rejected);
+  EXPECT_EQ(allocations, 0);
+  EXPECT_GT(a.memory().selectionVersion(), 0);
+  // reset(): the weights forget too, so the controller behaves as a new one.
+  a.reset();
+  AdaptiveController fresh(m, cfg);
+  Command cf(n);
+  for (int i = 0; i < 500; ++i) {
+    r.at(i);
+    a.step(Measurement{r.q, r.qd}, Reference{r.q_d, r.qd_d, r.qdd_d}, ca);
+    fresh.step(Measurement{r.q, r.qd}, Reference{r.q_d, r.qd_d, r.qdd_d}, cf);
+  }
+  EXPECT_TRUE(bitEqual(ca.tau, cf.tau));
+  EXPECT_TRUE(bitEqual(a.estimate(), fresh.estimate()));
+}
+
+INSTANTIATE_TEST_SUITE_P(Kinds, WeightedKinds, ::testing::Values(ControllerKind::Rclrc, ControllerKind::Clrc),
+                         [](const auto& param_info) { return std::string(toString(param_info.param)); });
+
+TEST(ReversalWeights, OffByDefaultAndConfigErrorsNameTheField) {
+  const Model m = pandaSmooth();
+  const int N = computeBaseParameters(m).m + 3 * m.dof();
+  const ControllerConfig def = ControllerConfig::paperDefaults(m, N);
+  EXPECT_EQ(def.reversal_weight_speed, 0.0);
+  EXPECT_EQ(AdaptiveController(m, def).reversalWeights(), nullptr);
+  ControllerConfig slotine = weightedConfig(m, ControllerKind::SlotineLi);  // no memory: nothing to weight
+  EXPECT_EQ(AdaptiveController(m, slotine).reversalWeights(), nullptr);
+  const ControllerConfig c = parseControllerConfig("reversal_weight_speed: 0.03\nreversal_weight_power: 2\n", m, N);
+  EXPECT_EQ(c.reversal_weight_speed, 0.03);
+  EXPECT_EQ(c.reversal_weight_power, 2.0);
+  const AdaptiveController ctrl(m, c);
+  ASSERT_NE(ctrl.reversalWeights(), nullptr);
+  EXPECT_EQ(ctrl.reversalWeights()->speed(), 0.03);
+  EXPECT_EQ(ctrl.reversalWeights()->order(), c.filter_order);
+  auto message = [&](const std::string& yaml) {
+    try {
+      parseControllerConfig(yaml, m, N, "cfg.yaml");
+    } catch (const std::exception& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  EXPECT_NE(message("reversal_weight_speed: -1\n").find("reversal_weight_speed"), std::string::npos);
+  EXPECT_NE(message("reversal_weight_power: 0\n").find("reversal_weight_power"), std::string::npos);
+  const std::string both = message("reversal_weight_speed: 0.03\nqd_noise: 0.01\n");
+  EXPECT_NE(both.find("qd_noise"), std::string::npos) << both;
+  EXPECT_NE(both.find("reversal_weight_speed"), std::string::npos) << both;
+}
+
+}  // namespace
+}  // namespace rclrc
