@@ -3,15 +3,15 @@
 //
 // Row j of a filtered sample (Φ_f, τ_f) is joint j's filtered torque balance. Its Coulomb entry L^r[s(q̇_j)]
 // is the part that q̇ noise corrupts most: where |q̇_j| is within a few noise deviations of zero, the shape
-// s(q̇/ε) of the measured q̇ is close to a coin toss, and the momentum channel's noise is largest relative to
-// the row's signal. The weight of row j is
+// s(q̇/ε) of the measured q̇ is close to a coin toss (README Robustness measures this channel's share of the
+// error). The weight of row j is
 //   w_j = (1 − z_j)^p,   z_j = L^r[exp(−(q̇_j / v_0)²)],
 // with L^r the learning filter itself (same α and order), so that z_j ∈ [0, 1] is the share of the row's
 // filtered content that came from samples near a reversal of joint j. The memory takes D^½ Φ_f and D^½ τ_f,
 // D = diag(w): Θ = Σ T Φ_fᵀ D Φ_f, N = Σ T Φ_fᵀ D τ_f (weighted least squares). Φ_f W = τ_f holds row by row,
 // so D^½ Φ_f W = D^½ τ_f holds too: Θ stays positive semidefinite, N_e − Θ_e W is the weighted residual, and
-// the law and its stability argument are those of unweighted data. Weights only reorder which samples count;
-// they cost λ_min(Θ) (slower convergence of the data term), which is why they are off by default.
+// the law and its stability argument are those of unweighted data. The weights change how much each sample
+// counts, not what it says; they cost λ_min(Θ), so the data term converges more slowly (README: with κ = 3).
 //
 // Real-time: prepare/apply/commit are noexcept and never allocate; prepare leaves the committed state alone
 // (a rejected step changes nothing).
