@@ -404,6 +404,52 @@ TEST(SecondOrderFilter, KeepsTheIdentityAndRemovesMostOfTheNoiseBias) {
   EXPECT_LT(fce, f1e);
 }
 
+// Row weights near reversals (ReversalWeights, README Robustness) on the data they are for: the window's
+// least-squares fit Θ⁻¹N from the controller's own learning pass (learn(), open loop: the noise is in the
+// measured q̇ only), with and without the weights, σ = 1e-2 rad/s, three seeds; and noise-free, where the
+// weighted fit must still recover the plant (the identity holds row by row).
+TEST(ReversalWeights, WeightedWindowFitsANoisyLogBetter) {
+  const Model plant = smoothPanda();
+  const BaseParameters bp = computeBaseParameters(plant);
+  const VectorX W = trueW(plant, bp);
+  const int m = bp.m, n = plant.dof();
+  const JointLog clean = simulatedLog(plant, 20.0, 0.0);
+  ControllerConfig cfg = ControllerConfig::paperDefaults(plant, bp.m + 3 * n);
+  cfg.tau_d = 25.0;  // the whole log in the window
+  auto fit = [&](const JointLog& log, double v0) {
+    ControllerConfig c = cfg;
+    c.reversal_weight_speed = v0;
+    AdaptiveController ctrl(plant, c);
+    for (int k = 1; k < log.samples(); ++k) {
+      const VectorX q = log.q.row(k).transpose(), qd = log.qd.row(k).transpose();
+      const VectorX tau = log.tau.row(k - 1).transpose();
+      EXPECT_EQ(ctrl.learn(Measurement{q, qd}, tau), Status::Ok);
+    }
+    return VectorX(ctrl.memory().theta().ldlt().solve(ctrl.memory().n()));
+  };
+  const VectorX w0 = fit(clean, 0.0), w0w = fit(clean, 0.03);
+  std::printf("noise-free window fit: link %.3g / %.3g, friction %.3g / %.3g (unweighted / weighted)\n",
+              relErr(w0.head(m), W.head(m)), relErr(w0w.head(m), W.head(m)), relErr(w0.tail(3 * n), W.tail(3 * n)),
+              relErr(w0w.tail(3 * n), W.tail(3 * n)));
+  EXPECT_LT(relErr(w0w.head(m), W.head(m)), 1e-4);
+  EXPECT_LT(relErr(w0w.tail(3 * n), W.tail(3 * n)), 1e-4);
+  double el = 0, elw = 0, ef = 0, efw = 0;
+  for (unsigned seed = 1; seed <= 3; ++seed) {
+    JointLog noisy = clean;
+    std::mt19937 rng(seed);
+    std::normal_distribution<double> noise(0.0, 1e-2);
+    for (int k = 0; k < noisy.samples(); ++k)
+      for (int j = 0; j < n; ++j) noisy.qd(k, j) += noise(rng);
+    const VectorX u = fit(noisy, 0.0), w = fit(noisy, 0.03);
+    el += relErr(u.head(m), W.head(m)) / 3, elw += relErr(w.head(m), W.head(m)) / 3;
+    ef += relErr(u.tail(3 * n), W.tail(3 * n)) / 3, efw += relErr(w.tail(3 * n), W.tail(3 * n)) / 3;
+  }
+  std::printf("q̇ noise 1e-2, window fit: link %.3g -> %.3g, friction %.3g -> %.3g with the weights\n", el, elw,
+              ef, efw);
+  EXPECT_LT(efw, 0.7 * ef);
+  EXPECT_LT(elw, el);
+}
+
 TEST(Identification, ReplayConvergesToTheSameAndIsDeterministic) {
   const Model plant = smoothPanda();
   const BaseParameters bp = computeBaseParameters(plant);
