@@ -10,6 +10,7 @@
 // Without --perf-ctl it only reports the steady steps' mean time.
 #include <cerrno>
 #include <chrono>
+#include <cstdint>
 #include <cstdio>
 #include <cstring>
 #include <stdexcept>
@@ -62,6 +63,7 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "%s: cannot open the perf control FIFO: %s\n", ctl_path.c_str(), std::strerror(errno));
     return 1;
   }
+  const std::int64_t sel0 = ctrl.memory().selectionVersion();
   perfControl(ctl, "enable\n");
   const auto t0 = std::chrono::steady_clock::now();
   int bad = 0;
@@ -70,7 +72,8 @@ int main(int argc, char** argv) {
   perfControl(ctl, "disable\n");
   if (ctl) std::fclose(ctl);
   const double us = std::chrono::duration<double, std::micro>(t1 - t0).count() / (steps - kWarm);
-  std::printf("%s: %d steady steps (window full), mean %.3f us per step, %d not Ok, %lld selections\n",
-              kind_name.c_str(), steps - kWarm, us, bad, static_cast<long long>(ctrl.memory().selectionVersion()));
+  std::printf("%s: %d steady steps (window full), mean %.3f us per step, %d not Ok, %lld new selections in them\n",
+              kind_name.c_str(), steps - kWarm, us, bad,
+              static_cast<long long>(ctrl.memory().selectionVersion() - sel0));
   return bad == 0 ? 0 : 1;
 }
