@@ -23,51 +23,13 @@
 namespace rclrc {
 namespace {
 
-bool bitEqual(const MatrixX& a, const MatrixX& b) {
-  return a.rows() == b.rows() && a.cols() == b.cols() &&
-         std::memcmp(a.data(), b.data(), sizeof(double) * static_cast<std::size_t>(a.size())) == 0;
-}
-bool bitEqual(const VectorX& a, const VectorX& b) {
-  return a.size() == b.size() &&
-         std::memcmp(a.data(), b.data(), sizeof(double) * static_cast<std::size_t>(a.size())) == 0;
-}
-
-Model pandaSmooth() {
-  Model m = Model::panda();
-  m.friction.smoothing = VectorX::Constant(m.dof(), 0.01);
-  m.finalize();
-  return m;
-}
+using test::bitEqual;
+using test::reference;
+using test::Replay;
+Model pandaSmooth() { return test::smoothPanda(); }
 int numParams(const Model& m) {
   return computeBaseParameters(m).m + 3 * m.dof();
 }
-
-// Smooth multi-sine reference q_d, q̇_d, q̈_d (no allocation).
-void reference(const Model& model, double t, VectorX& q, VectorX& qd, VectorX& qdd, double amp = 0.5) {
-  for (int j = 0; j < model.dof(); ++j) {
-    const double w1 = 0.9 + 0.31 * j, w2 = 2.3 + 0.17 * j, a1 = amp, a2 = 0.4 * amp;
-    const double p1 = w1 * t + 0.4 * j, p2 = w2 * t + 1.1 * j;
-    q[j] = model.home[j] + a1 * std::sin(p1) + a2 * std::sin(p2);
-    qd[j] = a1 * w1 * std::cos(p1) + a2 * w2 * std::cos(p2);
-    qdd[j] = -a1 * w1 * w1 * std::sin(p1) - a2 * w2 * w2 * std::sin(p2);
-  }
-}
-
-// Controller-input sequence without a plant: the reference plus a smooth lag (measured state ≈ reference).
-struct Replay {
-  explicit Replay(const Model& m)
-      : model(m), q(m.dof()), qd(m.dof()), q_d(m.dof()), qd_d(m.dof()), qdd_d(m.dof()) {}
-  void at(int k) {
-    const double t = 1e-3 * k;
-    reference(model, t, q_d, qd_d, qdd_d);
-    for (int j = 0; j < model.dof(); ++j) {
-      q[j] = q_d[j] - 0.01 * std::sin(1.3 * t + j);
-      qd[j] = qd_d[j] - 0.013 * std::cos(1.3 * t + j);
-    }
-  }
-  const Model& model;
-  VectorX q, qd, q_d, qd_d, qdd_d;
-};
 
 Status stepWith(AdaptiveController& c, const VectorX& q, const VectorX& qd, const VectorX& q_d,
                 const VectorX& qd_d, const VectorX& qdd_d, Command& cmd) {

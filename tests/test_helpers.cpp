@@ -1,5 +1,7 @@
 #include "test_helpers.hpp"
 
+#include <cmath>
+
 #include <numbers>
 
 namespace rclrc::test {
@@ -58,6 +60,32 @@ Model randomChain(int n, unsigned seed, bool allow_prismatic) {
     m.friction.offset[i] = F(rng) - 0.25;
   }
   return m;
+}
+
+Model smoothPanda() {
+  Model m = Model::panda();
+  m.friction.smoothing = VectorX::Constant(m.dof(), 0.01);
+  m.finalize();
+  return m;
+}
+
+void reference(const Model& model, double t, VectorX& q, VectorX& qd, VectorX& qdd, double amp) {
+  for (int j = 0; j < model.dof(); ++j) {
+    const double w1 = 0.9 + 0.31 * j, w2 = 2.3 + 0.17 * j, a1 = amp, a2 = 0.4 * amp;
+    const double p1 = w1 * t + 0.4 * j, p2 = w2 * t + 1.1 * j;
+    q[j] = model.home[j] + a1 * std::sin(p1) + a2 * std::sin(p2);
+    qd[j] = a1 * w1 * std::cos(p1) + a2 * w2 * std::cos(p2);
+    qdd[j] = -a1 * w1 * w1 * std::sin(p1) - a2 * w2 * w2 * std::sin(p2);
+  }
+}
+
+void Replay::at(int k) {
+  const double t = 1e-3 * k;
+  reference(model, t, q_d, qd_d, qdd_d);
+  for (int j = 0; j < model.dof(); ++j) {
+    q[j] = q_d[j] - 0.01 * std::sin(1.3 * t + j);
+    qd[j] = qd_d[j] - 0.013 * std::cos(1.3 * t + j);
+  }
 }
 
 }  // namespace rclrc::test

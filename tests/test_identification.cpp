@@ -316,6 +316,16 @@ JointLog simulatedLog(const Model& plant, double move_s, double hold_s) {
   return log;
 }
 
+// The log with white noise of deviation sigma on every measured q̇ (seeded).
+JointLog withQdNoise(const JointLog& clean, double sigma, unsigned seed) {
+  JointLog noisy = clean;
+  std::mt19937 rng(seed);
+  std::normal_distribution<double> noise(0.0, sigma);
+  for (int k = 0; k < noisy.samples(); ++k)
+    for (int j = 0; j < noisy.qd.cols(); ++j) noisy.qd(k, j) += noise(rng);
+  return noisy;
+}
+
 TEST(Identification, AfRecoversThePlantFromANoiseFreeSimulatedLog) {
   const Model plant = smoothPanda();
   const BaseParameters bp = computeBaseParameters(plant);
@@ -376,11 +386,7 @@ TEST(SecondOrderFilter, KeepsTheIdentityAndRemovesMostOfTheNoiseBias) {
   o.tau_hold = TorqueHold::Previous;
   double e1 = 0, e2 = 0, ec = 0, f1e = 0, f2e = 0, fce = 0;
   for (unsigned seed = 1; seed <= 3; ++seed) {
-    JointLog noisy = clean;
-    std::mt19937 rng(seed);
-    std::normal_distribution<double> noise(0.0, 1e-2);
-    for (int k = 0; k < noisy.samples(); ++k)
-      for (int j = 0; j < n; ++j) noisy.qd(k, j) += noise(rng);
+    const JointLog noisy = withQdNoise(clean, 1e-2, seed);
     o.filter_order = 1;
     const VectorX w1 = identify(plant, bp, noisy, IdentificationMethod::Af, o).W;
     o.filter_order = 2;
@@ -435,11 +441,7 @@ TEST(ReversalWeights, WeightedWindowFitsANoisyLogBetter) {
   EXPECT_LT(relErr(w0w.tail(3 * n), W.tail(3 * n)), 1e-4);
   double el = 0, elw = 0, ef = 0, efw = 0;
   for (unsigned seed = 1; seed <= 3; ++seed) {
-    JointLog noisy = clean;
-    std::mt19937 rng(seed);
-    std::normal_distribution<double> noise(0.0, 1e-2);
-    for (int k = 0; k < noisy.samples(); ++k)
-      for (int j = 0; j < n; ++j) noisy.qd(k, j) += noise(rng);
+    const JointLog noisy = withQdNoise(clean, 1e-2, seed);
     const VectorX u = fit(noisy, 0.0), w = fit(noisy, 0.03);
     el += relErr(u.head(m), W.head(m)) / 3, elw += relErr(w.head(m), W.head(m)) / 3;
     ef += relErr(u.tail(3 * n), W.tail(3 * n)) / 3, efw += relErr(w.tail(3 * n), W.tail(3 * n)) / 3;

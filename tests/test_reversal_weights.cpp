@@ -5,7 +5,6 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
-#include <cstring>
 #include <limits>
 #include <random>
 #include <string>
@@ -20,12 +19,8 @@
 namespace rclrc {
 namespace {
 
-// Templates, so that no vector is copied into a matrix (the allocation guard counts copies).
-template <class A, class B>
-bool bitEqual(const A& a, const B& b) {
-  return a.rows() == b.rows() && a.cols() == b.cols() &&
-         std::memcmp(a.data(), b.data(), sizeof(double) * static_cast<std::size_t>(a.size())) == 0;
-}
+using test::bitEqual;
+using test::Replay;
 
 // Order 2, indicator 1 for the first sample (q̇ = 0) and 0 after it (q̇ far from zero): the stages are
 // z1_k = β^k and z2_k = β^k (1 + k g) (z2 takes z1's new value), so w_k = (1 − β^k (1 + k g))^p.
@@ -134,31 +129,6 @@ TEST(ReversalWeights, BadArgumentsThrow) {
   EXPECT_THROW(ReversalWeights(10.0, 1e-3, 2, 0.03, 3.0, 0), std::invalid_argument);
 }
 
-Model pandaSmooth() {
-  Model m = Model::panda();
-  m.friction.smoothing = VectorX::Constant(m.dof(), 0.01);
-  m.finalize();
-  return m;
-}
-
-// Reference and a lagging measured state whose joint speeds cross zero (multi-sines).
-struct Motion {
-  explicit Motion(const Model& m) : model(m), q(m.dof()), qd(m.dof()), q_d(m.dof()), qd_d(m.dof()), qdd_d(m.dof()) {}
-  void at(int k) {
-    const double t = 1e-3 * k;
-    for (int j = 0; j < model.dof(); ++j) {
-      const double w1 = 0.9 + 0.31 * j, w2 = 2.3 + 0.17 * j, p1 = w1 * t + 0.4 * j, p2 = w2 * t + 1.1 * j;
-      q_d[j] = model.home[j] + 0.5 * std::sin(p1) + 0.2 * std::sin(p2);
-      qd_d[j] = 0.5 * w1 * std::cos(p1) + 0.2 * w2 * std::cos(p2);
-      qdd_d[j] = -0.5 * w1 * w1 * std::sin(p1) - 0.2 * w2 * w2 * std::sin(p2);
-      q[j] = q_d[j] - 0.01 * std::sin(1.3 * t + j);
-      qd[j] = qd_d[j] - 0.013 * std::cos(1.3 * t + j);
-    }
-  }
-  const Model& model;
-  VectorX q, qd, q_d, qd_d, qdd_d;
-};
-
 ControllerConfig weightedConfig(const Model& m, ControllerKind kind) {
   ControllerConfig c = ControllerConfig::paperDefaults(m, computeBaseParameters(m).m + 3 * m.dof(), kind);
   c.tau_d = 4.0;  // the window fills and slides within the test
@@ -171,7 +141,7 @@ class WeightedKinds : public ::testing::TestWithParam<ControllerKind> {};
 // The memory's Θ and N are Σ T Φ_fᵀ D Φ_f and Σ T Φ_fᵀ D τ_f over the window, D from an independent run of the
 // weights on the same speeds; the weights are not trivial along the way (rows near reversals count less).
 TEST_P(WeightedKinds, MemoryHoldsTheWeightedSums) {
-  const Model m = pandaSmooth();
+  const Model m = test::smoothPanda();
   const int n = m.dof();
   const ControllerConfig cfg = weightedConfig(m, GetParam());
   AdaptiveController ctrl(m, cfg);
@@ -180,7 +150,7 @@ TEST_P(WeightedKinds, MemoryHoldsTheWeightedSums) {
   const int N = ctrl.numParameters();
   MatrixX Th = MatrixX::Zero(N, N), ThU = MatrixX::Zero(N, N);
   VectorX Nv = VectorX::Zero(N);
-  Motion r(m);
+  Replay r(m);
   Command cmd(n);
   double smallest = 1.0;
   for (int k = 0; k < 3000; ++k) {  // 3 s: inside the 4 s window, no block has left it
@@ -204,11 +174,11 @@ TEST_P(WeightedKinds, MemoryHoldsTheWeightedSums) {
 }
 
 TEST_P(WeightedKinds, NoAllocRejectedInputAndReset) {
-  const Model m = pandaSmooth();
+  const Model m = test::smoothPanda();
   const int n = m.dof();
   const ControllerConfig cfg = weightedConfig(m, GetParam());
   AdaptiveController a(m, cfg), ref(m, cfg);
-  Motion r(m);
+  Replay r(m);
   Command ca(n), cr(n);
   int k = 0;
   auto valid = [&](int steps) {
@@ -261,7 +231,7 @@ INSTANTIATE_TEST_SUITE_P(Kinds, WeightedKinds, ::testing::Values(ControllerKind:
                          [](const auto& param_info) { return std::string(toString(param_info.param)); });
 
 TEST(ReversalWeights, OffByDefaultAndConfigErrorsNameTheField) {
-  const Model m = pandaSmooth();
+  const Model m = test::smoothPanda();
   const int N = computeBaseParameters(m).m + 3 * m.dof();
   const ControllerConfig def = ControllerConfig::paperDefaults(m, N);
   EXPECT_EQ(def.reversal_weight_speed, 0.0);

@@ -13,7 +13,7 @@ ReversalWeights::ReversalWeights(double alpha, double dt, int order, double spee
   if (!std::isfinite(power) || !(power > 0.0))
     throw std::invalid_argument("ReversalWeights: power must be a finite number > 0");
   if (n < 1) throw std::invalid_argument("ReversalWeights: n must be >= 1");
-  z_ = z_next_ = Eigen::MatrixXd::Zero(n, order);
+  z_ = z_next_ = MatrixX::Zero(n, order);
   root_w_ = VectorX::Ones(n);
 }
 

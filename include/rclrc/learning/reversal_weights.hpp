@@ -51,7 +51,7 @@ class ReversalWeights {
   int order_;
   double v0_, p_;
   bool started_ = false;
-  Eigen::MatrixXd z_, z_next_;  // n × order: the stages' states
+  MatrixX z_, z_next_;  // n × order: the stages' states
   VectorX root_w_;
 };
 
