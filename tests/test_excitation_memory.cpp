@@ -293,6 +293,47 @@ TEST(ExcitationMemory, SelectionIsArgmaxOfExactLambdaMin) {
               static_cast<long>(mem.tracker().fallbacks()), worst_sigma_rel);
 }
 
+// The Rayleigh test's quotient is kept incrementally (xᵀ(S + E)x per block, + T‖Φ_f x‖² − T‖Z x‖² per push):
+// wherever it is kept it equals xᵀΘ_k x computed from the assembled Θ_k, through block closes, selections
+// (which move x) and a bias correction Z; and the selections are those of the exact λ_min (the test above).
+TEST(ExcitationMemory, KeptRayleighQuotientEqualsDirect) {
+  for (const bool with_z : {false, true}) {
+    const int n = 4, N = 16;
+    Opt o;
+    o.dt = 1e-2;
+    o.window = 0.6;
+    o.block_steps = 7;  // K = 8
+    ExcitationMemory mem(n, N, o);
+    std::mt19937 rng(31);
+    const VectorX colscale = VectorX::LinSpaced(N, 0.0, -1.5).array().exp();
+    long compared = 0, moved = 0;
+    double worst = 0.0;
+    std::uint64_t x_version = mem.tracker().vectorVersion();
+    for (long k = 1; k <= 3000; ++k) {
+      const MatrixX P = swellingSample(rng, k, 900.0, colscale, n);
+      const MatrixX Z = 0.1 * swellingSample(rng, k, 900.0, colscale, 2);
+      const VectorX t = VectorX::Random(n);
+      if (with_z)
+        mem.push(P, t, true, &Z);
+      else
+        mem.push(P, t, true);
+      if (mem.tracker().vectorVersion() != x_version) ++moved;
+      x_version = mem.tracker().vectorVersion();
+      const double kept = mem.keptRayleighQuotient();
+      if (std::isnan(kept)) continue;
+      const VectorX& x = mem.tracker().eigenvector();
+      const double direct = x.dot(mem.theta() * x);
+      worst = std::max(worst, std::abs(kept - direct) / mem.theta().diagonal().sum());
+      ++compared;
+    }
+    EXPECT_GT(mem.selectionVersion(), 10) << with_z;
+    EXPECT_GT(moved, 10) << with_z;
+    EXPECT_GT(compared, 2500) << with_z;  // kept after every check but those that refined a candidate
+    EXPECT_LE(worst, 1e-14) << with_z;
+    EXPECT_GT(mem.quickRejections(), 1000) << with_z;
+  }
+}
+
 // A check spread over pushes (stages, iterations_per_push) selects exactly what the same check does in one
 // push: the same Θ_e, N_e, σ_e bit for bit, in the same order, adopted a few pushes later. With checks due
 // while an evaluation runs, those are skipped and every selection is still exact.

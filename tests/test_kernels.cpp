@@ -204,13 +204,6 @@ TEST(Kernels, SymvLowerMatchesEigen) {
     kernels::symvLowerAvx2(N, big.data(), N + 2, x.data(), y.data());
     const VectorX ref = A * x;
     EXPECT_LE((y - ref).cwiseAbs().maxCoeff(), 1e-14 * (1.0 + (A.cwiseAbs() * x.cwiseAbs()).maxCoeff())) << N;
-    // The fused sum: the same bits as the product of the assembled sum.
-    const MatrixX part = randomMatrix(N + 2, N, rng), rest = big - part;
-    MatrixX sum = part + rest;
-    VectorX y_sum(N), y_assembled(N);
-    kernels::symvLowerSumAvx2(N, part.data(), rest.data(), N + 2, x.data(), y_sum.data());
-    kernels::symvLowerAvx2(N, sum.data(), N + 2, x.data(), y_assembled.data());
-    EXPECT_TRUE(y_sum == y_assembled) << N;
   }
 }
 

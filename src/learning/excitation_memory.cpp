@@ -36,6 +36,7 @@ MinEigenTracker::MinEigenTracker(int N, int max_iterations, double tolerance, in
 void MinEigenTracker::reset() noexcept {
   x_.setConstant(1.0 / std::sqrt(static_cast<double>(x_.size())));
   y_.setZero();
+  ++x_version_;
   delta_prev_ = 0.0;
   last_iterations_ = 0;
   last_fell_back_ = false;
@@ -45,6 +46,7 @@ void MinEigenTracker::reset() noexcept {
 void MinEigenTracker::setWarmStart(const Eigen::Ref<const VectorX>& x) noexcept {
   assert(x.size() == x_.size());
   x_ = x / x.norm();
+  ++x_version_;
 }
 
 bool MinEigenTracker::rejectByRayleigh(const MatrixX& A, double shift) noexcept {
@@ -57,11 +59,14 @@ bool MinEigenTracker::rejectByRayleigh(const MatrixX& A, double shift) noexcept 
   return x_.dot(y_) <= shift;  // λ_min(A) ≤ xᵀAx for unit x
 }
 
-bool MinEigenTracker::rejectByRayleighSum(const MatrixX& A, const MatrixX& B, double shift) noexcept {
-  assert(kernels::avx2() && A.rows() == x_.size() && B.rows() == x_.size() && A.outerStride() == B.outerStride());
-  kernels::symvLowerSumAvx2(static_cast<int>(A.rows()), A.data(), B.data(), static_cast<int>(A.outerStride()),
-                            x_.data(), y_.data());
-  return x_.dot(y_) <= shift;
+double MinEigenTracker::quadraticForm(const MatrixX& A) noexcept {
+  assert(A.rows() == x_.size() && A.cols() == x_.size());
+  if (kernels::avx2() && A.outerStride() >= A.rows())
+    kernels::symvLowerAvx2(static_cast<int>(A.rows()), A.data(), static_cast<int>(A.outerStride()), x_.data(),
+                           y_.data());
+  else
+    y_.noalias() = A.selfadjointView<Eigen::Lower>() * x_;
+  return x_.dot(y_);
 }
 
 void MinEigenTracker::beginCertify(const MatrixX& A, double shift) noexcept {
@@ -104,6 +109,7 @@ bool MinEigenTracker::refineStep(const MatrixX& A, double shift, int iterations,
       r2 += rk * rk;
     }
     x_ = y_ / ynorm;
+    ++x_version_;
     ++last_iterations_;
     if (!std::isfinite(lambda)) {
       last_iterations_ = max_iterations_;
@@ -119,7 +125,10 @@ bool MinEigenTracker::refineStep(const MatrixX& A, double shift, int iterations,
   // Not converged (clustered λ_min or a poor start): full solve, bounded cost.
   last_fell_back_ = true;
   ++fallbacks_;
-  if (!x_.allFinite()) x_.setConstant(1.0 / std::sqrt(static_cast<double>(x_.size())));
+  if (!x_.allFinite()) {
+    x_.setConstant(1.0 / std::sqrt(static_cast<double>(x_.size())));
+    ++x_version_;
+  }
   lambda = eigensolverMin(A);
   return true;
 }
@@ -191,6 +200,7 @@ ExcitationMemory::ExcitationMemory(int n, int N, const Options& options)
   w_e_.resize(N);
   fit_n_.resize(N);
   r_.resize(N);
+  px_.resize(std::max(n, kernels::kMaxRows));
   reset();
 }
 
@@ -207,6 +217,7 @@ void ExcitationMemory::clearWindow() noexcept {
   e_.setZero();
   se_.setZero();
   nvec_.setZero();
+  q_se_ok_ = q_c_ok_ = false;
 }
 
 void ExcitationMemory::reset() noexcept {
@@ -277,6 +288,29 @@ void ExcitationMemory::closeBlock() noexcept {
     c_.setZero();
   }
   fill_ = 0;
+  syncRayleigh();
+  q_se_ok_ = false;  // S + E moved
+  q_c_ = 0.0;        // C is zero
+  q_c_ok_ = true;
+}
+
+void ExcitationMemory::syncRayleigh() noexcept {
+  if (q_x_ == tracker_.vectorVersion()) return;
+  q_x_ = tracker_.vectorVersion();
+  q_se_ok_ = q_c_ok_ = false;
+}
+
+double ExcitationMemory::rayleighQuotient() noexcept {
+  syncRayleigh();
+  if (!q_se_ok_) {
+    q_se_ = tracker_.quadraticForm(SE_);
+    q_se_ok_ = true;
+  }
+  if (!q_c_ok_) {
+    q_c_ = tracker_.quadraticForm(C_);
+    q_c_ok_ = true;
+  }
+  return q_se_ + q_c_;
 }
 
 bool ExcitationMemory::push(const Eigen::Ref<const MatrixX>& Phi_f, const Eigen::Ref<const VectorX>& tau_f,
@@ -299,6 +333,20 @@ bool ExcitationMemory::push(const Eigen::Ref<const MatrixX>& Phi_f, const Eigen:
   if (Z) {
     assert(Z->cols() == N_ && Z->rows() <= kernels::kMaxRows);
     kernels::rankUpdateLower(C_, *Z, -opt_.dt);
+  }
+  syncRayleigh();
+  if (q_c_ok_ && version_ > 0) {  // xᵀC x follows the update (no quotient is needed before a selection)
+    const VectorX& x = tracker_.eigenvector();
+    auto p = px_.head(n_);
+    p.noalias() = Phi_f * x;
+    q_c_ += opt_.dt * p.squaredNorm();
+    if (Z) {
+      auto pz = px_.head(Z->rows());
+      pz.noalias() = *Z * x;
+      q_c_ -= opt_.dt * pz.squaredNorm();
+    }
+  } else {
+    q_c_ok_ = false;
   }
   c_.noalias() += opt_.dt * (Phi_f.transpose() * tau_f);
   ++fill_;
@@ -323,15 +371,9 @@ bool ExcitationMemory::push(const Eigen::Ref<const MatrixX>& Phi_f, const Eigen:
   const double bar = selectionBar();
   cand_bar_ = bar;  // the bar of this check: the certificate is of Θ_k − bar·I
   cand_push_ = pushes_;
-  if (version_ > 0) {
-    // Most checks end here: with the AVX2 kernels the Rayleigh test reads (S + E) + C as it goes, and Θ_k is
-    // assembled only for a candidate (the assembly was a fifth of a checking push).
-    const bool fused = kernels::avx2() && theta_stale_;
-    if (!fused) assembleLower();
-    if (fused ? tracker_.rejectByRayleighSum(SE_, C_, bar) : tracker_.rejectByRayleigh(theta_, bar)) {
-      ++quick_rejections_;
-      return false;
-    }
+  if (version_ > 0 && rayleighQuotient() <= bar) {  // λ_min(Θ_k) ≤ xᵀΘ_k x ≤ bar: most checks end here
+    ++quick_rejections_;                              // (Θ_k is assembled only for a candidate)
+    return false;
   }
   assembleLower();  // the Cholesky and the eigensolver read the lower triangle only
   // The candidate, kept while its evaluation runs (Θ_k moves on): the assembled lower triangle changes

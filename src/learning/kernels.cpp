@@ -66,7 +66,6 @@ void cholPanelUpdateAvx2(int, int, int, double*, int) noexcept {}
 void cholPanelSolveAvx2(int, int, int, double*, int) noexcept {}
 void compensatedShiftAvx2(int, double*, double*, double*, double*, double*, bool) noexcept {}
 void symvLowerAvx2(int, const double*, int, const double*, double*) noexcept {}
-void symvLowerSumAvx2(int, const double*, const double*, int, const double*, double*) noexcept {}
 #endif
 #if !defined(RCLRC_AVX512_KERNELS)
 void syrkLowerAvx512(int, int, double, const double*, int, double*, int) noexcept {}  // never called

@@ -81,9 +81,5 @@ inline void compensatedShift(int m, double* s, double* e, double* se, double* sl
 /// y = A x for a symmetric A stored in its lower triangle (N × N column-major, leading dimension lda; the strict
 /// upper triangle is not read), in a fixed order of operations. Only call when avx2() is true.
 void symvLowerAvx2(int N, const double* A, int lda, const double* x, double* y) noexcept;
-/// y = (A + B) x with the same operations as symvLowerAvx2 on the matrix whose entries are the rounded sums
-/// A(i, j) + B(i, j) (the same bits as assembling it first; both lower triangles, leading dimension ld). Only
-/// call when avx2() is true.
-void symvLowerSumAvx2(int N, const double* A, const double* B, int ld, const double* x, double* y) noexcept;
 
 }  // namespace rclrc::kernels

@@ -364,14 +364,12 @@ void compensatedShiftAvx2(int m, double* s, double* e, double* se, double* slot,
 
 namespace {
 // Column by column: y(j) += A(j:N, j) · x(j:N) (the diagonal and the lower part, four partial sums), and
-// y(j+1:N) += A(j+1:N, j) x_j (the upper part, by symmetry). With B, the entries are A(i, j) + B(i, j).
-template <bool kSum>
-inline void symvLower(int N, const double* A, const double* B, int lda, const double* x, double* y) noexcept {
+// y(j+1:N) += A(j+1:N, j) x_j (the upper part, by symmetry).
+inline void symvLower(int N, const double* A, int lda, const double* x, double* y) noexcept {
   for (int i = 0; i < N; ++i) y[i] = 0.0;
   for (int j = 0; j < N; ++j) {
     const double* a = A + static_cast<long>(j) * lda;
-    const double* b = kSum ? B + static_cast<long>(j) * lda : nullptr;
-    auto at = [a, b](int i) { return kSum ? a[i] + b[i] : a[i]; };
+    auto at = [a](int i) { return a[i]; };
     const double xj = x[j];
     double dot = at(j) * xj;
     int i = j + 1;
@@ -384,7 +382,7 @@ inline void symvLower(int N, const double* A, const double* B, int lda, const do
     __m256d acc = _mm256_setzero_pd();
     const __m256d xv = _mm256_set1_pd(xj);
     for (; i + 4 <= N; i += 4) {
-      const __m256d av = kSum ? _mm256_add_pd(_mm256_loadu_pd(a + i), _mm256_loadu_pd(b + i)) : _mm256_loadu_pd(a + i);
+      const __m256d av = _mm256_loadu_pd(a + i);
       acc = _mm256_fmadd_pd(av, _mm256_loadu_pd(x + i), acc);
       _mm256_storeu_pd(y + i, _mm256_fmadd_pd(av, xv, _mm256_loadu_pd(y + i)));
     }
@@ -402,11 +400,7 @@ inline void symvLower(int N, const double* A, const double* B, int lda, const do
 }  // namespace
 
 void symvLowerAvx2(int N, const double* A, int lda, const double* x, double* y) noexcept {
-  symvLower<false>(N, A, nullptr, lda, x, y);
-}
-
-void symvLowerSumAvx2(int N, const double* A, const double* B, int ld, const double* x, double* y) noexcept {
-  symvLower<true>(N, A, B, ld, x, y);
+  symvLower(N, A, lda, x, y);
 }
 
 }  // namespace rclrc::kernels

@@ -10,6 +10,7 @@
 #include <Eigen/Eigenvalues>
 #include <cmath>
 #include <cstdint>
+#include <limits>
 
 #include "rclrc/learning/staged_cholesky.hpp"
 #include "rclrc/spatial/spatial.hpp"
@@ -41,9 +42,8 @@ class MinEigenTracker {
   explicit MinEigenTracker(int N, int max_iterations = 20, double tolerance = 1e-10, int stages = 1);
 
   bool rejectByRayleigh(const MatrixX& A, double shift) noexcept;
-  /// rejectByRayleigh(A + B, shift) without forming A + B: the same bits (kernels::symvLowerSumAvx2). Only
-  /// with the AVX2 kernels (kernels::avx2()), A and B of equal leading dimension.
-  bool rejectByRayleighSum(const MatrixX& A, const MatrixX& B, double shift) noexcept;
+  /// xᵀA x for the current unit estimate x (lower triangle of A): the quotient rejectByRayleigh compares.
+  double quadraticForm(const MatrixX& A) noexcept;
   bool certifyAbove(const MatrixX& A, double shift) noexcept;
   double refine(const MatrixX& A, double shift) noexcept;
   double eigensolverMin(const MatrixX& A) noexcept;
@@ -60,6 +60,9 @@ class MinEigenTracker {
   const VectorX& eigenvector() const noexcept { return x_; }
   /// Set the warm start of the next refine (unit-normalized here; size N, nonzero).
   void setWarmStart(const Eigen::Ref<const VectorX>& x) noexcept;
+  /// Changes whenever the estimate x does (reset, setWarmStart, each inverse iteration, the fallback): a
+  /// quotient xᵀA x kept by a caller is of the current x while this value is unchanged.
+  std::uint64_t vectorVersion() const noexcept { return x_version_; }
   int lastIterations() const noexcept { return last_iterations_; }
   bool lastFellBack() const noexcept { return last_fell_back_; }
   std::int64_t fallbacks() const noexcept { return fallbacks_; }
@@ -73,6 +76,7 @@ class MinEigenTracker {
   StagedCholesky chol_;
   Eigen::SelfAdjointEigenSolver<MatrixX> eig_;
   VectorX x_, y_;
+  std::uint64_t x_version_ = 0;
   double delta_prev_ = 0.0;
   int last_iterations_ = 0;
   bool last_fell_back_ = false;
@@ -97,12 +101,12 @@ class MinEigenTracker {
 /// (add the block just completed, subtract the block leaving), with Neumaier compensation (S, E): the error
 /// of S + E stays at ε‖S‖ plus ε² times the sum of all block magnitudes ever added, so it does not drift. Θ_k
 /// = (S + E) + C_current is assembled only when needed (a check, theta(); O(N²)). A push does O(n N²) work,
-/// plus O(N²) at a block boundary, plus the check (O(N²) when the Rayleigh test rejects, else O(N³) in one
+/// plus O(N²) at a block boundary, plus the check (O(n N) when the Rayleigh test rejects, else O(N³) in one
 /// push or spread over stages); never O(K N²).
 ///
 /// Selection. At pushes whose count (since reset) is a multiple of check_every and whose accept flag is true,
-/// λ_min(Θ_k) > σ_e is ruled out cheaply by MinEigenTracker::rejectByRayleigh when possible (after the first
-/// selection), else certified by a Cholesky of Θ_k - σ_e I and only then computed by inverse iteration; a new
+/// λ_min(Θ_k) > σ_e is ruled out cheaply by the Rayleigh test xᵀΘ_k x ≤ σ_e when possible (after the first
+/// selection; x the tracker's unit estimate, which changes only when a check is refined), else certified by a Cholesky of Θ_k - σ_e I and only then computed by inverse iteration; a new
 /// maximum (above (1 + selection_margin) σ_e) replaces (Θ_e, N_e, σ_e) and increments selectionVersion(). So
 /// with margin 0 Θ_e is the argmax of λ_min over the checked, accepted steps, and with a margin it is within
 /// that factor of it (σ_e = 0, Θ_e = 0, N_e = 0 before the first selection). With Options::expiry (off by
@@ -223,6 +227,12 @@ class ExcitationMemory {
   std::int64_t checksSkipped() const noexcept { return skipped_; }  ///< due while an evaluation was running
   bool evaluating() const noexcept { return eval_ != Eval::Idle; }  ///< a spread check is in progress
   const MinEigenTracker& tracker() const noexcept { return tracker_; }
+  /// The Rayleigh test's xᵀΘ_k x as kept for the next check (x = tracker().eigenvector()), or NaN where a
+  /// part of it will first be recomputed from its matrix (a diagnostic: reading it changes nothing).
+  double keptRayleighQuotient() const noexcept {
+    return q_x_ == tracker_.vectorVersion() && q_se_ok_ && q_c_ok_ ? q_se_ + q_c_
+                                                                   : std::numeric_limits<double>::quiet_NaN();
+  }
   std::size_t memoryBytes() const noexcept;
 
  private:
@@ -241,6 +251,16 @@ class ExcitationMemory {
   void clearWindow() noexcept;  // the window's sums, ring bookkeeping and current block (not the ring slots)
   void advanceFit() noexcept;   // W_e of the current Θ_e, one Cholesky stage per push
   void closeBlock() noexcept;
+  // xᵀΘ_k x at the tracker's x, kept as q_se_ + q_c_: xᵀ(S + E)x once per block (S + E changes at block
+  // closes), and the current block's xᵀC x = Σ T‖Φ_f x‖² (− T‖Z x‖²) one O(n N) term per push, where the
+  // full mat-vec was O(N²) (issue #12). Either part is recomputed from its matrix when the tracker's x
+  // changed (q_x_) or it is marked invalid.
+  double rayleighQuotient() noexcept;
+  void syncRayleigh() noexcept;
+  double q_se_ = 0.0, q_c_ = 0.0;
+  bool q_se_ok_ = false, q_c_ok_ = false;
+  std::uint64_t q_x_ = 0;
+  VectorX px_;  // Φ_f x or Z x (max(n, kernels::kMaxRows))
 
   int n_, N_;
   Options opt_;
