@@ -1,0 +1,7 @@
+# Controller config for the arms whose sidecar sets kappa = 10 (iiwa14, gen3): the row weights near velocity
+# reversals with kappa three times the arm's own, as reversal_weights_kappa3.yaml is for the Panda's kappa = 1
+# (README Robustness, "Row weights near reversals").
+# rclrc reproduce --robot iiwa14 --config docs/robustness/reversal_weights_kappa30.yaml
+reversal_weight_speed: 0.03
+reversal_weight_power: 3
+kappa: 30
