@@ -295,7 +295,8 @@ TEST(ExcitationMemory, SelectionIsArgmaxOfExactLambdaMin) {
 
 // The Rayleigh test's quotient is kept incrementally (xᵀ(S + E)x per block, + T‖Φ_f x‖² − T‖Z x‖² per push):
 // wherever it is kept it equals xᵀΘ_k x computed from the assembled Θ_k, through block closes, selections
-// (which move x) and a bias correction Z; and the selections are those of the exact λ_min (the test above).
+// (which move x) and a bias correction Z; every check it rejects is one whose certificate fails; and the
+// selections are those of the exact λ_min (the test above).
 TEST(ExcitationMemory, KeptRayleighQuotientEqualsDirect) {
   for (const bool with_z : {false, true}) {
     const int n = 4, N = 16;
@@ -309,6 +310,7 @@ TEST(ExcitationMemory, KeptRayleighQuotientEqualsDirect) {
     long compared = 0, moved = 0;
     double worst = 0.0;
     std::uint64_t x_version = mem.tracker().vectorVersion();
+    std::int64_t rejections = 0;
     for (long k = 1; k <= 3000; ++k) {
       const MatrixX P = swellingSample(rng, k, 900.0, colscale, n);
       const MatrixX Z = 0.1 * swellingSample(rng, k, 900.0, colscale, 2);
@@ -319,6 +321,11 @@ TEST(ExcitationMemory, KeptRayleighQuotientEqualsDirect) {
         mem.push(P, t, true);
       if (mem.tracker().vectorVersion() != x_version) ++moved;
       x_version = mem.tracker().vectorVersion();
+      if (mem.quickRejections() != rejections) {  // the test rejects only what the certificate would
+        rejections = mem.quickRejections();
+        MinEigenTracker tr(N);
+        EXPECT_FALSE(tr.certifyAbove(mem.theta(), mem.bar())) << k;
+      }
       const double kept = mem.keptRayleighQuotient();
       if (std::isnan(kept)) continue;
       const VectorX& x = mem.tracker().eigenvector();

@@ -300,6 +300,15 @@ void ExcitationMemory::syncRayleigh() noexcept {
   q_se_ok_ = q_c_ok_ = false;
 }
 
+double ExcitationMemory::rayleighMargin() const noexcept {
+  // Above the Cholesky's backward error (N² ε tr|Θ_k| bounds it) and the quotient's own rounding: a rejected
+  // check is one whose certificate would fail too, so a selection depends on Θ_k alone, not on how the
+  // quotient was reached (kept or recomputed, a check spread or not). 2N reads.
+  double tr = 0.0;
+  for (int i = 0; i < N_; ++i) tr += std::abs(SE_(i, i)) + std::abs(C_(i, i));
+  return static_cast<double>(N_) * N_ * std::numeric_limits<double>::epsilon() * tr;
+}
+
 double ExcitationMemory::rayleighQuotient() noexcept {
   syncRayleigh();
   if (!q_se_ok_) {
@@ -371,9 +380,9 @@ bool ExcitationMemory::push(const Eigen::Ref<const MatrixX>& Phi_f, const Eigen:
   const double bar = selectionBar();
   cand_bar_ = bar;  // the bar of this check: the certificate is of Θ_k − bar·I
   cand_push_ = pushes_;
-  if (version_ > 0 && rayleighQuotient() <= bar) {  // λ_min(Θ_k) ≤ xᵀΘ_k x ≤ bar: most checks end here
-    ++quick_rejections_;                              // (Θ_k is assembled only for a candidate)
-    return false;
+  if (version_ > 0 && rayleighQuotient() <= bar - rayleighMargin()) {  // λ_min(Θ_k) ≤ xᵀΘ_k x: most checks
+    ++quick_rejections_;                                                // end here (Θ_k is assembled only for
+    return false;                                                       // a candidate)
   }
   assembleLower();  // the Cholesky and the eigensolver read the lower triangle only
   // The candidate, kept while its evaluation runs (Θ_k moves on): the assembled lower triangle changes

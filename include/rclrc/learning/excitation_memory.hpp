@@ -105,8 +105,10 @@ class MinEigenTracker {
 /// push or spread over stages); never O(K N²).
 ///
 /// Selection. At pushes whose count (since reset) is a multiple of check_every and whose accept flag is true,
-/// λ_min(Θ_k) > σ_e is ruled out cheaply by the Rayleigh test xᵀΘ_k x ≤ σ_e when possible (after the first
-/// selection; x the tracker's unit estimate, which changes only when a check is refined), else certified by a Cholesky of Θ_k - σ_e I and only then computed by inverse iteration; a new
+/// λ_min(Θ_k) > σ_e is ruled out cheaply by the Rayleigh test xᵀΘ_k x ≤ σ_e − δ when possible (after the first
+/// selection; x the tracker's unit estimate, which changes only when a check is refined; δ = N²ε tr|Θ_k|, above
+/// the rounding of the quotient and of the certificate, so that the test only rejects what the certificate
+/// would: the selections are a function of the Θ_k alone), else certified by a Cholesky of Θ_k - σ_e I and only then computed by inverse iteration; a new
 /// maximum (above (1 + selection_margin) σ_e) replaces (Θ_e, N_e, σ_e) and increments selectionVersion(). So
 /// with margin 0 Θ_e is the argmax of λ_min over the checked, accepted steps, and with a margin it is within
 /// that factor of it (σ_e = 0, Θ_e = 0, N_e = 0 before the first selection). With Options::expiry (off by
@@ -256,6 +258,7 @@ class ExcitationMemory {
   // full mat-vec was O(N²) (issue #12). Either part is recomputed from its matrix when the tracker's x
   // changed (q_x_) or it is marked invalid.
   double rayleighQuotient() noexcept;
+  double rayleighMargin() const noexcept;  // a rejection needs xᵀΘ_k x ≤ bar − this
   void syncRayleigh() noexcept;
   double q_se_ = 0.0, q_c_ = 0.0;
   bool q_se_ok_ = false, q_c_ok_ = false;
