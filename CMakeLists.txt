@@ -65,6 +65,25 @@ foreach(robot ur5e iiwa14 gen3)
     ${CMAKE_CURRENT_SOURCE_DIR}/models/${robot}.urdf ${CMAKE_CURRENT_SOURCE_DIR}/models/${robot}.yaml)
 endforeach()
 configure_file(cmake/builtin_models_text.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/generated/builtin_models_text.hpp @ONLY)
+# A build for this machine's CPU alone (-march=native: AVX2, FMA, AVX-512 where it has them, in all code, Eigen's
+# included); off by default, so that the default build runs on any x86-64. What it takes to stay sound next to
+# Debian's SSE2-built KDL and PyKDL (the earlier AVX build crashed there, issue #12):
+# - Eigen's static alignment stays 16 bytes (EIGEN_MAX_ALIGN_BYTES=16), the layout of fixed-size members;
+# - with AVX, Eigen 3.4 allocates dynamic matrices through its own 64-byte aligned, offset-storing allocator,
+#   where KDL's instantiations use malloc: inline functions are hidden (-fvisibility-inlines-hidden), so that a
+#   call from rclrc's code never lands in KDL's copy of an Eigen template (its resize, say) whose allocation
+#   rclrc's inline destructor would then free the other way;
+# - -march=native and the alignment cap are public: a program using a native rclrc must be compiled alike (the
+#   layout and the allocator of every Eigen member of rclrc's types).
+option(RCLRC_NATIVE "Compile for this machine's CPU (-march=native); the binaries run only on CPUs like it" OFF)
+if(RCLRC_NATIVE)
+  add_compile_options(-march=native -fvisibility-inlines-hidden)
+  add_compile_definitions(EIGEN_MAX_ALIGN_BYTES=16)
+  # GCC 12's AVX-512 headers warn about their own _mm512_undefined_pd() (GCC bug 105593, fixed in 13).
+  if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
+    list(APPEND RCLRC_WARNINGS -Wno-maybe-uninitialized)
+  endif()
+endif()
 # Runtime-dispatched AVX2 + FMA kernels (src/learning/kernels.hpp): one Eigen-free file built for AVX2, chosen at
 # load time when the CPU has it; the rest of the build stays baseline x86-64.
 option(RCLRC_SIMD_DISPATCH "AVX2 + FMA variants of the hot learning kernels, chosen at run time" ON)
@@ -96,6 +115,10 @@ find_package(Threads REQUIRED)
 target_link_libraries(rclrc PUBLIC Eigen3::Eigen PRIVATE yaml-cpp ${urdfdom_LIBRARIES} Threads::Threads mujoco::mujoco)
 target_include_directories(rclrc SYSTEM PRIVATE ${urdfdom_INCLUDE_DIRS} ${CMAKE_CURRENT_BINARY_DIR}/generated)
 target_compile_features(rclrc PUBLIC cxx_std_20)
+if(RCLRC_NATIVE)
+  target_compile_options(rclrc PUBLIC -march=native)  # for the installed package's users too
+  target_compile_definitions(rclrc PUBLIC EIGEN_MAX_ALIGN_BYTES=16)
+endif()
 target_compile_options(rclrc PRIVATE ${RCLRC_WARNINGS})
 target_compile_definitions(rclrc PRIVATE RCLRC_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
 set_target_properties(rclrc PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION 0)

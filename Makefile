@@ -1,6 +1,8 @@
 # rclrc: `make reproduce` and `make test` work on a fresh Debian 12 machine (they install what is missing).
 BUILD ?= build
 JOBS ?= 2
+# Extra CMake options, e.g. the native build: make test BUILD=build-native CMAKE_ARGS=-DRCLRC_NATIVE=ON
+CMAKE_ARGS ?=
 DEBIAN_PACKAGES = cmake make g++ pkg-config libeigen3-dev libyaml-cpp-dev liburdfdom-dev liburdfdom-headers-dev \
   libcli11-dev libgtest-dev libgmock-dev libbenchmark-dev pybind11-dev python3-dev python3-numpy \
   python3-matplotlib python3-yaml python3-pytest python3-pykdl liborocos-kdl-dev libmujoco-dev
@@ -23,7 +25,7 @@ deps:
 	fi
 
 configure: deps
-	cmake -S . -B $(BUILD) -DCMAKE_BUILD_TYPE=Release
+	cmake -S . -B $(BUILD) -DCMAKE_BUILD_TYPE=Release $(CMAKE_ARGS)
 
 build: configure
 	cmake --build $(BUILD) -j $(JOBS)

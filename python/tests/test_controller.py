@@ -115,10 +115,16 @@ def test_gains(robot):
             c.step(q_d - 0.01, qd_d - 0.01, q_d, qd_d, qdd_d)
             if not seen[name] or seen[name][-1] != c.excitation_min_eig:
                 seen[name].append(c.excitation_min_eig)
-    # Same measured data, so the same sequence of sigma_e, bit for bit; the spread one is at most one behind.
-    assert len(seen["one"]) > 20
-    assert seen["four"] == seen["one"][: len(seen["four"])]
-    assert len(seen["four"]) >= len(seen["one"]) - 1
+    # Same measured data, so the same sequence of sigma_e; the spread one is at most one behind. Compared above
+    # the rounding floor: while Theta is singular to rounding (sigma_e ~ 1e-27), a check's inverse iterations can
+    # outlast check_every periods, so the spread one skips a check there (the native build does), and its later
+    # iterations start from another vector: the same sigma_e to the iterations' tolerance, not bit for bit (the
+    # C++ test SpreadCheckSelectsTheSameAsOnePush keeps the bitwise claim on data without such a floor).
+    one_s = [s for s in seen["one"] if s > 1e-12]
+    four_s = [s for s in seen["four"] if s > 1e-12]
+    assert len(one_s) > 20
+    assert len(one_s) - 1 <= len(four_s) <= len(one_s)
+    np.testing.assert_allclose(four_s, one_s[: len(four_s)], rtol=1e-9, atol=0)
     for kwargs in ({"alpha": 0.0}, {"K_c": [1, 2]}, {"Gamma": -np.eye(N)}, {"gamma": 1.0}, {"check_every": 0},
                    {"spread_steps": 0}, {"iterations_per_step": -1}, {"selection_margin": -0.1},
                    {"base_parameters": "svd"}):

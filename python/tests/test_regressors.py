@@ -125,7 +125,7 @@ def test_regressor_is_reproduced_by_base_parameters(robot, base):
     """Phi Z = 0, hence Phi P_m P_p = Phi and Phi W = (Phi P_m)(P_p W)."""
     W = robot.parameters()
     Wb = base.project(W)
-    assert_close(Wb, base.P_p @ W, 0)
+    assert_close(Wb, base.P_p @ W, 1e-16)  # one product in two libraries: within a rounding (FMA, native build)
     for q, qd, zeta, zetad in random_states(robot, 7):
         Y = robot.regressor(q, qd, zeta, zetad)
         assert_close(Y @ base.P_m @ base.P_p, Y, 1e-9)
