@@ -1,0 +1,5 @@
+# Controller config: rows near velocity reversals weighted down and kappa = 1.5 (README Robustness, "Row weights
+# near reversals"); everything else the default. rclrc reproduce --config docs/robustness/reversal_weights_kappa1.5.yaml
+reversal_weight_speed: 0.03
+reversal_weight_power: 3
+kappa: 1.5
