@@ -106,12 +106,12 @@ class MinEigenTracker {
 ///
 /// Selection. At pushes whose count (since reset) is a multiple of check_every and whose accept flag is true,
 /// λ_min(Θ_k) > σ_e is ruled out cheaply by the Rayleigh test xᵀΘ_k x ≤ σ_e − δ when possible (after the first
-/// selection; x the tracker's unit estimate, which changes only when a check is refined; δ = N²ε tr|Θ_k|, above
-/// the rounding of the quotient and of the certificate, so that the test only rejects what the certificate
-/// would: the selections are a function of the Θ_k alone), else certified by a Cholesky of Θ_k - σ_e I and only then computed by inverse iteration; a new
-/// maximum (above (1 + selection_margin) σ_e) replaces (Θ_e, N_e, σ_e) and increments selectionVersion(). So
-/// with margin 0 Θ_e is the argmax of λ_min over the checked, accepted steps, and with a margin it is within
-/// that factor of it (σ_e = 0, Θ_e = 0, N_e = 0 before the first selection). With Options::expiry (off by
+/// selection; x the tracker's unit estimate, which changes only when a check is refined; δ = N²ε tr|Θ_k|, above the
+/// rounding of the quotient and of the certificate, so that the test only rejects what the certificate would: the
+/// selections are a function of the Θ_k alone), else certified by a Cholesky of Θ_k - σ_e I and only then computed by
+/// inverse iteration; a new maximum (above (1 + selection_margin) σ_e) replaces (Θ_e, N_e, σ_e) and increments
+/// selectionVersion(). So with margin 0 Θ_e is the argmax of λ_min over the checked, accepted steps, and with a margin
+/// it is within that factor of it (σ_e = 0, Θ_e = 0, N_e = 0 before the first selection). With Options::expiry (off by
 /// default) the bar ages and a restart test can clear the window (Expiry; docs/payload.md).
 ///
 /// Spreading a check (bounded work per push). With stages = 1 and iterations_per_push = 0 (the defaults) a
