@@ -20,6 +20,7 @@ namespace rclrc {
 namespace {
 
 using test::relErr;
+using test::smoothPanda;
 
 std::string header(int n) {
   std::string h = "t";
@@ -189,12 +190,6 @@ JointLog sampledLog(const Model& model, const std::vector<double>& times) {
     log.tau.row(k) = inverseDynamics(model, data, q, qd, qdd).transpose();
   }
   return log;
-}
-
-Model smoothPanda() {
-  Model m = Model::panda();
-  m.friction.smoothing.setConstant(0.01);
-  return m;
 }
 
 VectorX trueW(const Model& m, const BaseParameters& bp) {

@@ -50,18 +50,12 @@ void MinEigenTracker::setWarmStart(const Eigen::Ref<const VectorX>& x) noexcept 
 }
 
 bool MinEigenTracker::rejectByRayleigh(const MatrixX& A, double shift) noexcept {
-  assert(A.rows() == x_.size() && A.cols() == x_.size());
-  if (kernels::avx2() && A.outerStride() >= A.rows())  // Eigen's SSE2 product was a fifth of a checking push
-    kernels::symvLowerAvx2(static_cast<int>(A.rows()), A.data(), static_cast<int>(A.outerStride()), x_.data(),
-                           y_.data());
-  else
-    y_.noalias() = A.selfadjointView<Eigen::Lower>() * x_;
-  return x_.dot(y_) <= shift;  // λ_min(A) ≤ xᵀAx for unit x
+  return quadraticForm(A) <= shift;  // λ_min(A) ≤ xᵀAx for unit x
 }
 
 double MinEigenTracker::quadraticForm(const MatrixX& A) noexcept {
   assert(A.rows() == x_.size() && A.cols() == x_.size());
-  if (kernels::avx2() && A.outerStride() >= A.rows())
+  if (kernels::avx2() && A.outerStride() >= A.rows())  // Eigen's SSE2 product was a fifth of a checking push
     kernels::symvLowerAvx2(static_cast<int>(A.rows()), A.data(), static_cast<int>(A.outerStride()), x_.data(),
                            y_.data());
   else

@@ -369,13 +369,12 @@ inline void symvLower(int N, const double* A, int lda, const double* x, double* 
   for (int i = 0; i < N; ++i) y[i] = 0.0;
   for (int j = 0; j < N; ++j) {
     const double* a = A + static_cast<long>(j) * lda;
-    auto at = [a](int i) { return a[i]; };
     const double xj = x[j];
-    double dot = at(j) * xj;
+    double dot = a[j] * xj;
     int i = j + 1;
     // scalar head up to a multiple of 4
     for (; i < N && (i & 3); ++i) {
-      const double aij = at(i);
+      const double aij = a[i];
       dot = std::fma(aij, x[i], dot);
       y[i] = std::fma(aij, xj, y[i]);
     }
@@ -390,7 +389,7 @@ inline void symvLower(int N, const double* A, int lda, const double* x, double* 
     _mm256_store_pd(part, acc);
     double tail = 0.0;
     for (; i < N; ++i) {
-      const double aij = at(i);
+      const double aij = a[i];
       tail = std::fma(aij, x[i], tail);
       y[i] = std::fma(aij, xj, y[i]);
     }
