@@ -7,12 +7,16 @@ Uses only numpy and matplotlib from Debian (/usr/bin/python3); the C++ study doe
 import json
 import os
 import sys
+import traceback
 
 import matplotlib
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
+
+
+FIGURES = ["fig2_trajectories.png", "fig3_comparison.png"]
 
 
 def load(path):
@@ -32,7 +36,55 @@ def main(out):
     t = first["t"]
     label = "%s: n = %d, N = %d (m = %d)" % (summary.get("robot", "?"), n, summary.get("N", 0), summary.get("m", 0))
 
-    # Fig. 2: desired joint trajectories, and the flange path of Task 2 is shown through the joint references.
+    # The two figures are independent: Fig. 2 in a forked child, Fig. 3 here, on two cores. Each is drawn to
+    # a temporary name and both are renamed only when both were made: all figures or none.
+    child = os.fork()
+    if child == 0:
+        status = 1
+        try:
+            fig2(out, first, n, t, label)
+            status = 0
+        except BaseException:
+            traceback.print_exc()
+        finally:
+            os._exit(status)
+    try:
+        fig3(out, logs, names, n, label)
+        ok = True
+    except Exception:
+        traceback.print_exc()
+        ok = False
+    _, status = os.waitpid(child, 0)
+    code = os.waitstatus_to_exitcode(status)
+    paths = [os.path.join(out, name) for name in FIGURES]
+    blocked = [p for p in paths if os.path.lexists(p) and not os.path.isfile(p)]
+    if code != 0:
+        why = "Fig. 2 failed (exit status %d)" % code
+    elif not ok:
+        why = "Fig. 3 failed"
+    elif blocked:
+        why = "not a regular file: " + ", ".join(blocked)
+    else:
+        why = None
+    done = []
+    if why is None:
+        try:
+            for p in paths:
+                os.replace(p + ".tmp", p)
+                done.append(p)
+            return
+        except OSError as e:
+            why = str(e)
+    for p in done:  # the set is incomplete: none of it stays
+        os.remove(p)
+    for p in paths:
+        if os.path.isfile(p + ".tmp"):
+            os.remove(p + ".tmp")
+    sys.exit("plot_study.py: " + why)
+
+
+def fig2(out, first, n, t, label):
+    """Fig. 2: desired joint trajectories, and the flange path of Task 2 in the X-Y plane."""
     fig, ax = plt.subplots(1, 2, figsize=(12, 4.2))
     for j in range(1, n + 1):
         ax[0].plot(t, first["q_d%d" % j], lw=0.9, label="$q_{d,%d}$" % j)
@@ -52,10 +104,12 @@ def main(out):
         ax[1].grid(alpha=0.3)
     fig.suptitle(label)
     fig.tight_layout()
-    fig.savefig(os.path.join(out, "fig2_trajectories.png"), dpi=120)
+    fig.savefig(os.path.join(out, FIGURES[0] + ".tmp"), dpi=120, format="png")
     plt.close(fig)
 
-    # Fig. 3: (a) ||W~_link||, (b) ||W~_fric||, (c) ||e|| in Task 1, (d) ||e|| in Task 2.
+
+def fig3(out, logs, names, n, label):
+    """Fig. 3: (a) ||W~_link||, (b) ||W~_fric||, (c) ||e|| in Task 1, (d) ||e|| in Task 2."""
     fig, ax = plt.subplots(2, 2, figsize=(12, 7.5))
     for c in names:
         d = logs[c]
@@ -75,7 +129,7 @@ def main(out):
         a.legend()
     fig.suptitle(label)
     fig.tight_layout()
-    fig.savefig(os.path.join(out, "fig3_comparison.png"), dpi=120)
+    fig.savefig(os.path.join(out, FIGURES[1] + ".tmp"), dpi=120, format="png")
     plt.close(fig)
 
 

@@ -45,6 +45,20 @@ def case_failed_plot_is_reported():
     assert proc.returncode == 3, proc.returncode
     assert "plotting failed" in proc.stderr and "no figures made" in proc.stderr, proc.stderr
     assert "figures:" not in proc.stdout
+    # The figures are drawn in two processes; all or none: Fig. 3 (made) is not left beside the failed Fig. 2,
+    # nor a temporary file.
+    assert sorted(f for f in os.listdir(out) if f.endswith((".png", ".tmp"))) == ["fig2_trajectories.png"], \
+        os.listdir(out)
+    # A figure that fails while drawn, in the child (Fig. 2) or in the parent (Fig. 3; a directory where its
+    # temporary file goes): the other figure, made, is not left, nor a temporary file.
+    for failing in ["fig2_trajectories.png", "fig3_comparison.png"]:
+        out = tempfile.mkdtemp(prefix="rclrc_cli_plotfail_draw_")
+        os.mkdir(os.path.join(out, failing + ".tmp"))
+        proc = run("--out", out, *SHORT)
+        assert proc.returncode == 3, proc.returncode
+        assert "no figures made" in proc.stderr, proc.stderr
+        left = sorted(f for f in os.listdir(out) if f.endswith((".png", ".tmp")))
+        assert left == [failing + ".tmp"], (failing, left)
 
 
 def strict_json(path):

@@ -368,8 +368,8 @@ StudyResult runStudy(const Model& robot, const StudyConfig& cfg, const std::stri
   ExcitationOptions eo;
   eo.candidates = cfg.candidates;
   eo.seed = cfg.seed;
-  // The candidates' scores on the machine's cores (the scorer below is thread-safe: its data are local); the
-  // design is the same for any count.
+  // The candidates scaled, checked and scored on the machine's cores (the scorer below is thread-safe: its data
+  // are local); the design is the same for any count.
   eo.threads = static_cast<int>(std::clamp(std::thread::hardware_concurrency(), 1u, 4u));
   const double ts = 0.05;
   auto scorer = [&](const FourierTrajectory& tr) {

@@ -138,62 +138,74 @@ ExcitationDesign designExcitingTrajectory(const Model& model, const ExcitationOp
   std::normal_distribution<double> N01(0.0, 1.0);
   std::uniform_real_distribution<double> U(-1.0, 1.0);
   if (o.threads < 1) throw std::invalid_argument("designExcitingTrajectory: need threads >= 1");
-  std::vector<FourierTrajectory> feasible_traj;  // drawn in order (one RNG stream), scored afterwards
-  std::vector<int> feasible_index;
-  MatrixX a(n, H), b(n, H);
-  VectorX c(n);
-  for (int cand = 0; cand < o.candidates; ++cand) {
+  // The draws, in order from one RNG stream (a, b, then the offsets' uniforms, per candidate); everything
+  // after them is independent per candidate and runs on the threads.
+  struct Draw {
+    MatrixX a, b;
+    VectorX u;
+  };
+  std::vector<Draw> draws(static_cast<std::size_t>(o.candidates));
+  for (Draw& d : draws) {
+    d.a.resize(n, H);
+    d.b.resize(n, H);
+    d.u.resize(n);
     for (int j = 0; j < n; ++j)
       for (int l = 0; l < H; ++l) {
-        a(j, l) = N01(rng);
-        b(j, l) = N01(rng);
+        d.a(j, l) = N01(rng);
+        d.b(j, l) = N01(rng);
       }
-    // Δ, Δ̇, Δ̈ on the grid (K x n).
-    const MatrixX D = Sn * (a.array().rowwise() / wl.transpose().array()).matrix().transpose() -
-                      Cn * (b.array().rowwise() / wl.transpose().array()).matrix().transpose();
-    const MatrixX Dd = Cn * a.transpose() + Sn * b.transpose();
-    const MatrixX Ddd = -Sn * (a.array().rowwise() * wl.transpose().array()).matrix().transpose() +
-                        Cn * (b.array().rowwise() * wl.transpose().array()).matrix().transpose();
-    for (int j = 0; j < n; ++j) {
-      const double rms = std::sqrt(D.col(j).squaredNorm() / static_cast<double>(K));
-      c[j] = o.offset_fraction * rms * U(rng);
-    }
-    FourierTrajectory cand_traj(home, c, a, b, o.omega_f, o.duration, o.ramp);
-    bool feasible = true;
-    for (int j = 0; j < n; ++j) {
-      // Everything is linear in the joint's scale k: the largest k that satisfies every grid constraint.
-      double k_max = std::numeric_limits<double>::infinity();
-      const double vmax = o.velocity_fraction * L.qd_max[j], amax = o.acceleration_fraction * L.qdd_max[j];
-      for (long k = 0; k < K; ++k) {
-        const double x = c[j] + D(k, j);
-        const double p = e[k] * x;
-        const double v = de[k] * x + e[k] * Dd(k, j);
-        const double acc = dde[k] * x + 2.0 * de[k] * Dd(k, j) + e[k] * Ddd(k, j);
-        if (p > 0.0) k_max = std::min(k_max, hi[j] / p);
-        if (p < 0.0) k_max = std::min(k_max, lo[j] / p);
-        if (v != 0.0) k_max = std::min(k_max, vmax / std::abs(v));
-        if (acc != 0.0) k_max = std::min(k_max, amax / std::abs(acc));
-      }
-      if (!std::isfinite(k_max) || !(k_max > 0.0)) {
-        feasible = false;
-        break;
-      }
-      cand_traj.scaleJoint(j, o.scale_safety * k_max);
-    }
-    if (!feasible) continue;
-    feasible_traj.push_back(std::move(cand_traj));
-    feasible_index.push_back(cand);
+    for (int j = 0; j < n; ++j) d.u[j] = U(rng);
   }
-  // Scores, on o.threads threads (candidate i on thread i mod threads); the best is the first maximum in draw
-  // order, whatever the thread count.
-  const int F = static_cast<int>(feasible_traj.size());
-  std::vector<double> score(static_cast<std::size_t>(F));
-  auto scoreEvery = [&](int first, int stride) {
-    for (int i = first; i < F; i += stride) score[static_cast<std::size_t>(i)] = scorer(feasible_traj[static_cast<std::size_t>(i)]);
+  // Candidate i on thread i mod threads; the best is the first maximum in draw order, whatever the thread count.
+  std::vector<FourierTrajectory> trajs(draws.size());
+  std::vector<char> feasible(draws.size(), 0);
+  std::vector<double> score(draws.size(), 0.0);
+  auto runEvery = [&](int first, int stride) {
+    MatrixX D(K, n), Dd(K, n), Ddd(K, n);  // Δ, Δ̇, Δ̈ on the grid (K x n), one set per thread
+    VectorX c(n);
+    for (int cand = first; cand < o.candidates; cand += stride) {
+      const Draw& dr = draws[static_cast<std::size_t>(cand)];
+      D.noalias() = Sn * (dr.a.array().rowwise() / wl.transpose().array()).matrix().transpose();
+      D.noalias() -= Cn * (dr.b.array().rowwise() / wl.transpose().array()).matrix().transpose();
+      Dd.noalias() = Cn * dr.a.transpose();
+      Dd.noalias() += Sn * dr.b.transpose();
+      Ddd.noalias() = -Sn * (dr.a.array().rowwise() * wl.transpose().array()).matrix().transpose();
+      Ddd.noalias() += Cn * (dr.b.array().rowwise() * wl.transpose().array()).matrix().transpose();
+      for (int j = 0; j < n; ++j) {
+        const double rms = std::sqrt(D.col(j).squaredNorm() / static_cast<double>(K));
+        c[j] = o.offset_fraction * rms * dr.u[j];
+      }
+      FourierTrajectory cand_traj(home, c, dr.a, dr.b, o.omega_f, o.duration, o.ramp);
+      bool ok = true;
+      for (int j = 0; j < n && ok; ++j) {
+        // Everything is linear in the joint's scale k: the largest k that satisfies every grid constraint.
+        double k_max = std::numeric_limits<double>::infinity();
+        const double vmax = o.velocity_fraction * L.qd_max[j], amax = o.acceleration_fraction * L.qdd_max[j];
+        for (long k = 0; k < K; ++k) {
+          const double x = c[j] + D(k, j);
+          const double p = e[k] * x;
+          const double v = de[k] * x + e[k] * Dd(k, j);
+          const double acc = dde[k] * x + 2.0 * de[k] * Dd(k, j) + e[k] * Ddd(k, j);
+          if (p > 0.0) k_max = std::min(k_max, hi[j] / p);
+          if (p < 0.0) k_max = std::min(k_max, lo[j] / p);
+          if (v != 0.0) k_max = std::min(k_max, vmax / std::abs(v));
+          if (acc != 0.0) k_max = std::min(k_max, amax / std::abs(acc));
+        }
+        if (!std::isfinite(k_max) || !(k_max > 0.0))
+          ok = false;
+        else
+          cand_traj.scaleJoint(j, o.scale_safety * k_max);
+      }
+      if (!ok) continue;
+      const auto i = static_cast<std::size_t>(cand);
+      score[i] = scorer(cand_traj);
+      trajs[i] = std::move(cand_traj);
+      feasible[i] = 1;
+    }
   };
-  const int T = std::max(1, std::min(o.threads, F));
+  const int T = std::max(1, std::min(o.threads, o.candidates));
   if (T == 1) {
-    scoreEvery(0, 1);
+    runEvery(0, 1);
   } else {
     std::vector<std::thread> pool;
     std::exception_ptr error;
@@ -201,7 +213,7 @@ ExcitationDesign designExcitingTrajectory(const Model& model, const ExcitationOp
     for (int t = 0; t < T; ++t)
       pool.emplace_back([&, t] {
         try {
-          scoreEvery(t, T);
+          runEvery(t, T);
         } catch (...) {
           const std::lock_guard<std::mutex> lock(error_mutex);
           if (!error) error = std::current_exception();
@@ -212,16 +224,14 @@ ExcitationDesign designExcitingTrajectory(const Model& model, const ExcitationOp
   }
   ExcitationDesign best;
   best.score = -std::numeric_limits<double>::infinity();
-  int best_i = -1;
-  for (int i = 0; i < F; ++i)
-    if (score[static_cast<std::size_t>(i)] > best.score) {
-      best.score = score[static_cast<std::size_t>(i)];
-      best_i = i;
+  for (int i = 0; i < o.candidates; ++i) {
+    const auto k = static_cast<std::size_t>(i);
+    if (feasible[k] && score[k] > best.score) {
+      best.score = score[k];
+      best.best_index = i;
     }
-  if (best_i >= 0) {
-    best.trajectory = std::move(feasible_traj[static_cast<std::size_t>(best_i)]);
-    best.best_index = feasible_index[static_cast<std::size_t>(best_i)];
   }
+  if (best.best_index >= 0) best.trajectory = std::move(trajs[static_cast<std::size_t>(best.best_index)]);
   if (best.best_index < 0)
     throw std::runtime_error("designExcitingTrajectory: model '" + model.name + "': none of the " +
                              std::to_string(o.candidates) +

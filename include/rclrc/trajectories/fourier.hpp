@@ -58,8 +58,9 @@ struct ExcitationOptions {
   double offset_fraction = 0.5;        ///< c_j drawn uniform in ±offset_fraction * RMS(Δ_j) before scaling
   double check_dt = 0.005;             ///< time grid of the limit checks [s]
   double scale_safety = 0.999;         ///< each joint scaled to this fraction of its largest feasible size
-  /// Threads that score the candidates (>= 1). With more than one the scorer is called concurrently and must be
-  /// safe for that; the candidates, their scores and the choice are the same for any count.
+  /// Threads that scale, check and score the candidates (>= 1; the coefficients are drawn first, in order, from
+  /// one stream). With more than one the scorer is called concurrently and must be safe for that; the
+  /// candidates, their scores and the choice are the same for any count.
   int threads = 1;
 };
 
