@@ -81,11 +81,52 @@ void BM_BaseRegressor(benchmark::State& state, const char* robot) {
   });
 }
 
+/// What the control step computes (RCLRC, issue #12): the base [Φ P_m, Φ_fric] and the filter's Φ1, Φ2, Φ_G in
+/// one pass (controlAndMomentumRegressors), against the momentum family alone in base form
+/// (baseMomentumRegressors): the difference is what the Slotine–Li rows cost inside the step.
+void BM_StepRegressors(benchmark::State& state, const char* robot, bool with_control) {
+  const Model& model = benchModel(robot);
+  const States& s = benchStates(robot);
+  const BaseParameters bp = computeBaseParameters(model);
+  RegressorData rd(model);
+  Data data(model);
+  const int n = model.dof();
+  MatrixX Yb(n, bp.m + 3 * n);
+  BaseMomentumRegressors mom(n, bp.m);
+  auto build = [&](int k) {
+    if (with_control)
+      controlAndMomentumRegressors(model, rd, bp, s.q[k], s.qd[k], s.qd_r[k], s.qdd[k], Yb, mom);
+    else
+      baseMomentumRegressors(model, rd, bp, s.q[k], s.qd[k], mom);
+  };
+  build(0);
+  const VectorX Wb = bp.project(model.linkParameters());
+  const VectorX Mqd = crba(model, data, s.q[0]) * s.qd[0];
+  const VectorX G = gravityTorque(model, data, s.q[0]);
+  VectorX theta(bp.m + 3 * n);
+  theta << Wb, model.frictionParameters();
+  const VectorX tau =
+      rnea(model, data, s.q[0], s.qd[0], s.qd_r[0], s.qdd[0]) + frictionTorque(model, data, s.qd[0]);
+  if (scaledError(mom.P1 * Wb, Mqd) > kAgreeTol || scaledError(mom.PG * Wb, G) > kAgreeTol ||
+      (with_control && scaledError(Yb * theta, tau) > kAgreeTol)) {
+    state.SkipWithError("the base regressors disagree with M qd, G or rnea + friction");
+    return;
+  }
+  runCycled(state, [&](int k) {
+    build(k);
+    benchmark::DoNotOptimize(Yb.data());
+    benchmark::DoNotOptimize(mom.P1.data());
+    benchmark::ClobberMemory();
+  });
+}
+
 }  // namespace
 
 BENCHMARK_CAPTURE(BM_Regressor, panda, "panda");
 BENCHMARK_CAPTURE(BM_MomentumRegressors, panda, "panda");
 BENCHMARK_CAPTURE(BM_BaseRegressor, panda, "panda");
+BENCHMARK_CAPTURE(BM_StepRegressors, control_and_momentum_panda, "panda", true);
+BENCHMARK_CAPTURE(BM_StepRegressors, momentum_panda, "panda", false);
 // Scaling with n (bench/summarize.py fits the exponent of the median time vs n over these).
 BENCHMARK_CAPTURE(BM_Regressor, chain7, "chain7");
 BENCHMARK_CAPTURE(BM_Regressor, chain14, "chain14");

@@ -7,12 +7,17 @@
 //     build/bench/rclrc_step_profile --perf-ctl /tmp/rclrc_ctl [--kind rclrc] [--seconds 120]
 // (one command line)
 //   perf report -i step.perf --no-children --sort symbol
-// Without --perf-ctl it only reports the steady steps' mean time.
+// Without --perf-ctl it only reports the steady steps' mean time. --tails times every steady step alone and
+// sorts the steps by what the memory did in them (a selection, a spread check running, a check, a block close,
+// none of these), with each class's quantiles and its share of the steps above the overall p99: where the p99
+// comes from (README Speed).
 #include <cerrno>
 #include <chrono>
 #include <cstdint>
 #include <cstdio>
 #include <cstring>
+#include <algorithm>
+#include <vector>
 #include <stdexcept>
 #include <string>
 
@@ -26,19 +31,79 @@ void perfControl(std::FILE* ctl, const char* cmd) {
   std::fflush(ctl);
 }
 
+// What the memory did in one step, by priority; a step counts in the first class that applies.
+enum Class { kSelection, kSpreadCheck, kBlockClose, kCheck, kPlain, kClasses };
+const char* const kClassName[kClasses] = {"new selection", "spread check running", "block close",
+                                          "check (ended at once)", "none of these"};
+
+double quantile(const std::vector<double>& sorted, double p) {
+  return sorted[static_cast<std::size_t>(p * static_cast<double>(sorted.size() - 1))];
+}
+
+int tailReport(rclrc::AdaptiveController& ctrl, const rclrc::bench::Record& r, int warm, int steps,
+               const std::string& kind) {
+  using namespace rclrc;
+  using Clock = std::chrono::steady_clock;
+  Command cmd(static_cast<int>(r.q[0].size()));
+  const ExcitationMemory& mem = ctrl.memory();
+  const int block = mem.options().block_steps;
+  std::vector<double> t;
+  std::vector<int> cls;
+  t.reserve(static_cast<std::size_t>(steps - warm));
+  cls.reserve(t.capacity());
+  int bad = 0;
+  for (int k = warm; k < steps; ++k) {
+    const std::int64_t version = mem.selectionVersion(), checks = mem.checks();
+    const bool evaluating = mem.evaluating();
+    const auto t0 = Clock::now();
+    bad += ctrl.step(Measurement{r.q[k], r.qd[k]}, Reference{r.q_d[k], r.qd_d[k], r.qdd_d[k]}, cmd) != Status::Ok;
+    const auto t1 = Clock::now();
+    t.push_back(std::chrono::duration<double, std::micro>(t1 - t0).count());
+    cls.push_back(mem.selectionVersion() != version ? kSelection
+                  : evaluating || mem.evaluating()  ? kSpreadCheck
+                  : mem.pushes() % block == 0       ? kBlockClose
+                  : mem.checks() != checks          ? kCheck
+                                                    : kPlain);
+  }
+  std::vector<double> all = t;
+  std::sort(all.begin(), all.end());
+  const double p99 = quantile(all, 0.99);
+  std::printf("%s: %zu steady steps timed one by one (steady_clock around each), p50 %.2f p90 %.2f p99 %.2f "
+              "max %.2f us, %d not Ok\n", kind.c_str(), all.size(), quantile(all, 0.5), quantile(all, 0.9), p99,
+              all.back(), bad);
+  std::printf("%-24s %8s %8s %8s %8s %9s %14s\n", "steps with", "count", "p50 us", "p90 us", "p99 us", "max us",
+              "above all p99");
+  for (int c = 0; c < kClasses; ++c) {
+    std::vector<double> v;
+    int above = 0;
+    for (std::size_t i = 0; i < t.size(); ++i)
+      if (cls[i] == c) {
+        v.push_back(t[i]);
+        above += t[i] > p99;
+      }
+    if (v.empty()) continue;
+    std::sort(v.begin(), v.end());
+    std::printf("%-24s %8zu %8.2f %8.2f %8.2f %9.2f %14d\n", kClassName[c], v.size(), quantile(v, 0.5),
+                quantile(v, 0.9), quantile(v, 0.99), v.back(), above);
+  }
+  return bad == 0 ? 0 : 1;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   using namespace rclrc;
   std::string kind_name = "rclrc", ctl_path;
   double seconds = 120.0;
+  bool tails = false;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     if (i + 1 < argc && a == "--kind") kind_name = argv[++i];
     else if (i + 1 < argc && a == "--seconds") seconds = std::stod(argv[++i]);
     else if (i + 1 < argc && a == "--perf-ctl") ctl_path = argv[++i];
+    else if (a == "--tails") tails = true;
     else {
-      std::fprintf(stderr, "usage: %s [--kind rclrc|clrc|slotine_li] [--seconds S > 31] [--perf-ctl FIFO]\n", argv[0]);
+      std::fprintf(stderr, "usage: %s [--kind rclrc|clrc|slotine_li] [--seconds S > 31] [--perf-ctl FIFO] [--tails]\n", argv[0]);
       return 2;
     }
   }
@@ -64,6 +129,7 @@ int main(int argc, char** argv) {
     return 1;
   }
   const std::int64_t sel0 = ctrl.memory().selectionVersion();
+  if (tails) return tailReport(ctrl, r, kWarm, steps, kind_name);
   perfControl(ctl, "enable\n");
   const auto t0 = std::chrono::steady_clock::now();
   int bad = 0;
