@@ -85,6 +85,9 @@ TEST(Regressors, OnePassEqualsSeparateCallsBitForBit) {
         const VectorX& zeta = same ? qd : z;
         MatrixX Yref(n, N), Y = MatrixX::Constant(n, N, 1e300);
         BaseMomentumRegressors ref(n, bp.m), mom(n, bp.m);
+        ref.P1.setConstant(-1e300);
+        ref.P2.setConstant(5.0);
+        ref.PG.setConstant(1e300);
         mom.P1.setConstant(1e300);
         mom.P2.setConstant(-7.0);
         mom.PG.setConstant(3.0);
@@ -97,6 +100,13 @@ TEST(Regressors, OnePassEqualsSeparateCallsBitForBit) {
         EXPECT_TRUE(mom.P2 == ref.P2) << m.name;
         EXPECT_TRUE(mom.PG == ref.PG) << m.name;
         EXPECT_TRUE(mom.Pfr == ref.Pfr) << m.name;
+        // baseMomentumRegressors computes only the selected columns: those of the full regressors, selected.
+        momentumRegressors(m, rd2, q, qd);
+        MatrixX S1(n, bp.m), S2(n, bp.m), SG(n, bp.m);
+        selectColumns(bp, rd2.Y1, S1);
+        selectColumns(bp, rd2.Y2, S2);
+        selectColumns(bp, rd2.YG, SG);
+        EXPECT_TRUE(ref.P1 == S1 && ref.P2 == S2 && ref.PG == SG) << m.name;
         // The workspaces swapped: each one has just run the other kind of call, and the results are the same.
         MatrixX Y3 = MatrixX::Constant(n, N, 1e300), Y4 = MatrixX::Constant(n, N, -1e300);
         BaseMomentumRegressors mom3(n, bp.m);

@@ -291,13 +291,6 @@ void controlRegressor(const Model& model, RegressorData& rd, const BaseParameter
 BaseMomentumRegressors::BaseMomentumRegressors(int n, int m)
     : P1(MatrixX::Zero(n, m)), P2(MatrixX::Zero(n, m)), PG(MatrixX::Zero(n, m)), Pfr(MatrixX::Zero(n, 3 * n)) {}
 
-void baseMomentumRegressors(const Model& model, RegressorData& rd, const BaseParameters& bp, const VecIn& q,
-                            const VecIn& qd, BaseMomentumRegressors& out) {
-  momentumRegressors(model, rd, q, qd);
-  selectColumns(bp, rd.Y1, out.P1);
-  selectColumns(bp, rd.Y2, out.P2);
-  selectColumns(bp, rd.YG, out.PG);
-  out.Pfr = frictionRegressor(model, rd, qd);
-}
+// baseMomentumRegressors: regressors.cpp, beside the one-pass function it shares its body with.
 
 }  // namespace rclrc

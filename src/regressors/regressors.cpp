@@ -87,6 +87,18 @@ void slotineLiSweep(const Model& model, RegressorData& rd, const VecIn& qd, cons
   }
 }
 
+// The forward sweep of the momentum regressors alone: v (q̇) and the pure gravity acceleration a^g, with the
+// expressions of slotineLiSweep (the same rounding). rd.X_up must be current.
+void momentumSweep(const Model& model, RegressorData& rd, const VecIn& qd) {
+  Vec6 ag0 = Vec6::Zero();
+  ag0.tail<3>() = -model.gravity;
+  for (int i = 0; i < rd.n; ++i) {
+    const Transform& X = rd.X_up[i];
+    rd.v[i] = (i == 0 ? Vec6::Zero() : X.apply(rd.v[i - 1])) + qd[i] * rd.S[i];
+    rd.ag[i] = X.apply(i == 0 ? ag0 : rd.ag[i - 1]);
+  }
+}
+
 // What bodyRows computes: Φ (Slotine–Li), Φ1 and Φ2 (momentum), Φ_G (gravity).
 enum Parts : unsigned { kPhi = 1, kMomentum = 2, kGravity = 4 };
 
@@ -194,13 +206,7 @@ void momentumRegressors(const Model& model, RegressorData& rd, const VecIn& q, c
   assert(q.size() == n && qd.size() == n);
   computeJointTransforms(model, q, rd.X_up);
   std::fill(rd.dst.begin(), rd.dst.end(), nullptr);  // no part is written unless its columns are set below
-  Vec6 ag0 = Vec6::Zero();
-  ag0.tail<3>() = -model.gravity;
-  for (int i = 0; i < n; ++i) {
-    const Transform& X = rd.X_up[i];
-    rd.v[i] = (i == 0 ? Vec6::Zero() : X.apply(rd.v[i - 1])) + qd[i] * rd.S[i];
-    rd.ag[i] = X.apply(i == 0 ? ag0 : rd.ag[i - 1]);
-  }
+  momentumSweep(model, rd, qd);
   // Φ1[k,(i,l)] = s_kᵀ X* K(v_i), Φ2[k,(i,l)] = (v_k × s_k)ᵀ X* K(v_i), Φ_G[k,(i,l)] = s_kᵀ X* K(a^g_i)
   // (NOTES §3, E3): carry s_k and v_k × s_k up to body i. Blocks k > i are zero from construction and never
   // written.
@@ -242,17 +248,23 @@ const MatrixX& frictionRegressor(const Model& model, RegressorData& rd, const Ve
   return rd.Yfric;
 }
 
-void controlAndMomentumRegressors(const Model& model, RegressorData& rd, const BaseParameters& bp, const VecIn& q,
-                                  const VecIn& qd, const VecIn& zeta, const VecIn& zetad, MatrixX& Y,
-                                  BaseMomentumRegressors& mom) {
+namespace {
+// controlAndMomentumRegressors (Y given: the Slotine–Li rows too) and baseMomentumRegressors (Y null): the
+// selected base columns written in one pass over the bodies, with the expressions of regressor() and
+// momentumRegressors() (hence their rounding).
+void baseRowsOnePass(const Model& model, RegressorData& rd, const BaseParameters& bp, const VecIn& q,
+                     const VecIn& qd, const VecIn& zeta, const VecIn& zetad, MatrixX* Y,
+                     BaseMomentumRegressors& mom) {
   const int n = rd.n, m = bp.m;
-  assert(q.size() == n && qd.size() == n && zeta.size() == n && zetad.size() == n);
-  assert(Y.rows() == n && Y.cols() == m + 3 * n && mom.P1.rows() == n && mom.P1.cols() == m);
   computeJointTransforms(model, q, rd.X_up);
   std::fill(rd.dst.begin(), rd.dst.end(), nullptr);  // no part is written unless its columns are set below
-  const bool same = (zeta.data() == qd.data()) || zeta == qd;
-  // The sweeps of regressor() and momentumRegressors(), with the same expressions (hence the same rounding).
-  slotineLiSweep(model, rd, qd, zeta, zetad, same, true);
+  const bool same = Y && ((zeta.data() == qd.data()) || zeta == qd);
+  if (Y) {
+    slotineLiSweep(model, rd, qd, zeta, zetad, same, true);
+  } else {
+    momentumSweep(model, rd, qd);
+  }
+  const int h0 = Y ? 0 : 1;  // dst block 0 (Φ) only with Y
   int p = 0;  // bp.selected is ascending: body i's selected columns are the run [p0, p)
   for (int i = 0; i < n; ++i) {
     // Every body carries the axes; only one with a selected column writes its rows.
@@ -260,27 +272,50 @@ void controlAndMomentumRegressors(const Model& model, RegressorData& rd, const B
     while (p < m && bp.selected[static_cast<std::size_t>(p)] < 10 * (i + 1)) ++p;
     for (int c = p0; c < p; ++c) {
       const int l = bp.selected[static_cast<std::size_t>(c)] - 10 * i;
-      double* out[4] = {&Y(0, c), &mom.P1(0, c), &mom.P2(0, c), &mom.PG(0, c)};
-      for (int h = 0; h < 4; ++h) rd.dst[10 * h + l] = out[h];
-      // Rows below the body's joint (a few: this file is built without GCC's loop-to-memset, CMakeLists.txt).
-      for (int k = i + 1; k < n; ++k) out[0][k] = out[1][k] = out[2][k] = out[3][k] = 0.0;
+      double* out[4] = {Y ? &(*Y)(0, c) : nullptr, &mom.P1(0, c), &mom.P2(0, c), &mom.PG(0, c)};
+      for (int h = h0; h < 4; ++h) {
+        rd.dst[10 * h + l] = out[h];
+        // Rows below the body's joint (a few: this file is built without GCC's loop-to-memset, CMakeLists.txt).
+        for (int k = i + 1; k < n; ++k) out[h][k] = 0.0;
+      }
     }
-    bodyRows<kPhi | kMomentum>(rd, i, same, p > p0 ? rd.dst.data() : nullptr);
+    double* const* dst = p > p0 ? rd.dst.data() : nullptr;
+    if (Y)
+      bodyRows<kPhi | kMomentum>(rd, i, same, dst);
+    else
+      bodyRows<kMomentum>(rd, i, false, dst);
     for (int c = p0; c < p; ++c)  // back to none for the next body
       for (int h = 0; h < 4; ++h) rd.dst[10 * h + bp.selected[static_cast<std::size_t>(c)] - 10 * i] = nullptr;
   }
   for (; p < m; ++p) {  // armature columns 10n + j: ζ̇_j in Φ, q̇_j in Φ1, both in row j
     const int j = bp.selected[static_cast<std::size_t>(p)] - 10 * n;
-    Y.col(p).setZero();
     mom.P1.col(p).setZero();
     mom.P2.col(p).setZero();
     mom.PG.col(p).setZero();
-    Y(j, p) = zetad[j];
     mom.P1(j, p) = qd[j];
+    if (Y) {
+      Y->col(p).setZero();
+      (*Y)(j, p) = zetad[j];
+    }
   }
   const MatrixX& F = frictionRegressor(model, rd, qd);
-  Y.rightCols(3 * n) = F;
+  if (Y) Y->rightCols(3 * n) = F;
   mom.Pfr = F;
+}
+}  // namespace
+
+void controlAndMomentumRegressors(const Model& model, RegressorData& rd, const BaseParameters& bp, const VecIn& q,
+                                  const VecIn& qd, const VecIn& zeta, const VecIn& zetad, MatrixX& Y,
+                                  BaseMomentumRegressors& mom) {
+  assert(q.size() == rd.n && qd.size() == rd.n && zeta.size() == rd.n && zetad.size() == rd.n);
+  assert(Y.rows() == rd.n && Y.cols() == bp.m + 3 * rd.n && mom.P1.rows() == rd.n && mom.P1.cols() == bp.m);
+  baseRowsOnePass(model, rd, bp, q, qd, zeta, zetad, &Y, mom);
+}
+
+void baseMomentumRegressors(const Model& model, RegressorData& rd, const BaseParameters& bp, const VecIn& q,
+                            const VecIn& qd, BaseMomentumRegressors& out) {
+  assert(q.size() == rd.n && qd.size() == rd.n && out.P1.rows() == rd.n && out.P1.cols() == bp.m);
+  baseRowsOnePass(model, rd, bp, q, qd, qd, qd, nullptr, out);
 }
 
 }  // namespace rclrc

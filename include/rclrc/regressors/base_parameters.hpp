@@ -68,7 +68,8 @@ struct BaseMomentumRegressors {
   }
 };
 
-/// momentumRegressors() projected to base parameters, and the friction regressor, into out. Uses rd; no allocation.
+/// momentumRegressors() projected to base parameters, and the friction regressor, into out: only the m selected
+/// columns computed (bit for bit those of momentumRegressors() then selectColumns()). Uses rd; no allocation.
 void baseMomentumRegressors(const Model& model, RegressorData& rd, const BaseParameters& bp, const VecIn& q,
                             const VecIn& qd, BaseMomentumRegressors& out);
 
