@@ -96,21 +96,23 @@ int main(int argc, char** argv) {
   std::string kind_name = "rclrc", ctl_path;
   double seconds = 120.0;
   bool tails = false;
+  double warm_seconds = 31.0;  // the 30 s window full; 2: as BM_ControlStep's _filling variants
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     if (i + 1 < argc && a == "--kind") kind_name = argv[++i];
     else if (i + 1 < argc && a == "--seconds") seconds = std::stod(argv[++i]);
     else if (i + 1 < argc && a == "--perf-ctl") ctl_path = argv[++i];
     else if (a == "--tails") tails = true;
+    else if (i + 1 < argc && a == "--warm") warm_seconds = std::stod(argv[++i]);
     else {
-      std::fprintf(stderr, "usage: %s [--kind rclrc|clrc|slotine_li] [--seconds S > 31] [--perf-ctl FIFO] [--tails]\n", argv[0]);
+      std::fprintf(stderr, "usage: %s [--kind rclrc|clrc|slotine_li] [--seconds S] [--warm S0 (31)] [--perf-ctl FIFO] [--tails]\n", argv[0]);
       return 2;
     }
   }
-  constexpr int kWarm = 31000;
+  const int kWarm = static_cast<int>(warm_seconds / bench::kDt);
   const int steps = static_cast<int>(seconds / bench::kDt);
-  if (steps <= kWarm + 1000) {
-    std::fprintf(stderr, "--seconds must exceed 32\n");
+  if (!(warm_seconds >= 0.0) || steps <= kWarm + 1000) {
+    std::fprintf(stderr, "--seconds must exceed --warm + 1\n");
     return 2;
   }
   const ControllerKind kind = controllerKindFromString(kind_name);

@@ -272,7 +272,11 @@ TEST(ExcitationMemory, SelectionIsArgmaxOfExactLambdaMin) {
     if (selected) {
       ++selections;
       EXPECT_GT(lk, best * (1.0 - 1e-9)) << k;
+      // The selection leaves Θ_e's lower triangle (what the law's Cholesky reads); thetaE() mirrors it.
+      EXPECT_TRUE(MatrixX(mem.thetaELower().triangularView<Eigen::Lower>()) ==
+                  MatrixX(mem.theta().triangularView<Eigen::Lower>())) << k;
       EXPECT_EQ((mem.thetaE() - mem.theta()).cwiseAbs().maxCoeff(), 0.0);
+      EXPECT_TRUE(mem.thetaE() == mem.thetaE().transpose()) << k;
       EXPECT_EQ((mem.nE() - mem.n()).cwiseAbs().maxCoeff(), 0.0);
       worst_sigma_rel = std::max(worst_sigma_rel, std::abs(mem.sigmaE() - lk) / lk);
       best = lk;

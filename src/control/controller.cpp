@@ -356,8 +356,8 @@ bool AdaptiveController::adapt(const Measurement& meas, const Eigen::Ref<const V
         refactor = true;
         factored_excited_ = false;
       } else if (!factored_excited_) {  // first step after IE: factor in full (L⁻¹ follows, as for staged ones)
-        A_ = Ginv_;
-        A_.noalias() += (T * kappa) * memory_.thetaE();
+        // The lower triangle only: all the Cholesky reads (and all of Θ_e a selection leaves).
+        A_.triangularView<Eigen::Lower>() = Ginv_ + (T * kappa) * memory_.thetaELower();
         b_e_ = memory_.nE();
         refactor = true;
         refactor_inverse = true;
@@ -370,8 +370,7 @@ bool AdaptiveController::adapt(const Measurement& meas, const Eigen::Ref<const V
         // stays consistent (b_e_ is the N_e of the factored Θ_e).
         const std::int64_t v = memory_.selectionVersion();
         if (pending_version_ < 0 && !selected && factored_version_ != v && failed_version_ != v) {
-          A_ = Ginv_;
-          A_.noalias() += (T * kappa) * memory_.thetaE();
+          A_.triangularView<Eigen::Lower>() = Ginv_ + (T * kappa) * memory_.thetaELower();  // lower: as above
           pending_.start(A_, 0.0, true);  // L⁻¹ after adoption: this factor serves many steps
           pending_b_ = memory_.nE();
           pending_version_ = v;

@@ -220,6 +220,7 @@ void ExcitationMemory::reset() noexcept {
   theta_.setZero();
   theta_stale_ = upper_stale_ = false;
   theta_e_.setZero();
+  theta_e_mirrored_ = true;
   n_e_.setZero();
   sigma_e_ = 0.0;
   version_ = 0;
@@ -409,7 +410,7 @@ bool ExcitationMemory::evaluate() noexcept {
   eval_ = Eval::Idle;
   if (!(sigma > bar)) return false;
   theta_e_.swap(cand_);  // no allocation: the buffers trade places (cand_ is overwritten at the next check)
-  theta_e_.triangularView<Eigen::StrictlyUpper>() = theta_e_.transpose();
+  theta_e_mirrored_ = false;  // the candidate's lower triangle; thetaE() mirrors it when first read
   n_e_.swap(cand_n_);
   sigma_e_ = sigma;
   score_ = sigma;
@@ -477,7 +478,13 @@ void ExcitationMemory::xi(const Eigen::Ref<const VectorX>& W_hat, Eigen::Ref<Vec
   assert(W_hat.size() == N_ && out.size() == N_);
   const bool e = excited();
   out = e ? n_e_ : nvec_;
-  out.noalias() -= (e ? theta_e_ : theta()) * W_hat;
+  out.noalias() -= (e ? thetaE() : theta()) * W_hat;
+}
+
+void ExcitationMemory::mirrorThetaE() const noexcept {
+  if (theta_e_mirrored_) return;
+  theta_e_.triangularView<Eigen::StrictlyUpper>() = theta_e_.transpose();
+  theta_e_mirrored_ = true;
 }
 
 void ExcitationMemory::assembleLower() const noexcept {
@@ -501,7 +508,7 @@ void ExcitationMemory::leastSquaresEstimate(Eigen::Ref<VectorX> out, double reg)
   if (out.size() != N_)
     throw std::invalid_argument("leastSquaresEstimate: out has size " + std::to_string(out.size()) +
                                 ", expected " + std::to_string(N_));
-  const MatrixX A = theta_e_ + reg * MatrixX::Identity(N_, N_);
+  const MatrixX A = thetaE() + reg * MatrixX::Identity(N_, N_);
   out = A.ldlt().solve(n_e_);
 }
 

@@ -205,7 +205,14 @@ class ExcitationMemory {
     return theta_;
   }
   const VectorX& n() const noexcept { return nvec_; }          ///< N_k (N)
-  const MatrixX& thetaE() const noexcept { return theta_e_; }  ///< Θ_e (N×N, both triangles)
+  /// Θ_e (N×N, both triangles; the upper one mirrored on the first access after a selection).
+  const MatrixX& thetaE() const noexcept {
+    mirrorThetaE();
+    return theta_e_;
+  }
+  /// Θ_e's lower triangle, all a Cholesky reads (the strict upper triangle is valid only after thetaE()): a
+  /// selection leaves the mirroring to the first reader that needs it, off the selecting step (issue #12).
+  const MatrixX& thetaELower() const noexcept { return theta_e_; }
   const VectorX& nE() const noexcept { return n_e_; }          ///< N_e (N)
   double sigmaE() const noexcept { return sigma_e_; }          ///< σ_e = λ_min(Θ_e)
   std::int64_t selectionVersion() const noexcept { return version_; }
@@ -284,7 +291,9 @@ class ExcitationMemory {
   mutable MatrixX theta_;  // cache of Θ_k: lower triangle valid when !theta_stale_, upper when !upper_stale_
   mutable bool theta_stale_ = false, upper_stale_ = false;
   VectorX nvec_;
-  MatrixX theta_e_;
+  mutable MatrixX theta_e_;            // lower triangle valid; the strict upper one when theta_e_mirrored_
+  mutable bool theta_e_mirrored_ = true;
+  void mirrorThetaE() const noexcept;
   VectorX n_e_;
   double sigma_e_ = 0.0;
   std::int64_t version_ = 0;
