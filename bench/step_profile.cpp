@@ -7,19 +7,20 @@
 //     build/bench/rclrc_step_profile --perf-ctl /tmp/rclrc_ctl [--kind rclrc] [--seconds 120]
 // (one command line)
 //   perf report -i step.perf --no-children --sort symbol
-// Without --perf-ctl it only reports the steady steps' mean time. --tails times every steady step alone and
-// sorts the steps by what the memory did in them (a selection, a spread check running, a check, a block close,
-// none of these), with each class's quantiles and its share of the steps above the overall p99: where the p99
-// comes from (README Speed).
+// Without --perf-ctl it only reports the steady steps' mean time. --tails times every step after the warm-up
+// alone and sorts the steps by what the memory did in them (a selection, a spread check running, a block close,
+// a check, none of these), with each class's quantiles and its share of the steps above the overall p99: where
+// the p99 comes from (README Speed). --warm S0 replays S0 s before the timed steps instead of 31 (2: the window
+// filling, as BM_ControlStep's _filling variants).
+#include <algorithm>
 #include <cerrno>
 #include <chrono>
 #include <cstdint>
 #include <cstdio>
 #include <cstring>
-#include <algorithm>
-#include <vector>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include "control_record.hpp"
 
@@ -68,8 +69,9 @@ int tailReport(rclrc::AdaptiveController& ctrl, const rclrc::bench::Record& r, i
   std::vector<double> all = t;
   std::sort(all.begin(), all.end());
   const double p99 = quantile(all, 0.99);
-  std::printf("%s: %zu steady steps timed one by one (steady_clock around each), p50 %.2f p90 %.2f p99 %.2f "
-              "max %.2f us, %d not Ok\n", kind.c_str(), all.size(), quantile(all, 0.5), quantile(all, 0.9), p99,
+  std::printf("%s: %zu steps after a %.0f s warm-up, timed one by one (steady_clock around each), p50 %.2f "
+              "p90 %.2f p99 %.2f max %.2f us, %d not Ok\n",
+              kind.c_str(), all.size(), warm * rclrc::bench::kDt, quantile(all, 0.5), quantile(all, 0.9), p99,
               all.back(), bad);
   std::printf("%-24s %8s %8s %8s %8s %9s %14s\n", "steps with", "count", "p50 us", "p90 us", "p99 us", "max us",
               "above all p99");
@@ -105,13 +107,16 @@ int main(int argc, char** argv) {
     else if (a == "--tails") tails = true;
     else if (i + 1 < argc && a == "--warm") warm_seconds = std::stod(argv[++i]);
     else {
-      std::fprintf(stderr, "usage: %s [--kind rclrc|clrc|slotine_li] [--seconds S] [--warm S0 (31)] [--perf-ctl FIFO] [--tails]\n", argv[0]);
+      std::fprintf(stderr,
+                   "usage: %s [--kind rclrc|clrc|slotine_li] [--seconds S] [--warm S0 (31)] [--perf-ctl FIFO] "
+                   "[--tails]\n",
+                   argv[0]);
       return 2;
     }
   }
-  const int kWarm = static_cast<int>(warm_seconds / bench::kDt);
+  const int warm = static_cast<int>(warm_seconds / bench::kDt);
   const int steps = static_cast<int>(seconds / bench::kDt);
-  if (!(warm_seconds >= 0.0) || steps <= kWarm + 1000) {
+  if (!(warm_seconds >= 0.0) || steps <= warm + 1000) {
     std::fprintf(stderr, "--seconds must exceed --warm + 1\n");
     return 2;
   }
@@ -124,24 +129,24 @@ int main(int argc, char** argv) {
   auto stepAt = [&](int k) {
     return ctrl.step(Measurement{r.q[k], r.qd[k]}, Reference{r.q_d[k], r.qd_d[k], r.qdd_d[k]}, cmd);
   };
-  for (int k = 0; k < kWarm; ++k) stepAt(k);
+  for (int k = 0; k < warm; ++k) stepAt(k);
   std::FILE* ctl = ctl_path.empty() ? nullptr : std::fopen(ctl_path.c_str(), "w");
   if (!ctl_path.empty() && !ctl) {
     std::fprintf(stderr, "%s: cannot open the perf control FIFO: %s\n", ctl_path.c_str(), std::strerror(errno));
     return 1;
   }
   const std::int64_t sel0 = ctrl.memory().selectionVersion();
-  if (tails) return tailReport(ctrl, r, kWarm, steps, kind_name);
+  if (tails) return tailReport(ctrl, r, warm, steps, kind_name);
   perfControl(ctl, "enable\n");
   const auto t0 = std::chrono::steady_clock::now();
   int bad = 0;
-  for (int k = kWarm; k < steps; ++k) bad += stepAt(k) != Status::Ok;
+  for (int k = warm; k < steps; ++k) bad += stepAt(k) != Status::Ok;
   const auto t1 = std::chrono::steady_clock::now();
   perfControl(ctl, "disable\n");
   if (ctl) std::fclose(ctl);
-  const double us = std::chrono::duration<double, std::micro>(t1 - t0).count() / (steps - kWarm);
-  std::printf("%s: %d steady steps (window full), mean %.3f us per step, %d not Ok, %lld new selections in them\n",
-              kind_name.c_str(), steps - kWarm, us, bad,
+  const double us = std::chrono::duration<double, std::micro>(t1 - t0).count() / (steps - warm);
+  std::printf("%s: %d steps after a %.0f s warm-up, mean %.3f us per step, %d not Ok, %lld new selections in them\n",
+              kind_name.c_str(), steps - warm, warm_seconds, us, bad,
               static_cast<long long>(ctrl.memory().selectionVersion() - sel0));
   return bad == 0 ? 0 : 1;
 }
