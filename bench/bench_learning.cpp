@@ -163,12 +163,13 @@ void BM_ExcitationCheck_llt_eigen(benchmark::State& state) {
 BENCHMARK(BM_ExcitationCheck_llt_eigen)->Name("BM_ExcitationCheck/llt_eigen")->Unit(benchmark::kMicrosecond);
 
 // One stage of the Cholesky spread over 4 control periods (the controller's default spread_steps): stage
-// Arg of 0..3, timed alone (manual time), after the earlier stages.
-void BM_ExcitationCheck_llt_stage(benchmark::State& state) {
+// Arg of 0..3, timed alone (manual time), after the earlier stages. With 8 stages (llt_panel), one 8-column
+// panel each: the timings StagedCholesky's cost model is fitted to.
+void BM_ExcitationCheck_llt_stage(benchmark::State& state, int stages) {
   const MatrixX& theta = filledMemory().theta();
   const double shift = 0.999 * lambdaMinOf(theta);
   const int stage = static_cast<int>(state.range(0));
-  rclrc::StagedCholesky chol(kParams, 4);
+  rclrc::StagedCholesky chol(kParams, stages);
   for (auto _ : state) {
     chol.start(theta, shift);
     for (int s = 0; s < stage; ++s) chol.advance();
@@ -180,9 +181,26 @@ void BM_ExcitationCheck_llt_stage(benchmark::State& state) {
   const int begin = stage == 0 ? 0 : chol.stageEnds()[static_cast<std::size_t>(stage - 1)];
   state.counters["columns"] = chol.stageEnds()[static_cast<std::size_t>(stage)] - begin;
 }
-BENCHMARK(BM_ExcitationCheck_llt_stage)
+// start(): the copy of the lower triangle and the shift, which runs in the first stage's period.
+void BM_ExcitationCheck_llt_start(benchmark::State& state) {
+  const MatrixX& theta = filledMemory().theta();
+  const double shift = 0.999 * lambdaMinOf(theta);
+  rclrc::StagedCholesky chol(kParams, 4);
+  for (auto _ : state) {
+    chol.start(theta, shift);
+    benchmark::DoNotOptimize(chol.matrixL().data());
+    benchmark::ClobberMemory();
+  }
+}
+BENCHMARK(BM_ExcitationCheck_llt_start)->Name("BM_ExcitationCheck/llt_start")->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(BM_ExcitationCheck_llt_stage, of_4, 4)
     ->Name("BM_ExcitationCheck/llt_stage_of_4")
     ->DenseRange(0, 3)
+    ->UseManualTime()
+    ->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(BM_ExcitationCheck_llt_stage, panel, 8)
+    ->Name("BM_ExcitationCheck/llt_panel")
+    ->DenseRange(0, 7)
     ->UseManualTime()
     ->Unit(benchmark::kMicrosecond);
 

@@ -134,12 +134,49 @@ TEST(StagedCholesky, StagePlanCoversEveryPanelOnce) {
           }
         }
       }
-  // The Panda's estimate (N = 64) in 4 stages of 8-column panels: the work grows mid-matrix, so the first
-  // stage holds more panels than the middle ones.
+}
+
+TEST(StagedCholesky, StagePlanHasTheLeastHeaviestStage) {
+  // The split's heaviest stage (panelCost, start()'s copy in the first) against every contiguous split of the
+  // panels into as many non-empty stages (brute force over the cut positions).
+  for (const int N : {7, 40, 64, 100})
+    for (const int stages : {1, 2, 3, 4, 6}) {
+      const int panel = 8, P = (N + panel - 1) / panel;
+      const StagedCholesky c(N, stages, panel);
+      const int S = c.stages();
+      std::vector<double> cost(static_cast<std::size_t>(P));
+      for (int p = 0; p < P; ++p)
+        cost[static_cast<std::size_t>(p)] = StagedCholesky::panelCost(N, p * panel, std::min(panel, N - p * panel)) +
+                                            (p == 0 ? StagedCholesky::startCost(N) : 0.0);
+      auto heaviest = [&](const std::vector<int>& ends_panels) {  // stage s covers panels [ends[s-1], ends[s])
+        double w = 0.0;
+        for (std::size_t s = 0; s < ends_panels.size(); ++s) {
+          double sum = 0.0;
+          for (int p = s ? ends_panels[s - 1] : 0; p < ends_panels[s]; ++p) sum += cost[static_cast<std::size_t>(p)];
+          w = std::max(w, sum);
+        }
+        return w;
+      };
+      std::vector<int> plan;
+      for (int e : c.stageEnds()) plan.push_back((e + panel - 1) / panel);
+      const double mine = heaviest(plan);
+      // All splits: S - 1 cuts among the P - 1 inner boundaries, by a bit mask.
+      double best = std::numeric_limits<double>::infinity();
+      for (unsigned mask = 0; mask < (1u << (P - 1)); ++mask) {
+        if (__builtin_popcount(mask) != S - 1) continue;
+        std::vector<int> ends;
+        for (int b = 1; b < P; ++b)
+          if (mask & (1u << (b - 1))) ends.push_back(b);
+        ends.push_back(P);
+        best = std::min(best, heaviest(ends));
+      }
+      EXPECT_EQ(mine, best) << N << " " << stages;
+    }
+  // The Panda's estimate (N = 64) in 4 stages of 8-column panels: the per-panel times are flat (the fixed costs
+  // and the solve below outweigh the update), and the first stage also runs start()'s copy, so it holds one panel.
   const StagedCholesky c(64, 4);
   ASSERT_EQ(c.stages(), 4);
-  EXPECT_GE(c.stageEnds()[0], 16);
-  EXPECT_LE(c.stageEnds()[1] - c.stageEnds()[0], 16);
+  EXPECT_EQ(c.stageEnds(), (std::vector<int>{8, 24, 40, 64}));
 }
 
 TEST(StagedCholesky, FailsIffShiftReachesLambdaMin) {

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 #include <string>
 
@@ -17,34 +18,46 @@ StagedCholesky::StagedCholesky(int N, int stages, int panel, bool inverse_capabl
     throw std::invalid_argument("StagedCholesky: panel must be >= 1, got " + std::to_string(panel));
   L_ = MatrixX::Zero(N, N);
   inv_diag_ = VectorX::Zero(N);
-  // Work of panel [j, j+b) in multiply-adds: left-looking update (N-j) j b, diagonal block b³/6, solve below
-  // (N-j-b) b²/2, plus a fixed overhead of about 20 b² per panel (kernel calls, scalar diagonal block; fitted
-  // to timings for N = 64, b = 8). Stages end at the panel boundary where the running work comes closest to
-  // s/stages of the total, with every stage at least one panel.
+  // Work of panel [j, j+b) in multiply-add units, fitted to per-panel timings of the AVX2 kernels for N = 64,
+  // b = 8 (BM_ExcitationCheck/llt_panel/*: 0.50 0.70 0.75 0.76 0.74 0.64 0.51 0.33 µs; llt_start 0.43 µs;
+  // README Speed): the left-looking update
+  // (N-j) j b, the diagonal block b³/6, the solve of the rows below (N-j-b) b²/2, weighted 3.7 (a chain of
+  // dependent substitutions), and 32 b² per panel (kernel calls, the scalar diagonal block's square roots and
+  // divisions); start()'s copy, 2 N(N+1), runs in the first stage's period and counts in it. The stages are the
+  // contiguous split of the panels with the least heaviest stage (exact, over at most N/b panels), every stage
+  // at least one panel: the heaviest stage bounds the periods that carry one.
   std::vector<int> starts;
   std::vector<double> cost;
-  double total = 0.0;
   for (int j = 0; j < N; j += panel) {
-    const double b = std::min(panel, N - j);
-    const double c = (N - j) * double(j) * b + b * b * b / 6.0 + (N - j - b) * b * b / 2.0 + 20.0 * b * b;
     starts.push_back(j);
-    cost.push_back(c);
-    total += c;
+    cost.push_back(panelCost(N, j, std::min(panel, N - j)) + (j == 0 ? startCost(N) : 0.0));
   }
-  const int S = std::min<int>(stages, static_cast<int>(starts.size()));
   const int P = static_cast<int>(starts.size());
-  double run = 0.0;
-  for (int p = 0; p < P; ++p) {
-    run += cost[static_cast<std::size_t>(p)];
-    const int remaining = S - static_cast<int>(stage_end_.size()) - 1;  // stages after the current one
-    const int left = P - p - 1;                                         // panels after this one
-    bool end = left == 0 || left == remaining;
-    if (!end && remaining > 0) {
-      // End at the panel boundary closest to this stage's share of the total.
-      const double target = total * static_cast<double>(stage_end_.size() + 1) / S;
-      end = run >= target || run + cost[static_cast<std::size_t>(p + 1)] - target > target - run;
-    }
-    if (end) stage_end_.push_back(left == 0 ? N : starts[static_cast<std::size_t>(p + 1)]);
+  const int S = std::min<int>(stages, P);
+  std::vector<double> prefix(static_cast<std::size_t>(P) + 1, 0.0);
+  for (int p = 0; p < P; ++p)
+    prefix[static_cast<std::size_t>(p) + 1] = prefix[static_cast<std::size_t>(p)] + cost[static_cast<std::size_t>(p)];
+  // worst[s][p]: the least heaviest stage over splits of panels [0, p) into s stages; from[s][p]: where its last
+  // stage starts (the first such split in the order searched).
+  const double inf = std::numeric_limits<double>::infinity();
+  std::vector<std::vector<double>> worst(static_cast<std::size_t>(S) + 1,
+                                         std::vector<double>(static_cast<std::size_t>(P) + 1, inf));
+  std::vector<std::vector<int>> from(static_cast<std::size_t>(S) + 1, std::vector<int>(static_cast<std::size_t>(P) + 1, 0));
+  worst[0][0] = 0.0;
+  for (int st = 1; st <= S; ++st)
+    for (int p = st; p <= P; ++p)
+      for (int q = st - 1; q < p; ++q) {
+        const double w = std::max(worst[static_cast<std::size_t>(st) - 1][static_cast<std::size_t>(q)],
+                                  prefix[static_cast<std::size_t>(p)] - prefix[static_cast<std::size_t>(q)]);
+        if (w < worst[static_cast<std::size_t>(st)][static_cast<std::size_t>(p)]) {
+          worst[static_cast<std::size_t>(st)][static_cast<std::size_t>(p)] = w;
+          from[static_cast<std::size_t>(st)][static_cast<std::size_t>(p)] = q;
+        }
+      }
+  stage_end_.assign(static_cast<std::size_t>(S), N);
+  for (int st = S, p = P; st >= 1; --st) {
+    stage_end_[static_cast<std::size_t>(st) - 1] = p == P ? N : starts[static_cast<std::size_t>(p)];
+    p = from[static_cast<std::size_t>(st)][static_cast<std::size_t>(p)];
   }
   // The inverse's plan: as many stages, blocks of 8 columns of about (N − c)² 8 / 2 multiply-adds each, every
   // stage ending at the block boundary where the running work first reaches its share.
@@ -73,6 +86,13 @@ void StagedCholesky::start(const Eigen::Ref<const MatrixX>& A, double shift, boo
   want_inverse_ = inverse && !inv_stage_end_.empty();
   state_ = State::Factoring;
 }
+
+double StagedCholesky::panelCost(int N, int j, int b) noexcept {
+  const double n = N, jj = j, bb = b;
+  return (n - jj) * jj * bb + bb * bb * bb / 6.0 + 3.7 * (n - jj - bb) * bb * bb / 2.0 + 32.0 * bb * bb;
+}
+
+double StagedCholesky::startCost(int N) noexcept { return 2.0 * N * (N + 1.0); }
 
 bool StagedCholesky::factorPanel(int j, int b) noexcept {
   const int N = static_cast<int>(L_.rows());

@@ -7,8 +7,8 @@
 namespace rclrc {
 
 /// A - s I = L Lᵀ (lower triangle of A read), by a left-looking blocked Cholesky in column panels, split into
-/// `stages` stages of about equal work (the panel costs are known from N alone, so the split is fixed at
-/// construction). start() copies the matrix (O(N²)); each advance() factors the next stage's panels; after
+/// `stages` stages whose heaviest is as light as the panels allow (the panel costs are modelled from N alone,
+/// panelCost(), so the split is fixed at construction; the split changes no arithmetic). start() copies the matrix (O(N²)); each advance() factors the next stage's panels; after
 /// `stages` calls the factor is ready. With one stage, start() + advance() is an ordinary LLT.
 ///
 /// Left-looking: panel [j, j+b) first receives the update A(j:, j:j+b) -= L(j:, :j) L(j:j+b, :j)ᵀ from all
@@ -69,6 +69,10 @@ class StagedCholesky {
   const MatrixX& inverseL() const noexcept { return Z_; }
   /// Column after the last panel of each stage (increasing, the last is N).
   const std::vector<int>& stageEnds() const noexcept { return stage_end_; }
+  /// The stage plan's cost model, in multiply-add units: panel [j, j+b) of an N × N factor, and start()'s copy
+  /// (counted in the first stage).
+  static double panelCost(int N, int j, int b) noexcept;
+  static double startCost(int N) noexcept;
   std::size_t memoryBytes() const noexcept;
 
  private:
