@@ -170,7 +170,7 @@ TEST(StagedCholesky, StagePlanHasTheLeastHeaviestStage) {
         ends.push_back(P);
         best = std::min(best, heaviest(ends));
       }
-      EXPECT_EQ(mine, best) << N << " " << stages;
+      EXPECT_LE(mine, best * (1.0 + 1e-12)) << N << " " << stages;  // the plan sums by prefixes: to rounding
     }
   // The Panda's estimate (N = 64) in 4 stages of 8-column panels: the per-panel times are flat (the fixed costs
   // and the solve below outweigh the update), and the first stage also runs start()'s copy, so it holds one panel.

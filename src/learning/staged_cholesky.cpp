@@ -20,12 +20,9 @@ StagedCholesky::StagedCholesky(int N, int stages, int panel, bool inverse_capabl
   inv_diag_ = VectorX::Zero(N);
   // Work of panel [j, j+b) in multiply-add units, fitted to per-panel timings of the AVX2 kernels for N = 64,
   // b = 8 (BM_ExcitationCheck/llt_panel/*: 0.50 0.70 0.75 0.76 0.74 0.64 0.51 0.33 µs; llt_start 0.43 µs;
-  // README Speed): the left-looking update
-  // (N-j) j b, the diagonal block b³/6, the solve of the rows below (N-j-b) b²/2, weighted 3.7 (a chain of
-  // dependent substitutions), and 32 b² per panel (kernel calls, the scalar diagonal block's square roots and
-  // divisions); start()'s copy, 2 N(N+1), runs in the first stage's period and counts in it. The stages are the
-  // contiguous split of the panels with the least heaviest stage (exact, over at most N/b panels), every stage
-  // at least one panel: the heaviest stage bounds the periods that carry one.
+  // README Speed): panelCost() below; start()'s copy, startCost(), runs in the first stage's period and counts
+  // in it. The stages are the contiguous split of the panels with the least heaviest stage (exact, over at most
+  // N/b panels), every stage at least one panel: the heaviest stage bounds the periods that carry one.
   std::vector<int> starts;
   std::vector<double> cost;
   for (int j = 0; j < N; j += panel) {
@@ -42,7 +39,8 @@ StagedCholesky::StagedCholesky(int N, int stages, int panel, bool inverse_capabl
   const double inf = std::numeric_limits<double>::infinity();
   std::vector<std::vector<double>> worst(static_cast<std::size_t>(S) + 1,
                                          std::vector<double>(static_cast<std::size_t>(P) + 1, inf));
-  std::vector<std::vector<int>> from(static_cast<std::size_t>(S) + 1, std::vector<int>(static_cast<std::size_t>(P) + 1, 0));
+  std::vector<std::vector<int>> from(static_cast<std::size_t>(S) + 1,
+                                     std::vector<int>(static_cast<std::size_t>(P) + 1, 0));
   worst[0][0] = 0.0;
   for (int st = 1; st <= S; ++st)
     for (int p = st; p <= P; ++p)
@@ -87,12 +85,15 @@ void StagedCholesky::start(const Eigen::Ref<const MatrixX>& A, double shift, boo
   state_ = State::Factoring;
 }
 
+// The left-looking update (N-j) j b, the diagonal block b³/6, the solve of the rows below (N-j-b) b²/2 weighted
+// 3.7 (a chain of dependent substitutions), and 32 b² per panel (kernel calls, the scalar diagonal block's square
+// roots and divisions).
 double StagedCholesky::panelCost(int N, int j, int b) noexcept {
   const double n = N, jj = j, bb = b;
   return (n - jj) * jj * bb + bb * bb * bb / 6.0 + 3.7 * (n - jj - bb) * bb * bb / 2.0 + 32.0 * bb * bb;
 }
 
-double StagedCholesky::startCost(int N) noexcept { return 2.0 * N * (N + 1.0); }
+double StagedCholesky::startCost(int N) noexcept { return 2.0 * N * (N + 1.0); }  // the copy of N(N+1)/2
 
 bool StagedCholesky::factorPanel(int j, int b) noexcept {
   const int N = static_cast<int>(L_.rows());
