@@ -15,8 +15,9 @@ namespace rclrc {
 /// the panels before it, then its b×b diagonal block is factored and the rows below are solved against it.
 /// Its update (N-j) j b peaks mid-matrix instead of at the first panel (as right-looking would); with the
 /// fixed costs of a panel and the solve below, the panels of N = 64 take 0.33–0.76 µs each, flatter than the
-/// update alone, and the stages balance to within about one panel. The factorization fails at the first pivot that is not positive and finite:
-/// that is the certificate λ_min(A) ≤ s (to rounding), found early when the failing pivot comes early.
+/// update alone, and the stages balance to within about one panel. The factorization fails at the first pivot
+/// that is not positive and finite: that is the certificate λ_min(A) ≤ s (to rounding), found early when the
+/// failing pivot comes early.
 ///
 /// Constructed with `inverse_capable` (where the AVX2 kernels are present and N ≤ kernels::kMaxInverseN; the
 /// N × N buffer of L⁻¹ exists only then) and started with `inverse`, a ready factor can go on to form Z = L⁻¹,
