@@ -8,8 +8,9 @@ namespace rclrc {
 
 /// A - s I = L Lᵀ (lower triangle of A read), by a left-looking blocked Cholesky in column panels, split into
 /// `stages` stages whose heaviest is as light as the panels allow (the panel costs are modelled from N alone,
-/// panelCost(), so the split is fixed at construction; the split changes no arithmetic). start() copies the matrix (O(N²)); each advance() factors the next stage's panels; after
-/// `stages` calls the factor is ready. With one stage, start() + advance() is an ordinary LLT.
+/// panelCost(), so the split is fixed at construction; the split changes no arithmetic). start() copies the
+/// matrix (O(N²)); each advance() factors the next stage's panels; after `stages` calls the factor is ready.
+/// With one stage, start() + advance() is an ordinary LLT.
 ///
 /// Left-looking: panel [j, j+b) first receives the update A(j:, j:j+b) -= L(j:, :j) L(j:j+b, :j)ᵀ from all
 /// the panels before it, then its b×b diagonal block is factored and the rows below are solved against it.
