@@ -55,28 +55,48 @@ void BM_MomentumRegressors(benchmark::State& state, const char* robot) {
   });
 }
 
+// What the base-form benchmarks share: the workspaces, the output [Φ P_m, Φ_fric], and the check that it
+// reproduces the dynamics at the first state: Yb [P_p W; f] = rnea + friction.
+struct BaseSetup {
+  explicit BaseSetup(const char* robot)
+      : model(benchModel(robot)),
+        s(benchStates(robot)),
+        bp(computeBaseParameters(model)),
+        rd(model),
+        data(model),
+        n(model.dof()),
+        Yb(n, bp.m + 3 * n),
+        Wb(bp.project(model.linkParameters())) {}
+  bool reproducesTorque() {
+    VectorX theta(bp.m + 3 * n);
+    theta << Wb, model.frictionParameters();
+    const VectorX tau =
+        rnea(model, data, s.q[0], s.qd[0], s.qd_r[0], s.qdd[0]) + frictionTorque(model, data, s.qd[0]);
+    return scaledError(Yb * theta, tau) <= kAgreeTol;
+  }
+  const Model& model;
+  const States& s;
+  const BaseParameters bp;
+  RegressorData rd;
+  Data data;
+  const int n;
+  MatrixX Yb;
+  const VectorX Wb;  // P_p W
+};
+
 /// The n × (m + 3n) regressor [Φ P_m, Φ_fric] of the base-parameter and friction vector [P_p W; f].
 void BM_BaseRegressor(benchmark::State& state, const char* robot) {
-  const Model& model = benchModel(robot);
-  const States& s = benchStates(robot);
-  const BaseParameters bp = computeBaseParameters(model);
-  RegressorData rd(model);
-  Data data(model);
-  const int n = model.dof();
-  MatrixX Yb(n, bp.m + 3 * n);
-  auto build = [&](int k) { controlRegressor(model, rd, bp, s.q[k], s.qd[k], s.qd_r[k], s.qdd[k], Yb); };
+  BaseSetup b(robot);
+  const States& s = b.s;
+  auto build = [&](int k) { controlRegressor(b.model, b.rd, b.bp, s.q[k], s.qd[k], s.qd_r[k], s.qdd[k], b.Yb); };
   build(0);
-  VectorX theta(bp.m + 3 * n);
-  theta << bp.project(model.linkParameters()), model.frictionParameters();
-  const VectorX tau =
-      rnea(model, data, s.q[0], s.qd[0], s.qd_r[0], s.qdd[0]) + frictionTorque(model, data, s.qd[0]);
-  if (scaledError(Yb * theta, tau) > kAgreeTol) {
+  if (!b.reproducesTorque()) {
     state.SkipWithError("[Phi P_m, Phi_fric] [P_p W; f] disagrees with rnea + friction");
     return;
   }
   runCycled(state, [&](int k) {
     build(k);
-    benchmark::DoNotOptimize(Yb.data());
+    benchmark::DoNotOptimize(b.Yb.data());
     benchmark::ClobberMemory();
   });
 }
@@ -85,36 +105,26 @@ void BM_BaseRegressor(benchmark::State& state, const char* robot) {
 /// one pass (controlAndMomentumRegressors), against the momentum family alone in base form
 /// (baseMomentumRegressors): the difference is what the Slotine–Li rows cost inside the step.
 void BM_StepRegressors(benchmark::State& state, const char* robot, bool with_control) {
-  const Model& model = benchModel(robot);
-  const States& s = benchStates(robot);
-  const BaseParameters bp = computeBaseParameters(model);
-  RegressorData rd(model);
-  Data data(model);
-  const int n = model.dof();
-  MatrixX Yb(n, bp.m + 3 * n);
-  BaseMomentumRegressors mom(n, bp.m);
+  BaseSetup b(robot);
+  const States& s = b.s;
+  BaseMomentumRegressors mom(b.n, b.bp.m);
   auto build = [&](int k) {
     if (with_control)
-      controlAndMomentumRegressors(model, rd, bp, s.q[k], s.qd[k], s.qd_r[k], s.qdd[k], Yb, mom);
+      controlAndMomentumRegressors(b.model, b.rd, b.bp, s.q[k], s.qd[k], s.qd_r[k], s.qdd[k], b.Yb, mom);
     else
-      baseMomentumRegressors(model, rd, bp, s.q[k], s.qd[k], mom);
+      baseMomentumRegressors(b.model, b.rd, b.bp, s.q[k], s.qd[k], mom);
   };
   build(0);
-  const VectorX Wb = bp.project(model.linkParameters());
-  const VectorX Mqd = crba(model, data, s.q[0]) * s.qd[0];
-  const VectorX G = gravityTorque(model, data, s.q[0]);
-  VectorX theta(bp.m + 3 * n);
-  theta << Wb, model.frictionParameters();
-  const VectorX tau =
-      rnea(model, data, s.q[0], s.qd[0], s.qd_r[0], s.qdd[0]) + frictionTorque(model, data, s.qd[0]);
-  if (scaledError(mom.P1 * Wb, Mqd) > kAgreeTol || scaledError(mom.PG * Wb, G) > kAgreeTol ||
-      (with_control && scaledError(Yb * theta, tau) > kAgreeTol)) {
+  const VectorX Mqd = crba(b.model, b.data, s.q[0]) * s.qd[0];
+  const VectorX G = gravityTorque(b.model, b.data, s.q[0]);
+  if (scaledError(mom.P1 * b.Wb, Mqd) > kAgreeTol || scaledError(mom.PG * b.Wb, G) > kAgreeTol ||
+      (with_control && !b.reproducesTorque())) {
     state.SkipWithError("the base regressors disagree with M qd, G or rnea + friction");
     return;
   }
   runCycled(state, [&](int k) {
     build(k);
-    benchmark::DoNotOptimize(Yb.data());
+    benchmark::DoNotOptimize(b.Yb.data());
     benchmark::DoNotOptimize(mom.P1.data());
     benchmark::ClobberMemory();
   });
