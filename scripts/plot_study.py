@@ -17,6 +17,9 @@ import numpy as np  # noqa: E402
 
 
 FIGURES = ["fig2_trajectories.png", "fig3_comparison.png"]
+# The figures are made at the dpi they are saved with, so that tight_layout measures the text the PNG draws: the
+# save then reuses those text layouts (a third less time for Fig. 3, the one that sets the run's end).
+DPI = 120
 
 
 def load(path):
@@ -85,7 +88,7 @@ def main(out):
 
 def fig2(out, first, n, t, label):
     """Fig. 2: desired joint trajectories, and the flange path of Task 2 in the X-Y plane."""
-    fig, ax = plt.subplots(1, 2, figsize=(12, 4.2))
+    fig, ax = plt.subplots(1, 2, figsize=(12, 4.2), dpi=DPI)
     for j in range(1, n + 1):
         ax[0].plot(t, first["q_d%d" % j], lw=0.9, label="$q_{d,%d}$" % j)
     ax[0].set_xlabel("t [s]")
@@ -104,13 +107,13 @@ def fig2(out, first, n, t, label):
         ax[1].grid(alpha=0.3)
     fig.suptitle(label)
     fig.tight_layout()
-    fig.savefig(os.path.join(out, FIGURES[0] + ".tmp"), dpi=120, format="png")
+    fig.savefig(os.path.join(out, FIGURES[0] + ".tmp"), dpi=DPI, format="png")
     plt.close(fig)
 
 
 def fig3(out, logs, names, n, label):
     """Fig. 3: (a) ||W~_link||, (b) ||W~_fric||, (c) ||e|| in Task 1, (d) ||e|| in Task 2."""
-    fig, ax = plt.subplots(2, 2, figsize=(12, 7.5))
+    fig, ax = plt.subplots(2, 2, figsize=(12, 7.5), dpi=DPI)
     for c in names:
         d = logs[c]
         e = np.sqrt(sum(d["e%d" % j] ** 2 for j in range(1, n + 1)))
@@ -129,7 +132,7 @@ def fig3(out, logs, names, n, label):
         a.legend()
     fig.suptitle(label)
     fig.tight_layout()
-    fig.savefig(os.path.join(out, FIGURES[1] + ".tmp"), dpi=120, format="png")
+    fig.savefig(os.path.join(out, FIGURES[1] + ".tmp"), dpi=DPI, format="png")
     plt.close(fig)
 
 
