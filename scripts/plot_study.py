@@ -18,7 +18,7 @@ import numpy as np  # noqa: E402
 
 FIGURES = ["fig2_trajectories.png", "fig3_comparison.png"]
 # The figures are made at the dpi they are saved with, so that tight_layout measures the text the PNG draws: the
-# save then reuses those text layouts (a third less time for Fig. 3, the one that sets the run's end).
+# save then reuses those text layouts (a fifth less time for Fig. 3, the one that sets the run's end).
 DPI = 120
 
 
