@@ -70,8 +70,9 @@ TEST(Regressors, CoriolisTransposeRegressorIsMdotMinusC) {
 
 TEST(Regressors, OnePassEqualsSeparateCallsBitForBit) {
   // controlAndMomentumRegressors (the control step's single pass) against controlRegressor and
-  // baseMomentumRegressors called apart, on the chains, the arms and the armature chain; ζ ≠ q̇ and ζ = q̇.
-  // The outputs start as garbage: every entry must be written.
+  // baseMomentumRegressors called apart, and those against the full regressors' selected columns, on the
+  // chains, the arms and the armature chain; ζ ≠ q̇ and ζ = q̇. The outputs start as garbage: every entry must
+  // be written.
   std::mt19937 rng(77);
   for (const Model& m : models()) {
     const int n = m.dof();
@@ -83,7 +84,7 @@ TEST(Regressors, OnePassEqualsSeparateCallsBitForBit) {
                     zd = randomVector(n, rng);
       for (const bool same : {false, true}) {
         const VectorX& zeta = same ? qd : z;
-        MatrixX Yref(n, N), Y = MatrixX::Constant(n, N, 1e300);
+        MatrixX Yref = MatrixX::Constant(n, N, -3e300), Y = MatrixX::Constant(n, N, 1e300);
         BaseMomentumRegressors ref(n, bp.m), mom(n, bp.m);
         ref.P1.setConstant(-1e300);
         ref.P2.setConstant(5.0);
@@ -93,6 +94,12 @@ TEST(Regressors, OnePassEqualsSeparateCallsBitForBit) {
         mom.PG.setConstant(3.0);
         mom.Pfr.setConstant(1e300);
         controlRegressor(m, rd1, bp, q, qd, zeta, zd, Yref);
+        // controlRegressor computes only the selected columns: those of the full regressor, selected, and the
+        // friction regressor.
+        MatrixX Ysel(n, N);
+        selectColumns(bp, regressor(m, rd2, q, qd, zeta, zd), Ysel);
+        Ysel.rightCols(3 * n) = frictionRegressor(m, rd2, qd);
+        EXPECT_TRUE(Yref == Ysel) << m.name << " same=" << same;
         baseMomentumRegressors(m, rd1, bp, q, qd, ref);
         controlAndMomentumRegressors(m, rd2, bp, q, qd, zeta, zd, Y, mom);
         EXPECT_TRUE(Y == Yref) << m.name << " same=" << same;

@@ -281,16 +281,10 @@ void selectColumns(const BaseParameters& bp, const MatrixX& Y, MatrixX& out) {
   for (int k = 0; k < bp.m; ++k) out.col(k) = Y.col(bp.selected[k]);
 }
 
-void controlRegressor(const Model& model, RegressorData& rd, const BaseParameters& bp, const VecIn& q,
-                      const VecIn& qd, const VecIn& zeta, const VecIn& zetad, MatrixX& out) {
-  assert(out.rows() == model.dof() && out.cols() == bp.m + 3 * model.dof());
-  selectColumns(bp, regressor(model, rd, q, qd, zeta, zetad), out);
-  out.rightCols(3 * model.dof()) = frictionRegressor(model, rd, qd);
-}
 
 BaseMomentumRegressors::BaseMomentumRegressors(int n, int m)
     : P1(MatrixX::Zero(n, m)), P2(MatrixX::Zero(n, m)), PG(MatrixX::Zero(n, m)), Pfr(MatrixX::Zero(n, 3 * n)) {}
 
-// baseMomentumRegressors: regressors.cpp, beside the one-pass function it shares its body with.
+// controlRegressor and baseMomentumRegressors: regressors.cpp, beside the one-pass function whose body they share.
 
 }  // namespace rclrc

@@ -249,22 +249,22 @@ const MatrixX& frictionRegressor(const Model& model, RegressorData& rd, const Ve
 }
 
 namespace {
-// controlAndMomentumRegressors (Y given: the Slotine–Li rows too) and baseMomentumRegressors (Y null): the
-// selected base columns written in one pass over the bodies, with the expressions of regressor() and
-// momentumRegressors() (hence their rounding).
+// controlAndMomentumRegressors (Y and mom: the Slotine–Li rows and the momentum family), controlRegressor (Y
+// alone, mom null) and baseMomentumRegressors (mom alone, Y null): the selected base columns written in one pass
+// over the bodies, with the expressions of regressor() and momentumRegressors() (hence their rounding).
 void baseRowsOnePass(const Model& model, RegressorData& rd, const BaseParameters& bp, const VecIn& q,
                      const VecIn& qd, const VecIn& zeta, const VecIn& zetad, MatrixX* Y,
-                     BaseMomentumRegressors& mom) {
+                     BaseMomentumRegressors* mom) {
   const int n = rd.n, m = bp.m;
   computeJointTransforms(model, q, rd.X_up);
   std::fill(rd.dst.begin(), rd.dst.end(), nullptr);  // no part is written unless its columns are set below
   const bool same = Y && ((zeta.data() == qd.data()) || zeta == qd);
   if (Y) {
-    slotineLiSweep(model, rd, qd, zeta, zetad, same, true);
+    slotineLiSweep(model, rd, qd, zeta, zetad, same, mom != nullptr);
   } else {
     momentumSweep(model, rd, qd);
   }
-  const int h0 = Y ? 0 : 1;  // dst block 0 (Φ) only with Y
+  const int h0 = Y ? 0 : 1, h1 = mom ? 4 : 1;  // dst blocks [h0, h1): 0 Φ (with Y), 1–3 Φ1, Φ2, Φ_G (with mom)
   int p = 0;  // bp.selected is ascending: body i's selected columns are the run [p0, p)
   for (int i = 0; i < n; ++i) {
     // Every body carries the axes; only one with a selected column writes its rows.
@@ -272,16 +272,19 @@ void baseRowsOnePass(const Model& model, RegressorData& rd, const BaseParameters
     while (p < m && bp.selected[static_cast<std::size_t>(p)] < 10 * (i + 1)) ++p;
     for (int c = p0; c < p; ++c) {
       const int l = bp.selected[static_cast<std::size_t>(c)] - 10 * i;
-      double* out[4] = {Y ? &(*Y)(0, c) : nullptr, &mom.P1(0, c), &mom.P2(0, c), &mom.PG(0, c)};
-      for (int h = h0; h < 4; ++h) {
+      double* out[4] = {Y ? &(*Y)(0, c) : nullptr, mom ? &mom->P1(0, c) : nullptr, mom ? &mom->P2(0, c) : nullptr,
+                        mom ? &mom->PG(0, c) : nullptr};
+      for (int h = h0; h < h1; ++h) {
         rd.dst[10 * h + l] = out[h];
         // Rows below the body's joint (a few: this file is built without GCC's loop-to-memset, CMakeLists.txt).
         for (int k = i + 1; k < n; ++k) out[h][k] = 0.0;
       }
     }
     double* const* dst = p > p0 ? rd.dst.data() : nullptr;
-    if (Y)
+    if (Y && mom)
       bodyRows<kPhi | kMomentum>(rd, i, same, dst);
+    else if (Y)
+      bodyRows<kPhi>(rd, i, same, dst);
     else
       bodyRows<kMomentum>(rd, i, false, dst);
     for (int c = p0; c < p; ++c)  // back to none for the next body
@@ -289,10 +292,12 @@ void baseRowsOnePass(const Model& model, RegressorData& rd, const BaseParameters
   }
   for (; p < m; ++p) {  // armature columns 10n + j: ζ̇_j in Φ, q̇_j in Φ1, both in row j
     const int j = bp.selected[static_cast<std::size_t>(p)] - 10 * n;
-    mom.P1.col(p).setZero();
-    mom.P2.col(p).setZero();
-    mom.PG.col(p).setZero();
-    mom.P1(j, p) = qd[j];
+    if (mom) {
+      mom->P1.col(p).setZero();
+      mom->P2.col(p).setZero();
+      mom->PG.col(p).setZero();
+      mom->P1(j, p) = qd[j];
+    }
     if (Y) {
       Y->col(p).setZero();
       (*Y)(j, p) = zetad[j];
@@ -300,22 +305,30 @@ void baseRowsOnePass(const Model& model, RegressorData& rd, const BaseParameters
   }
   const MatrixX& F = frictionRegressor(model, rd, qd);
   if (Y) Y->rightCols(3 * n) = F;
-  mom.Pfr = F;
+  if (mom) mom->Pfr = F;
 }
 }  // namespace
+
+void controlRegressor(const Model& model, RegressorData& rd, const BaseParameters& bp, const VecIn& q,
+                      const VecIn& qd, const VecIn& zeta, const VecIn& zetad, MatrixX& out) {
+  assert(q.size() == rd.n && qd.size() == rd.n && zeta.size() == rd.n && zetad.size() == rd.n);
+  assert(out.rows() == rd.n && out.cols() == bp.m + 3 * rd.n);
+  // Only the selected columns (issue #12): bit for bit selectColumns(regressor()) and the friction regressor.
+  baseRowsOnePass(model, rd, bp, q, qd, zeta, zetad, &out, nullptr);
+}
 
 void controlAndMomentumRegressors(const Model& model, RegressorData& rd, const BaseParameters& bp, const VecIn& q,
                                   const VecIn& qd, const VecIn& zeta, const VecIn& zetad, MatrixX& Y,
                                   BaseMomentumRegressors& mom) {
   assert(q.size() == rd.n && qd.size() == rd.n && zeta.size() == rd.n && zetad.size() == rd.n);
   assert(Y.rows() == rd.n && Y.cols() == bp.m + 3 * rd.n && mom.P1.rows() == rd.n && mom.P1.cols() == bp.m);
-  baseRowsOnePass(model, rd, bp, q, qd, zeta, zetad, &Y, mom);
+  baseRowsOnePass(model, rd, bp, q, qd, zeta, zetad, &Y, &mom);
 }
 
 void baseMomentumRegressors(const Model& model, RegressorData& rd, const BaseParameters& bp, const VecIn& q,
                             const VecIn& qd, BaseMomentumRegressors& out) {
   assert(q.size() == rd.n && qd.size() == rd.n && out.P1.rows() == rd.n && out.P1.cols() == bp.m);
-  baseRowsOnePass(model, rd, bp, q, qd, qd, qd, nullptr, out);
+  baseRowsOnePass(model, rd, bp, q, qd, qd, qd, nullptr, &out);
 }
 
 }  // namespace rclrc

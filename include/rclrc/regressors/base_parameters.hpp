@@ -52,7 +52,8 @@ void selectColumns(const BaseParameters& bp, const MatrixX& Y, MatrixX& out);
 struct RegressorData;
 
 /// The controllers' regressor [Φ(q, q̇, ζ, ζ̇) P_m, Φ_fric(q̇)] into out (n × N, N = m + 3n), the columns in the
-/// order of the estimate [W_base; f_v; f_c; f_o]. Uses rd.Y and rd.Yfric; no allocation.
+/// order of the estimate [W_base; f_v; f_c; f_o]: only the m selected columns computed (bit for bit those of
+/// regressor() then selectColumns(), and frictionRegressor()). Uses rd; no allocation.
 void controlRegressor(const Model& model, RegressorData& rd, const BaseParameters& bp, const VecIn& q,
                       const VecIn& qd, const VecIn& zeta, const VecIn& zetad, MatrixX& out);
 
