@@ -281,7 +281,6 @@ void selectColumns(const BaseParameters& bp, const MatrixX& Y, MatrixX& out) {
   for (int k = 0; k < bp.m; ++k) out.col(k) = Y.col(bp.selected[k]);
 }
 
-
 BaseMomentumRegressors::BaseMomentumRegressors(int n, int m)
     : P1(MatrixX::Zero(n, m)), P2(MatrixX::Zero(n, m)), PG(MatrixX::Zero(n, m)), Pfr(MatrixX::Zero(n, 3 * n)) {}
 
