@@ -287,8 +287,8 @@ void baseRowsOnePass(const Model& model, RegressorData& rd, const BaseParameters
       bodyRows<kPhi>(rd, i, same, dst);
     else
       bodyRows<kMomentum>(rd, i, false, dst);
-    for (int c = p0; c < p; ++c)  // back to none for the next body
-      for (int h = 0; h < 4; ++h) rd.dst[10 * h + bp.selected[static_cast<std::size_t>(c)] - 10 * i] = nullptr;
+    for (int c = p0; c < p; ++c)  // back to none for the next body (the blocks set above)
+      for (int h = h0; h < h1; ++h) rd.dst[10 * h + bp.selected[static_cast<std::size_t>(c)] - 10 * i] = nullptr;
   }
   for (; p < m; ++p) {  // armature columns 10n + j: ζ̇_j in Φ, q̇_j in Φ1, both in row j
     const int j = bp.selected[static_cast<std::size_t>(p)] - 10 * n;
