@@ -88,10 +88,11 @@ endif()
 # load time when the CPU has it; the rest of the build stays baseline x86-64.
 option(RCLRC_SIMD_DISPATCH "AVX2 + FMA variants of the hot learning kernels, chosen at run time" ON)
 set(_rclrc_avx2_src ${CMAKE_CURRENT_SOURCE_DIR}/src/learning/kernels_avx2.cpp)
-set(_rclrc_avx512_src ${CMAKE_CURRENT_SOURCE_DIR}/src/learning/kernels_avx512.cpp)  # the rank update alone
+set(_rclrc_avx512_src ${CMAKE_CURRENT_SOURCE_DIR}/src/learning/kernels_avx512.cpp)  # rank update, filter passes
 if(RCLRC_SIMD_DISPATCH AND CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")
   set_source_files_properties(${_rclrc_avx2_src} PROPERTIES COMPILE_OPTIONS "-mavx2;-mfma")
-  set_source_files_properties(${_rclrc_avx512_src} PROPERTIES COMPILE_OPTIONS "-mavx512f;-mavx2;-mfma")
+  # -ffp-contract=off: the filters' passes must not fuse a multiply and an add (their generic loops do not).
+  set_source_files_properties(${_rclrc_avx512_src} PROPERTIES COMPILE_OPTIONS "-mavx512f;-mavx2;-mfma;-ffp-contract=off")
   set(_rclrc_avx2 ON)
 else()
   list(REMOVE_ITEM RCLRC_SOURCES ${_rclrc_avx2_src} ${_rclrc_avx512_src})
@@ -103,6 +104,9 @@ if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
   set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/src/regressors/regressors.cpp
     PROPERTIES COMPILE_OPTIONS "-fno-tree-loop-distribute-patterns")
 endif()
+# The generic variants of the filters' passes, unfused like their AVX-512 ones (the native build has FMA).
+set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/src/learning/kernels.cpp
+  PROPERTIES COMPILE_OPTIONS "-ffp-contract=off")
 add_library(rclrc SHARED ${RCLRC_SOURCES})
 if(_rclrc_avx2)
   target_compile_definitions(rclrc PRIVATE RCLRC_AVX2_KERNELS RCLRC_AVX512_KERNELS)

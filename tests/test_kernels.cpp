@@ -7,6 +7,7 @@
 #include <Eigen/Cholesky>
 #include <cstdio>
 #include <random>
+#include <vector>
 
 #include "../src/learning/kernels.hpp"
 #include "rclrc/spatial/spatial.hpp"
@@ -190,6 +191,67 @@ TEST(Kernels, CompensatedShiftVariantsAgreeBitForBit) {
       EXPECT_TRUE(slot1 == block) << m;
       EXPECT_TRUE(se1 == VectorX(s + e)) << m;
     }
+}
+
+TEST(Kernels, FilterPassesVariantsAgreeBitForBit) {
+  // The learning filters' element-wise passes: generic and AVX-512 give the same bits (both unfused), nothing is
+  // written past len, and both equal the Eigen expressions they replaced in filtered_regressor.cpp — bit for bit
+  // where this file is compiled without FMA (the portable build), to a rounding where the compiler may fuse.
+  std::mt19937 rng(11);
+  std::vector<int> lens;
+  for (int len = 0; len <= 17; ++len) lens.push_back(len);
+  for (int len : {147, 301, 448}) lens.push_back(len);
+  constexpr double kSentinel = 12345.0;
+  auto sameOrClose = [](const VectorX& a, const VectorX& b, double scale) {
+#if defined(__FMA__)
+    return a.size() == b.size() && (a.size() == 0 || (a - b).cwiseAbs().maxCoeff() <= 4e-16 * scale);
+#else
+    (void)scale;
+    return a == b;
+#endif
+  };
+  for (int len : lens)
+    for (const bool restate : {false, true}) {
+      const MatrixX r = randomMatrix(len + 8, 9, rng);  // 8 more rows: the sentinels' room
+      auto col = [&](int j) { return VectorX(r.col(j)); };
+      const VectorX p1 = col(0), p2 = col(1), q2 = col(2), pg = col(3), qg = col(4), q1 = col(5), x = col(6);
+      const double ad = 4.98752, g = 0.00995, c = restate ? -0.0123 : 0.0;
+      // blend, blendMean and driveAndBlend, generic then (if here) AVX-512, into buffers with sentinels past len.
+      std::vector<VectorX> out(2 * 5, VectorX::Constant(len + 8, kSentinel));
+      for (int v = 0; v < 2; ++v) {
+        if (v == 1 && !kernels::avx512()) break;
+        VectorX* o = &out[5 * v];
+        if (v == 0) {
+          kernels::blendGeneric(len, x.data(), p1.data(), g, o[0].data());
+          kernels::blendMeanGeneric(len, x.data(), p2.data(), q2.data(), g, o[1].data(), o[2].data());
+          kernels::driveAndBlendGeneric(len, ad, g, restate, c, p1.data(), p2.data(), q2.data(), pg.data(),
+                                        qg.data(), q1.data(), x.data(), o[3].data(), o[4].data());
+        } else {
+          kernels::blendAvx512(len, x.data(), p1.data(), g, o[0].data());
+          kernels::blendMeanAvx512(len, x.data(), p2.data(), q2.data(), g, o[1].data(), o[2].data());
+          kernels::driveAndBlendAvx512(len, ad, g, restate, c, p1.data(), p2.data(), q2.data(), pg.data(),
+                                       qg.data(), q1.data(), x.data(), o[3].data(), o[4].data());
+        }
+        for (int i = 0; i < 5; ++i)
+          for (int k = len; k < len + 8; ++k) ASSERT_EQ(o[i][k], kSentinel) << len << " output " << i;
+      }
+      if (kernels::avx512())
+        for (int i = 0; i < 5; ++i) ASSERT_TRUE(out[i] == out[5 + i]) << len << " output " << i;
+      // The Eigen expressions of filtered_regressor.cpp before these kernels.
+      const auto h = Eigen::seqN(0, len);
+      const VectorX b0 = x(h) + g * (p1(h) - x(h));
+      const VectorX b1 = x(h) + g * (0.5 * (p2(h) + q2(h)) - x(h));
+      const VectorX d = (-ad * p1(h) - 0.5 * (p2(h) + q2(h))) + 0.5 * (pg(h) + qg(h));
+      VectorX v = x(h) + g * (d - x(h));
+      if (restate) v += c * p1(h);
+      const VectorX phi = ad * q1(h) + v;
+      const double scale = 10.0;  // every input is N(0, 1) and len + 8 ≤ 456 rows: |terms| ≤ 10 · ad
+      EXPECT_TRUE(sameOrClose(out[0].head(len), b0, scale)) << len;
+      EXPECT_TRUE(sameOrClose(out[1].head(len), b1, scale) && out[2] == out[1]) << len;
+      EXPECT_TRUE(sameOrClose(out[3].head(len), v, scale * ad)) << len;
+      EXPECT_TRUE(sameOrClose(out[4].head(len), phi, scale * ad)) << len;
+    }
+  if (!kernels::avx512()) std::printf("no AVX-512F variant here (%s): only the generic passes checked\n", kernels::variant());
 }
 
 TEST(Kernels, SymvLowerMatchesEigen) {

@@ -1,25 +1,9 @@
 #include "rclrc/learning/filtered_regressor.hpp"
 
+#include "kernels.hpp"
+
 namespace rclrc {
 
-namespace {
-// The acceleration-free filter's n × m part, element k of the column-major arrays: the drive
-// −α_d Φ1_{k-1} − ½(Φ2_{k-1}+Φ2_k) + ½(Φ_G,k-1 + Φ_G,k) blended into X (plus c Φ1_{k-1} after a new step
-// length), and the new Φ_f columns α_d Φ1_k + X, with the operations and rounding of the Eigen expressions this
-// replaces. A free function with restrict pointers, so that GCC vectorizes it (as a member's loop it did not).
-void driveAndBlend(Eigen::Index nm, double ad, double g, bool restate, double c, const double* __restrict p1,
-                   const double* __restrict p2, const double* __restrict q2, const double* __restrict pg,
-                   const double* __restrict qg, const double* __restrict q1, const double* __restrict x,
-                   double* __restrict xn, double* __restrict phi) noexcept {
-  for (Eigen::Index k = 0; k < nm; ++k) {
-    const double d = (-ad * p1[k] - 0.5 * (p2[k] + q2[k])) + 0.5 * (pg[k] + qg[k]);
-    double v = x[k] + g * (d - x[k]);
-    if (restate) v += c * p1[k];  // loop-invariant: GCC unswitches it
-    xn[k] = v;
-    phi[k] = ad * q1[k] + v;
-  }
-}
-}  // namespace
 
 FilteredRegressorBase::FilteredRegressorBase(const Model& model, const BaseParameters& bp, double alpha,
                                              double dt)
@@ -72,16 +56,19 @@ void AccelerationFreeFilteredRegressor::prepareGiven(const Eigen::Ref<const Vect
     phi_next_.leftCols(m_) = ad * cur_.P1 + X_next_;
   } else {
     // Drive over the period just measured, blended into X, and the new Φ_f columns in one pass over the n × m
-    // elements; a new step length re-expresses y = a Φ1 P_m + X with the new α_d (header).
+    // elements (−α_d Φ1_{k-1} − ½(Φ2_{k-1}+Φ2_k) + ½(Φ_G,k-1 + Φ_G,k), then α_d Φ1_k + X); a new step length
+    // re-expresses y = a Φ1 P_m + X with the new α_d (header). Then the friction columns' trapezoid, written
+    // into the last 3n columns of Φ_f too.
     const bool restate = a_rep_ != ad;
-    driveAndBlend(static_cast<Eigen::Index>(n_) * m_, ad, g, restate, (1.0 - g) * (a_rep_ - ad), prev_.P1.data(),
-                  prev_.P2.data(), cur_.P2.data(), prev_.PG.data(), cur_.PG.data(), cur_.P1.data(), X_.data(),
-                  X_next_.data(), phi_next_.data());
-    blendInto(Xfr_next_, Xfr_, 0.5 * (prev_.Pfr + cur_.Pfr), g);
+    kernels::driveAndBlend(static_cast<long>(n_) * m_, ad, g, restate, (1.0 - g) * (a_rep_ - ad), prev_.P1.data(),
+                           prev_.P2.data(), cur_.P2.data(), prev_.PG.data(), cur_.PG.data(), cur_.P1.data(),
+                           X_.data(), X_next_.data(), phi_next_.data());
+    kernels::blendMean(static_cast<long>(n_) * 3 * n_, Xfr_.data(), prev_.Pfr.data(), cur_.Pfr.data(), g,
+                       Xfr_next_.data(), phi_next_.data() + static_cast<long>(n_) * m_);
     blendInto(tau_next_, tau_f_, tau_prev, g);
   }
   a_next_ = ad;
-  phi_next_.rightCols(3 * n_) = Xfr_next_;
+  if (!initialized_) phi_next_.rightCols(3 * n_) = Xfr_next_;
 }
 
 void AccelerationFreeFilteredRegressor::commit() noexcept {
@@ -119,7 +106,7 @@ void DdfFilteredRegressor::prepare(const Eigen::Ref<const VectorX>& q, const Eig
     tau_next_.setZero();
   } else {
     const double g = lpf_.gainFor(step);
-    blendInto(phi_next_, phi_f_, phi_prev_, g);
+    kernels::blend(phi_next_.size(), phi_f_.data(), phi_prev_.data(), g, phi_next_.data());
     blendInto(tau_next_, tau_f_, tau_prev, g);
     ddf_next_.update(qd_prev_, step);  // z_k = e^{-λ_d Δt} z_k-1 + (1 - e^{-λ_d Δt}) q̇_k-1, once Δt is known
   }
@@ -162,7 +149,7 @@ void SecondOrderFilteredRegressor::blendFirst(double step) noexcept {
     return;
   }
   const double g = lpf_.gainFor(step);
-  blendInto(phi_next_, phi_f_, first_->candidatePhiF(), g);
+  kernels::blend(phi_next_.size(), phi_f_.data(), first_->candidatePhiF().data(), g, phi_next_.data());
   blendInto(tau_next_, tau_f_, first_->candidateTauF(), g);
 }
 

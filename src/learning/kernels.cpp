@@ -56,6 +56,34 @@ void compensatedShiftGeneric(int m, double* s, double* e, double* se, double* sl
   }
 }
 
+void blendGeneric(long len, const double* __restrict s, const double* __restrict u, double g,
+                  double* __restrict out) noexcept {
+  for (long k = 0; k < len; ++k) out[k] = s[k] + g * (u[k] - s[k]);
+}
+
+void blendMeanGeneric(long len, const double* __restrict s, const double* __restrict a, const double* __restrict b,
+                      double g, double* __restrict out, double* __restrict copy) noexcept {
+  for (long k = 0; k < len; ++k) {
+    const double v = s[k] + g * (0.5 * (a[k] + b[k]) - s[k]);
+    out[k] = v;
+    copy[k] = v;
+  }
+}
+
+// Restrict pointers, so that GCC vectorizes it (as a member's loop it did not).
+void driveAndBlendGeneric(long len, double ad, double g, bool restate, double c, const double* __restrict p1,
+                          const double* __restrict p2, const double* __restrict q2, const double* __restrict pg,
+                          const double* __restrict qg, const double* __restrict q1, const double* __restrict x,
+                          double* __restrict xn, double* __restrict phi) noexcept {
+  for (long k = 0; k < len; ++k) {
+    const double d = (-ad * p1[k] - 0.5 * (p2[k] + q2[k])) + 0.5 * (pg[k] + qg[k]);
+    double v = x[k] + g * (d - x[k]);
+    if (restate) v += c * p1[k];  // loop-invariant: GCC unswitches it
+    xn[k] = v;
+    phi[k] = ad * q1[k] + v;
+  }
+}
+
 #if !defined(RCLRC_AVX2_KERNELS)
 // Never called: avx2() is false.
 void syrkLowerAvx2(int, int, double, const double*, int, double*, int) noexcept {}
@@ -68,7 +96,12 @@ void compensatedShiftAvx2(int, double*, double*, double*, double*, double*, bool
 void symvLowerAvx2(int, const double*, int, const double*, double*) noexcept {}
 #endif
 #if !defined(RCLRC_AVX512_KERNELS)
-void syrkLowerAvx512(int, int, double, const double*, int, double*, int) noexcept {}  // never called
+// Never called: avx512() is false.
+void syrkLowerAvx512(int, int, double, const double*, int, double*, int) noexcept {}
+void blendAvx512(long, const double*, const double*, double, double*) noexcept {}
+void blendMeanAvx512(long, const double*, const double*, const double*, double, double*, double*) noexcept {}
+void driveAndBlendAvx512(long, double, double, bool, double, const double*, const double*, const double*,
+                         const double*, const double*, const double*, const double*, double*, double*) noexcept {}
 #endif
 
 }  // namespace rclrc::kernels

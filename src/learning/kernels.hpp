@@ -8,8 +8,9 @@ namespace rclrc::kernels {
 /// True when the AVX2 + FMA kernels are compiled in and the CPU has them, and the environment variable
 /// RCLRC_SIMD is not "generic" (read once, at library load). Deterministic for one build on one machine.
 bool avx2() noexcept;
-/// True when, in addition, the AVX-512F rank update is compiled in and the CPU has AVX-512F, and RCLRC_SIMD is
-/// not "avx2" (nor "generic"). It gives the same bits as the AVX2 one.
+/// True when, in addition, the AVX-512F kernels (the rank update, the filters' passes) are compiled in and the
+/// CPU has AVX-512F, and RCLRC_SIMD is not "avx2" (nor "generic"). They give the same bits as the AVX2 rank
+/// update and the generic passes.
 bool avx512() noexcept;
 /// "avx512f+avx2+fma", "avx2+fma" or "generic": what avx2() and avx512() chose (rclrc_bench's context).
 const char* variant() noexcept;
@@ -76,6 +77,43 @@ inline void compensatedShift(int m, double* s, double* e, double* se, double* sl
     compensatedShiftAvx2(m, s, e, se, slot, block, remove);
   else
     compensatedShiftGeneric(m, s, e, se, slot, block, remove);
+}
+
+/// The learning filters' element-wise passes (filtered_regressor.cpp), for k < len:
+///   blend:         out[k] = s[k] + g (u[k] − s[k])  (LowPassFilter's zero-order-hold update into another buffer);
+///   blendMean:     out[k] = s[k] + g (½(a[k] + b[k]) − s[k]), and copy[k] = out[k] (the friction columns'
+///                  trapezoid, whose new state is also the last 3n columns of Φ_f);
+///   driveAndBlend: d = (−ad p1[k] − ½(p2[k] + q2[k])) + ½(pg[k] + qg[k]), v = x[k] + g (d − x[k]) (+ c p1[k] if
+///                  restate), xn[k] = v, phi[k] = ad q1[k] + v (the acceleration-free filter's n × m part).
+/// Multiplies, adds and subtracts in the order written, none fused (kernels.cpp and kernels_avx512.cpp are built
+/// with -ffp-contract=off), so both variants give the same bits, those of the Eigen expressions they replaced in
+/// the portable build. The output arrays must not overlap the inputs.
+void blendGeneric(long len, const double* s, const double* u, double g, double* out) noexcept;
+void blendAvx512(long len, const double* s, const double* u, double g, double* out) noexcept;
+void blendMeanGeneric(long len, const double* s, const double* a, const double* b, double g, double* out,
+                      double* copy) noexcept;
+void blendMeanAvx512(long len, const double* s, const double* a, const double* b, double g, double* out,
+                     double* copy) noexcept;
+void driveAndBlendGeneric(long len, double ad, double g, bool restate, double c, const double* p1,
+                          const double* p2, const double* q2, const double* pg, const double* qg, const double* q1,
+                          const double* x, double* xn, double* phi) noexcept;
+void driveAndBlendAvx512(long len, double ad, double g, bool restate, double c, const double* p1,
+                         const double* p2, const double* q2, const double* pg, const double* qg, const double* q1,
+                         const double* x, double* xn, double* phi) noexcept;
+inline void blend(long len, const double* s, const double* u, double g, double* out) noexcept {
+  if (avx512()) blendAvx512(len, s, u, g, out);
+  else blendGeneric(len, s, u, g, out);
+}
+inline void blendMean(long len, const double* s, const double* a, const double* b, double g, double* out,
+                      double* copy) noexcept {
+  if (avx512()) blendMeanAvx512(len, s, a, b, g, out, copy);
+  else blendMeanGeneric(len, s, a, b, g, out, copy);
+}
+inline void driveAndBlend(long len, double ad, double g, bool restate, double c, const double* p1, const double* p2,
+                          const double* q2, const double* pg, const double* qg, const double* q1, const double* x,
+                          double* xn, double* phi) noexcept {
+  if (avx512()) driveAndBlendAvx512(len, ad, g, restate, c, p1, p2, q2, pg, qg, q1, x, xn, phi);
+  else driveAndBlendGeneric(len, ad, g, restate, c, p1, p2, q2, pg, qg, q1, x, xn, phi);
 }
 
 /// y = A x for a symmetric A stored in its lower triangle (N × N column-major, leading dimension lda; the strict

@@ -1,6 +1,8 @@
-// AVX-512F kernel (kernels.hpp): the excitation memory's rank update, 8 doubles per vector. Compiled with
-// -mavx512f -mfma (CMakeLists.txt), chosen at load time where the CPU has AVX-512F; no Eigen here, as in
-// kernels_avx2.cpp. Each element is the same fused chain as in syrkLowerAvx2, so the two give the same bits.
+// AVX-512F kernels (kernels.hpp): the excitation memory's rank update and the learning filters' element-wise
+// passes, 8 doubles per vector. Compiled with -mavx512f -mfma -ffp-contract=off (CMakeLists.txt), chosen at load
+// time where the CPU has AVX-512F; no Eigen here, as in kernels_avx2.cpp. Each element of the rank update is the
+// same fused chain as in syrkLowerAvx2 (explicit fused multiply-adds), and the filters' passes are the generic
+// loops' multiplies and adds, unfused, so each gives the same bits as its other variant.
 #include <immintrin.h>
 
 #include "kernels.hpp"
@@ -102,6 +104,59 @@ void syrkLowerAvx512(int N, int n, double alpha, const double* Phi, int ldp, dou
       group<8, 1>(N, n, j, i0, PT, ldt, s, C, ldc);
     }
     j += cw;
+  }
+}
+
+// The filters' passes: full vectors, then the tail under a mask (its other lanes are loaded as zeros, and not
+// stored). Element by element the operations of the generic loops in kernels.cpp.
+namespace {
+inline __mmask8 tail8(long k, long len) noexcept {
+  return len - k >= 8 ? __mmask8(0xFF) : static_cast<__mmask8>((1u << (len - k)) - 1u);
+}
+}  // namespace
+
+void blendAvx512(long len, const double* s, const double* u, double g, double* out) noexcept {
+  const __m512d vg = _mm512_set1_pd(g);
+  for (long k = 0; k < len; k += 8) {
+    const __mmask8 m = tail8(k, len);
+    const __m512d sv = _mm512_maskz_loadu_pd(m, s + k);
+    const __m512d d = _mm512_sub_pd(_mm512_maskz_loadu_pd(m, u + k), sv);
+    _mm512_mask_storeu_pd(out + k, m, _mm512_add_pd(sv, _mm512_mul_pd(vg, d)));
+  }
+}
+
+void blendMeanAvx512(long len, const double* s, const double* a, const double* b, double g, double* out,
+                     double* copy) noexcept {
+  const __m512d vg = _mm512_set1_pd(g), half = _mm512_set1_pd(0.5);
+  for (long k = 0; k < len; k += 8) {
+    const __mmask8 m = tail8(k, len);
+    const __m512d sv = _mm512_maskz_loadu_pd(m, s + k);
+    const __m512d mean = _mm512_mul_pd(half, _mm512_add_pd(_mm512_maskz_loadu_pd(m, a + k),
+                                                           _mm512_maskz_loadu_pd(m, b + k)));
+    const __m512d v = _mm512_add_pd(sv, _mm512_mul_pd(vg, _mm512_sub_pd(mean, sv)));
+    _mm512_mask_storeu_pd(out + k, m, v);
+    _mm512_mask_storeu_pd(copy + k, m, v);
+  }
+}
+
+void driveAndBlendAvx512(long len, double ad, double g, bool restate, double c, const double* p1,
+                         const double* p2, const double* q2, const double* pg, const double* qg, const double* q1,
+                         const double* x, double* xn, double* phi) noexcept {
+  const __m512d vad = _mm512_set1_pd(ad), vnad = _mm512_set1_pd(-ad), vg = _mm512_set1_pd(g),
+                vc = _mm512_set1_pd(c), half = _mm512_set1_pd(0.5);
+  for (long k = 0; k < len; k += 8) {
+    const __mmask8 m = tail8(k, len);
+    const __m512d a1 = _mm512_maskz_loadu_pd(m, p1 + k);
+    const __m512d t2 = _mm512_mul_pd(half, _mm512_add_pd(_mm512_maskz_loadu_pd(m, p2 + k),
+                                                         _mm512_maskz_loadu_pd(m, q2 + k)));
+    const __m512d tg = _mm512_mul_pd(half, _mm512_add_pd(_mm512_maskz_loadu_pd(m, pg + k),
+                                                         _mm512_maskz_loadu_pd(m, qg + k)));
+    const __m512d d = _mm512_add_pd(_mm512_sub_pd(_mm512_mul_pd(vnad, a1), t2), tg);
+    const __m512d xv = _mm512_maskz_loadu_pd(m, x + k);
+    __m512d v = _mm512_add_pd(xv, _mm512_mul_pd(vg, _mm512_sub_pd(d, xv)));
+    if (restate) v = _mm512_add_pd(v, _mm512_mul_pd(vc, a1));
+    _mm512_mask_storeu_pd(xn + k, m, v);
+    _mm512_mask_storeu_pd(phi + k, m, _mm512_add_pd(_mm512_mul_pd(vad, _mm512_maskz_loadu_pd(m, q1 + k)), v));
   }
 }
 
