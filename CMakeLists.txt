@@ -88,14 +88,16 @@ endif()
 # load time when the CPU has it; the rest of the build stays baseline x86-64.
 option(RCLRC_SIMD_DISPATCH "AVX2 + FMA variants of the hot learning kernels, chosen at run time" ON)
 set(_rclrc_avx2_src ${CMAKE_CURRENT_SOURCE_DIR}/src/learning/kernels_avx2.cpp)
+set(_rclrc_avx2_exact_src ${CMAKE_CURRENT_SOURCE_DIR}/src/learning/kernels_avx2_exact.cpp)  # filter passes, no FMA
 set(_rclrc_avx512_src ${CMAKE_CURRENT_SOURCE_DIR}/src/learning/kernels_avx512.cpp)  # rank update, filter passes
 if(RCLRC_SIMD_DISPATCH AND CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")
   set_source_files_properties(${_rclrc_avx2_src} PROPERTIES COMPILE_OPTIONS "-mavx2;-mfma")
+  set_source_files_properties(${_rclrc_avx2_exact_src} PROPERTIES COMPILE_OPTIONS "-mavx2;-ffp-contract=off")
   # -ffp-contract=off: the filters' passes must not fuse a multiply and an add (their generic loops do not).
   set_source_files_properties(${_rclrc_avx512_src} PROPERTIES COMPILE_OPTIONS "-mavx512f;-mavx2;-mfma;-ffp-contract=off")
   set(_rclrc_avx2 ON)
 else()
-  list(REMOVE_ITEM RCLRC_SOURCES ${_rclrc_avx2_src} ${_rclrc_avx512_src})
+  list(REMOVE_ITEM RCLRC_SOURCES ${_rclrc_avx2_src} ${_rclrc_avx2_exact_src} ${_rclrc_avx512_src})
   set(_rclrc_avx2 OFF)
 endif()
 # The regressors zero a few rows below each joint per column: GCC turns those short loops into memset calls

@@ -194,7 +194,7 @@ TEST(Kernels, CompensatedShiftVariantsAgreeBitForBit) {
 }
 
 TEST(Kernels, FilterPassesVariantsAgreeBitForBit) {
-  // The learning filters' element-wise passes: generic and AVX-512 give the same bits (both unfused), nothing is
+  // The learning filters' element-wise passes: generic, AVX2 and AVX-512 give the same bits (all unfused), nothing is
   // written past len, and both equal the Eigen expressions they replaced in filtered_regressor.cpp — bit for bit
   // where this file is compiled without FMA (the portable build), to a rounding where the compiler may fuse.
   std::mt19937 rng(11);
@@ -202,6 +202,7 @@ TEST(Kernels, FilterPassesVariantsAgreeBitForBit) {
   for (int len = 0; len <= 17; ++len) lens.push_back(len);
   for (int len : {147, 301, 448}) lens.push_back(len);
   constexpr double kSentinel = 12345.0;
+  int variants = 0;
   auto sameOrClose = [](const VectorX& a, const VectorX& b, double scale) {
 #if defined(__FMA__)
     return a.size() == b.size() && (a.size() == 0 || (a - b).cwiseAbs().maxCoeff() <= 4e-16 * scale);
@@ -216,16 +217,22 @@ TEST(Kernels, FilterPassesVariantsAgreeBitForBit) {
       auto col = [&](int j) { return VectorX(r.col(j)); };
       const VectorX p1 = col(0), p2 = col(1), q2 = col(2), pg = col(3), qg = col(4), q1 = col(5), x = col(6);
       const double ad = 4.98752, g = 0.00995, c = restate ? -0.0123 : 0.0;
-      // blend, blendMean and driveAndBlend, generic then (if here) AVX-512, into buffers with sentinels past len.
-      std::vector<VectorX> out(2 * 5, VectorX::Constant(len + 8, kSentinel));
-      for (int v = 0; v < 2; ++v) {
-        if (v == 1 && !kernels::avx512()) break;
+      // blend, blendMean and driveAndBlend: generic, AVX2 and AVX-512 (those the CPU has), into buffers with
+      // sentinels past len.
+      std::vector<VectorX> out(3 * 5, VectorX::Constant(len + 8, kSentinel));
+      for (int v = 0; v < 3; ++v) {
+        if ((v == 1 && !kernels::avx2()) || (v == 2 && !kernels::avx512())) continue;
         VectorX* o = &out[5 * v];
         if (v == 0) {
           kernels::blendGeneric(len, x.data(), p1.data(), g, o[0].data());
           kernels::blendMeanGeneric(len, x.data(), p2.data(), q2.data(), g, o[1].data(), o[2].data());
           kernels::driveAndBlendGeneric(len, ad, g, restate, c, p1.data(), p2.data(), q2.data(), pg.data(),
                                         qg.data(), q1.data(), x.data(), o[3].data(), o[4].data());
+        } else if (v == 1) {
+          kernels::blendAvx2(len, x.data(), p1.data(), g, o[0].data());
+          kernels::blendMeanAvx2(len, x.data(), p2.data(), q2.data(), g, o[1].data(), o[2].data());
+          kernels::driveAndBlendAvx2(len, ad, g, restate, c, p1.data(), p2.data(), q2.data(), pg.data(),
+                                     qg.data(), q1.data(), x.data(), o[3].data(), o[4].data());
         } else {
           kernels::blendAvx512(len, x.data(), p1.data(), g, o[0].data());
           kernels::blendMeanAvx512(len, x.data(), p2.data(), q2.data(), g, o[1].data(), o[2].data());
@@ -234,9 +241,11 @@ TEST(Kernels, FilterPassesVariantsAgreeBitForBit) {
         }
         for (int i = 0; i < 5; ++i)
           for (int k = len; k < len + 8; ++k) ASSERT_EQ(o[i][k], kSentinel) << len << " output " << i;
+        if (v > 0) {
+          for (int i = 0; i < 5; ++i) ASSERT_TRUE(o[i] == out[i]) << "variant " << v << ", " << len << " output " << i;
+        }
+        ++variants;
       }
-      if (kernels::avx512())
-        for (int i = 0; i < 5; ++i) ASSERT_TRUE(out[i] == out[5 + i]) << len << " output " << i;
       // The Eigen expressions of filtered_regressor.cpp before these kernels.
       const auto h = Eigen::seqN(0, len);
       const VectorX b0 = x(h) + g * (p1(h) - x(h));
@@ -251,7 +260,8 @@ TEST(Kernels, FilterPassesVariantsAgreeBitForBit) {
       EXPECT_TRUE(sameOrClose(out[3].head(len), v, scale * ad)) << len;
       EXPECT_TRUE(sameOrClose(out[4].head(len), phi, scale * ad)) << len;
     }
-  if (!kernels::avx512()) std::printf("no AVX-512F variant here (%s): only the generic passes checked\n", kernels::variant());
+  EXPECT_EQ(variants, static_cast<int>(2 * lens.size()) * (1 + kernels::avx2() + kernels::avx512()));
+  if (!kernels::avx512()) std::printf("no AVX-512F variant here (%s): not all variants checked\n", kernels::variant());
 }
 
 TEST(Kernels, SymvLowerMatchesEigen) {

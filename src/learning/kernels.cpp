@@ -93,6 +93,10 @@ void lowerInverseSolveAvx2(int, const double*, int, double*) noexcept {}
 void cholPanelUpdateAvx2(int, int, int, double*, int) noexcept {}
 void cholPanelSolveAvx2(int, int, int, double*, int) noexcept {}
 void compensatedShiftAvx2(int, double*, double*, double*, double*, double*, bool) noexcept {}
+void blendAvx2(long, const double*, const double*, double, double*) noexcept {}
+void blendMeanAvx2(long, const double*, const double*, const double*, double, double*, double*) noexcept {}
+void driveAndBlendAvx2(long, double, double, bool, double, const double*, const double*, const double*,
+                       const double*, const double*, const double*, const double*, double*, double*) noexcept {}
 void symvLowerAvx2(int, const double*, int, const double*, double*) noexcept {}
 #endif
 #if !defined(RCLRC_AVX512_KERNELS)

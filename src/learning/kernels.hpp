@@ -86,33 +86,42 @@ inline void compensatedShift(int m, double* s, double* e, double* se, double* sl
 ///   driveAndBlend: d = (−ad p1[k] − ½(p2[k] + q2[k])) + ½(pg[k] + qg[k]), v = x[k] + g (d − x[k]) (+ c p1[k] if
 ///                  restate), xn[k] = v, phi[k] = ad q1[k] + v (the acceleration-free filter's n × m part).
 /// Multiplies, adds and subtracts in the order written, none fused (kernels.cpp and kernels_avx512.cpp are built
-/// with -ffp-contract=off), so both variants give the same bits, those of the Eigen expressions they replaced in
-/// the portable build. The output arrays must not overlap the inputs.
+/// with -ffp-contract=off, kernels_avx2_exact.cpp without FMA), so the three variants give the same bits, those
+/// of the Eigen expressions they replaced in the portable build. The output arrays must not overlap the inputs.
 void blendGeneric(long len, const double* s, const double* u, double g, double* out) noexcept;
+void blendAvx2(long len, const double* s, const double* u, double g, double* out) noexcept;
 void blendAvx512(long len, const double* s, const double* u, double g, double* out) noexcept;
 void blendMeanGeneric(long len, const double* s, const double* a, const double* b, double g, double* out,
                       double* copy) noexcept;
+void blendMeanAvx2(long len, const double* s, const double* a, const double* b, double g, double* out,
+                   double* copy) noexcept;
 void blendMeanAvx512(long len, const double* s, const double* a, const double* b, double g, double* out,
                      double* copy) noexcept;
 void driveAndBlendGeneric(long len, double ad, double g, bool restate, double c, const double* p1,
                           const double* p2, const double* q2, const double* pg, const double* qg, const double* q1,
                           const double* x, double* xn, double* phi) noexcept;
+void driveAndBlendAvx2(long len, double ad, double g, bool restate, double c, const double* p1, const double* p2,
+                       const double* q2, const double* pg, const double* qg, const double* q1, const double* x,
+                       double* xn, double* phi) noexcept;
 void driveAndBlendAvx512(long len, double ad, double g, bool restate, double c, const double* p1,
                          const double* p2, const double* q2, const double* pg, const double* qg, const double* q1,
                          const double* x, double* xn, double* phi) noexcept;
 inline void blend(long len, const double* s, const double* u, double g, double* out) noexcept {
   if (avx512()) blendAvx512(len, s, u, g, out);
+  else if (avx2()) blendAvx2(len, s, u, g, out);
   else blendGeneric(len, s, u, g, out);
 }
 inline void blendMean(long len, const double* s, const double* a, const double* b, double g, double* out,
                       double* copy) noexcept {
   if (avx512()) blendMeanAvx512(len, s, a, b, g, out, copy);
+  else if (avx2()) blendMeanAvx2(len, s, a, b, g, out, copy);
   else blendMeanGeneric(len, s, a, b, g, out, copy);
 }
 inline void driveAndBlend(long len, double ad, double g, bool restate, double c, const double* p1, const double* p2,
                           const double* q2, const double* pg, const double* qg, const double* q1, const double* x,
                           double* xn, double* phi) noexcept {
   if (avx512()) driveAndBlendAvx512(len, ad, g, restate, c, p1, p2, q2, pg, qg, q1, x, xn, phi);
+  else if (avx2()) driveAndBlendAvx2(len, ad, g, restate, c, p1, p2, q2, pg, qg, q1, x, xn, phi);
   else driveAndBlendGeneric(len, ad, g, restate, c, p1, p2, q2, pg, qg, q1, x, xn, phi);
 }
 

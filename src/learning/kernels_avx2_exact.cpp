@@ -1,0 +1,58 @@
+// AVX2 variants of the learning filters' element-wise passes (kernels.hpp), 4 doubles per vector, for CPUs with
+// AVX2 but not AVX-512F. Compiled with -mavx2 alone, without -mfma (CMakeLists.txt), so that no multiply and add
+// can be fused: element by element the operations of the generic loops in kernels.cpp, hence their bits. The
+// tail (len mod 4 elements) is the generic loop itself.
+#include <immintrin.h>
+
+#include "kernels.hpp"
+
+namespace rclrc::kernels {
+
+void blendAvx2(long len, const double* s, const double* u, double g, double* out) noexcept {
+  const __m256d vg = _mm256_set1_pd(g);
+  long k = 0;
+  for (; k + 4 <= len; k += 4) {
+    const __m256d sv = _mm256_loadu_pd(s + k);
+    const __m256d d = _mm256_sub_pd(_mm256_loadu_pd(u + k), sv);
+    _mm256_storeu_pd(out + k, _mm256_add_pd(sv, _mm256_mul_pd(vg, d)));
+  }
+  if (k < len) blendGeneric(len - k, s + k, u + k, g, out + k);
+}
+
+void blendMeanAvx2(long len, const double* s, const double* a, const double* b, double g, double* out,
+                   double* copy) noexcept {
+  const __m256d vg = _mm256_set1_pd(g), half = _mm256_set1_pd(0.5);
+  long k = 0;
+  for (; k + 4 <= len; k += 4) {
+    const __m256d sv = _mm256_loadu_pd(s + k);
+    const __m256d mean = _mm256_mul_pd(half, _mm256_add_pd(_mm256_loadu_pd(a + k), _mm256_loadu_pd(b + k)));
+    const __m256d v = _mm256_add_pd(sv, _mm256_mul_pd(vg, _mm256_sub_pd(mean, sv)));
+    _mm256_storeu_pd(out + k, v);
+    _mm256_storeu_pd(copy + k, v);
+  }
+  if (k < len) blendMeanGeneric(len - k, s + k, a + k, b + k, g, out + k, copy + k);
+}
+
+void driveAndBlendAvx2(long len, double ad, double g, bool restate, double c, const double* p1, const double* p2,
+                       const double* q2, const double* pg, const double* qg, const double* q1, const double* x,
+                       double* xn, double* phi) noexcept {
+  const __m256d vad = _mm256_set1_pd(ad), vnad = _mm256_set1_pd(-ad), vg = _mm256_set1_pd(g),
+                vc = _mm256_set1_pd(c), half = _mm256_set1_pd(0.5);
+  long k = 0;
+  for (; k + 4 <= len; k += 4) {
+    const __m256d a1 = _mm256_loadu_pd(p1 + k);
+    const __m256d t2 = _mm256_mul_pd(half, _mm256_add_pd(_mm256_loadu_pd(p2 + k), _mm256_loadu_pd(q2 + k)));
+    const __m256d tg = _mm256_mul_pd(half, _mm256_add_pd(_mm256_loadu_pd(pg + k), _mm256_loadu_pd(qg + k)));
+    const __m256d d = _mm256_add_pd(_mm256_sub_pd(_mm256_mul_pd(vnad, a1), t2), tg);
+    const __m256d xv = _mm256_loadu_pd(x + k);
+    __m256d v = _mm256_add_pd(xv, _mm256_mul_pd(vg, _mm256_sub_pd(d, xv)));
+    if (restate) v = _mm256_add_pd(v, _mm256_mul_pd(vc, a1));
+    _mm256_storeu_pd(xn + k, v);
+    _mm256_storeu_pd(phi + k, _mm256_add_pd(_mm256_mul_pd(vad, _mm256_loadu_pd(q1 + k)), v));
+  }
+  if (k < len)
+    driveAndBlendGeneric(len - k, ad, g, restate, c, p1 + k, p2 + k, q2 + k, pg + k, qg + k, q1 + k, x + k, xn + k,
+                         phi + k);
+}
+
+}  // namespace rclrc::kernels
