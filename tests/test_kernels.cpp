@@ -6,6 +6,7 @@
 
 #include <Eigen/Cholesky>
 #include <cstdio>
+#include <limits>
 #include <random>
 #include <vector>
 
@@ -262,6 +263,41 @@ TEST(Kernels, FilterPassesVariantsAgreeBitForBit) {
     }
   EXPECT_EQ(variants, static_cast<int>(2 * lens.size()) * (1 + kernels::avx2() + kernels::avx512()));
   if (!kernels::avx512()) std::printf("no AVX-512F variant here (%s): not all variants checked\n", kernels::variant());
+}
+
+TEST(Kernels, CountBeyondVariantsAgree) {
+  // The step's checks: entries beyond a bound, ±Inf and NaN counted alike by every variant, wherever they sit
+  // (the full vectors and the tails), and nothing else counted (±bound itself, −0, the largest finite double).
+  std::mt19937 rng(13);
+  const double inf = std::numeric_limits<double>::infinity(), nan = std::numeric_limits<double>::quiet_NaN();
+  const double big = std::numeric_limits<double>::max();
+  int checked = 0, counted = 0;
+  for (int len : {0, 1, 2, 3, 4, 5, 7, 8, 9, 15, 16, 17, 64, 448})
+    for (int trial = 0; trial < 20; ++trial) {
+      VectorX x = randomMatrix(len, 1, rng);
+      std::uniform_int_distribution<int> pos(0, len > 0 ? len - 1 : 0), kind(0, 7);
+      const int marks = len == 0 ? 0 : trial % 4;
+      for (int i = 0; i < marks; ++i) {
+        const double special[] = {inf, -inf, nan, 3.5, -3.5, 3.0, -0.0, big};  // bound 3: the first five are beyond
+        x[pos(rng)] = special[kind(rng)];
+      }
+      for (const double bound : {3.0, big}) {
+        long ref = 0;
+        for (int k = 0; k < len; ++k) ref += !(std::abs(x[k]) <= bound);
+        EXPECT_EQ(kernels::countBeyondGeneric(len, x.data(), bound), ref) << len;
+        if (kernels::avx2()) {
+          EXPECT_EQ(kernels::countBeyondAvx2(len, x.data(), bound), ref) << len;
+        }
+        if (kernels::avx512()) {
+          EXPECT_EQ(kernels::countBeyondAvx512(len, x.data(), bound), ref) << len;
+        }
+        counted += ref > 0;
+        EXPECT_EQ(kernels::countBeyond(len, x.data(), bound), ref) << len;
+        ++checked;
+      }
+    }
+  EXPECT_EQ(checked, 14 * 20 * 2);
+  EXPECT_GT(counted, 150);  // most marked vectors have entries beyond the bound
 }
 
 TEST(Kernels, SymvLowerMatchesEigen) {

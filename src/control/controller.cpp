@@ -1,5 +1,6 @@
 #include "rclrc/control/controller.hpp"
 
+#include <limits>
 #include <stdexcept>
 #include <string>
 
@@ -71,24 +72,17 @@ bool withinBound(const VecIn& qd, const VectorX& bound) noexcept {
   return true;
 }
 
-// Whether ok(x[i]) holds for every entry, as a count of failures, so that the loop vectorizes (Eigen's allFinite
-// and .all() over a comparison are scalar loops with an early exit: 4–5 % of a step).
-template <class Ok>
-long failures(const double* x, Eigen::Index size, Ok ok) noexcept {
-  long bad = 0;
-  for (Eigen::Index i = 0; i < size; ++i) bad += !ok(x[i]);
-  return bad;
-}
-
-// x.allFinite(): NaN and ±Inf give x − x = NaN.
+// x.allFinite() and the sample's bound by the dispatched count (kernels.hpp: Eigen's allFinite and .all() over a
+// comparison are scalar loops with an early exit, and GCC does not vectorize a count of comparisons at SSE2).
 bool finite(const VectorX& x) noexcept {
-  return failures(x.data(), x.size(), [](double v) { return v - v == 0.0; }) == 0;
+  return kernels::countBeyond(x.size(), x.data(), std::numeric_limits<double>::max()) == 0;
 }
 
 // Finite and at most kMaxFilteredMagnitude (a NaN fails the comparison).
 bool boundedSample(const MatrixX& phi, const VectorX& tau) noexcept {
-  const auto ok = [](double v) { return std::abs(v) <= kMaxFilteredMagnitude; };
-  return failures(phi.data(), phi.size(), ok) + failures(tau.data(), tau.size(), ok) == 0;
+  return kernels::countBeyond(phi.size(), phi.data(), kMaxFilteredMagnitude) +
+             kernels::countBeyond(tau.size(), tau.data(), kMaxFilteredMagnitude) ==
+         0;
 }
 
 // The config, validated before any member allocates (dt: 1e-7 gave a bare std::bad_alloc from the memory).

@@ -1,5 +1,6 @@
 #include "kernels.hpp"
 
+#include <cmath>
 #include <cstdlib>
 #include <cstring>
 
@@ -84,6 +85,12 @@ void driveAndBlendGeneric(long len, double ad, double g, bool restate, double c,
   }
 }
 
+long countBeyondGeneric(long len, const double* x, double bound) noexcept {
+  long bad = 0;
+  for (long k = 0; k < len; ++k) bad += !(std::fabs(x[k]) <= bound);
+  return bad;
+}
+
 #if !defined(RCLRC_AVX2_KERNELS)
 // Never called: avx2() is false.
 void syrkLowerAvx2(int, int, double, const double*, int, double*, int) noexcept {}
@@ -94,6 +101,7 @@ void cholPanelUpdateAvx2(int, int, int, double*, int) noexcept {}
 void cholPanelSolveAvx2(int, int, int, double*, int) noexcept {}
 void compensatedShiftAvx2(int, double*, double*, double*, double*, double*, bool) noexcept {}
 void blendAvx2(long, const double*, const double*, double, double*) noexcept {}
+long countBeyondAvx2(long, const double*, double) noexcept { return 0; }
 void blendMeanAvx2(long, const double*, const double*, const double*, double, double*, double*) noexcept {}
 void driveAndBlendAvx2(long, double, double, bool, double, const double*, const double*, const double*,
                        const double*, const double*, const double*, const double*, double*, double*) noexcept {}
@@ -103,6 +111,7 @@ void symvLowerAvx2(int, const double*, int, const double*, double*) noexcept {}
 // Never called: avx512() is false.
 void syrkLowerAvx512(int, int, double, const double*, int, double*, int) noexcept {}
 void blendAvx512(long, const double*, const double*, double, double*) noexcept {}
+long countBeyondAvx512(long, const double*, double) noexcept { return 0; }
 void blendMeanAvx512(long, const double*, const double*, const double*, double, double*, double*) noexcept {}
 void driveAndBlendAvx512(long, double, double, bool, double, const double*, const double*, const double*,
                          const double*, const double*, const double*, const double*, double*, double*) noexcept {}

@@ -125,6 +125,19 @@ inline void driveAndBlend(long len, double ad, double g, bool restate, double c,
   else driveAndBlendGeneric(len, ad, g, restate, c, p1, p2, q2, pg, qg, q1, x, xn, phi);
 }
 
+/// The number of k < len with !(|x[k]| ≤ bound): entries beyond the bound, ±Inf beyond any finite bound, and
+/// every NaN (the comparison fails). With bound = DBL_MAX it counts the non-finite entries. A predicate, no
+/// arithmetic: the variants agree exactly. The control step's sample and result checks (448 + 3 × 64 entries
+/// a step for the Panda; the generic loop is scalar, GCC does not vectorize a count of double comparisons at SSE2).
+long countBeyondGeneric(long len, const double* x, double bound) noexcept;
+long countBeyondAvx2(long len, const double* x, double bound) noexcept;
+long countBeyondAvx512(long len, const double* x, double bound) noexcept;
+inline long countBeyond(long len, const double* x, double bound) noexcept {
+  if (avx512()) return countBeyondAvx512(len, x, bound);
+  if (avx2()) return countBeyondAvx2(len, x, bound);
+  return countBeyondGeneric(len, x, bound);
+}
+
 /// y = A x for a symmetric A stored in its lower triangle (N × N column-major, leading dimension lda; the strict
 /// upper triangle is not read), in a fixed order of operations. Only call when avx2() is true.
 void symvLowerAvx2(int N, const double* A, int lda, const double* x, double* y) noexcept;

@@ -1,5 +1,5 @@
-// AVX2 variants of the learning filters' element-wise passes (kernels.hpp), 4 doubles per vector, for CPUs with
-// AVX2 but not AVX-512F. Compiled with -mavx2 alone, without -mfma (CMakeLists.txt), so that no multiply and add
+// AVX2 variants of the learning filters' element-wise passes and of the step's bound check (kernels.hpp), 4 doubles
+// per vector, for CPUs with AVX2 but not AVX-512F. Compiled with -mavx2 alone, without -mfma (CMakeLists.txt), so that no multiply and add
 // can be fused: element by element the operations of the generic loops in kernels.cpp, hence their bits. The
 // tail (len mod 4 elements) is the generic loop itself.
 #include <immintrin.h>
@@ -53,6 +53,16 @@ void driveAndBlendAvx2(long len, double ad, double g, bool restate, double c, co
   if (k < len)
     driveAndBlendGeneric(len - k, ad, g, restate, c, p1 + k, p2 + k, q2 + k, pg + k, qg + k, q1 + k, x + k, xn + k,
                          phi + k);
+}
+
+long countBeyondAvx2(long len, const double* x, double bound) noexcept {
+  const __m256d vb = _mm256_set1_pd(bound), sign = _mm256_set1_pd(-0.0);
+  long bad = 0, k = 0;
+  for (; k + 4 <= len; k += 4) {  // ordered ≤: a NaN compares false, as in the generic loop
+    const __m256d a = _mm256_andnot_pd(sign, _mm256_loadu_pd(x + k));
+    bad += 4 - __builtin_popcount(static_cast<unsigned>(_mm256_movemask_pd(_mm256_cmp_pd(a, vb, _CMP_LE_OQ))));
+  }
+  return k < len ? bad + countBeyondGeneric(len - k, x + k, bound) : bad;
 }
 
 }  // namespace rclrc::kernels

@@ -160,4 +160,16 @@ void driveAndBlendAvx512(long len, double ad, double g, bool restate, double c, 
   }
 }
 
+long countBeyondAvx512(long len, const double* x, double bound) noexcept {
+  const __m512d vb = _mm512_set1_pd(bound);
+  long bad = 0;
+  for (long k = 0; k < len; k += 8) {  // ordered ≤: a NaN compares false, as in the generic loop
+    const __mmask8 m = tail8(k, len);
+    const __m512d a = _mm512_abs_pd(_mm512_maskz_loadu_pd(m, x + k));
+    const unsigned ok = _mm512_mask_cmp_pd_mask(m, a, vb, _CMP_LE_OQ);
+    bad += __builtin_popcount(static_cast<unsigned>(m)) - __builtin_popcount(ok);
+  }
+  return bad;
+}
+
 }  // namespace rclrc::kernels
