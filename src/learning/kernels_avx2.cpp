@@ -16,7 +16,7 @@ __m256i lanes(int i, int lo, int hi) noexcept {
 
 // out[t] = Σ_{i0 ≤ i < N} c[t][i] x[i] for four columns at once, sharing every load of x: four partial sums per
 // column, added as (p0 + p1) + (p2 + p3), then the rows past the last whole vector one by one (a fixed order).
-void dots4(const double* const c[4], const double* x, int i0, int N, double out[4]) noexcept {
+[[gnu::always_inline]] inline void dots4(const double* const c[4], const double* x, int i0, int N, double out[4]) noexcept {
   __m256d a[4] = {_mm256_setzero_pd(), _mm256_setzero_pd(), _mm256_setzero_pd(), _mm256_setzero_pd()};
   int i = i0;
   for (; i + 4 <= N; i += 4) {
@@ -220,6 +220,22 @@ void lowerInverseColumnsAvx2(int N, const double* L, int ldl, const double* inv_
   }
 }
 
+namespace {
+// y(i0 … i0 + 4NV − 1) = Σ_{k < kend} Z(i0…, k) b_k: NV accumulators, a compile-time count so that they stay in
+// registers (with a run-time count GCC kept them in memory: the solve took 0.51 µs for N = 64 instead of 0.32).
+template <int NV>
+inline void lowerInverseRows(int kend, int i0, const double* Z, int ldz, const double* b, double* y) noexcept {
+  __m256d acc[NV];
+  for (int v = 0; v < NV; ++v) acc[v] = _mm256_setzero_pd();
+  for (int k = 0; k < kend; ++k) {
+    const __m256d bk = _mm256_set1_pd(b[k]);
+    const double* zk = Z + static_cast<long>(k) * ldz + i0;
+    for (int v = 0; v < NV; ++v) acc[v] = _mm256_fmadd_pd(_mm256_loadu_pd(zk + 4 * v), bk, acc[v]);
+  }
+  for (int v = 0; v < NV; ++v) _mm256_storeu_pd(y + i0 + 4 * v, acc[v]);
+}
+}  // namespace
+
 void lowerInverseSolveAvx2(int N, const double* Z, int ldz, double* b) noexcept {
   // y = Z b, the rows in chunks of 32 (8 accumulators, the columns k ≤ the chunk's last row; Z's zeros above
   // the diagonal add exact zeros), then x = Zᵀ y, four columns at a time sharing their loads of y (four partial
@@ -229,14 +245,16 @@ void lowerInverseSolveAvx2(int N, const double* Z, int ldz, double* b) noexcept 
   for (; i0 + 4 <= N; i0 += 32) {
     const int nv = (N - i0) / 4 < 8 ? (N - i0) / 4 : 8;  // whole vectors in this chunk
     const int kend = i0 + 4 * nv;
-    __m256d acc[8];
-    for (int v = 0; v < 8; ++v) acc[v] = _mm256_setzero_pd();
-    for (int k = 0; k < kend; ++k) {
-      const __m256d bk = _mm256_set1_pd(b[k]);
-      const double* zk = Z + static_cast<long>(k) * ldz + i0;
-      for (int v = 0; v < nv; ++v) acc[v] = _mm256_fmadd_pd(_mm256_loadu_pd(zk + 4 * v), bk, acc[v]);
+    switch (nv) {
+      case 8: lowerInverseRows<8>(kend, i0, Z, ldz, b, y); break;
+      case 7: lowerInverseRows<7>(kend, i0, Z, ldz, b, y); break;
+      case 6: lowerInverseRows<6>(kend, i0, Z, ldz, b, y); break;
+      case 5: lowerInverseRows<5>(kend, i0, Z, ldz, b, y); break;
+      case 4: lowerInverseRows<4>(kend, i0, Z, ldz, b, y); break;
+      case 3: lowerInverseRows<3>(kend, i0, Z, ldz, b, y); break;
+      case 2: lowerInverseRows<2>(kend, i0, Z, ldz, b, y); break;
+      default: lowerInverseRows<1>(kend, i0, Z, ldz, b, y); break;
     }
-    for (int v = 0; v < nv; ++v) _mm256_storeu_pd(y + i0 + 4 * v, acc[v]);
     if (nv < 8) {
       i0 = kend;
       break;
