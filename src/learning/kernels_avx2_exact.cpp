@@ -56,13 +56,14 @@ void driveAndBlendAvx2(long len, double ad, double g, bool restate, double c, co
 }
 
 long countBeyondAvx2(long len, const double* x, double bound) noexcept {
+  // Whether any lane fails, in one mask (the check passes nearly always); only then the count, by the generic loop.
   const __m256d vb = _mm256_set1_pd(bound), sign = _mm256_set1_pd(-0.0);
-  long bad = 0, k = 0;
-  for (; k + 4 <= len; k += 4) {  // ordered ≤: a NaN compares false, as in the generic loop
-    const __m256d a = _mm256_andnot_pd(sign, _mm256_loadu_pd(x + k));
-    bad += 4 - __builtin_popcount(static_cast<unsigned>(_mm256_movemask_pd(_mm256_cmp_pd(a, vb, _CMP_LE_OQ))));
-  }
-  return k < len ? bad + countBeyondGeneric(len - k, x + k, bound) : bad;
+  __m256d ok = _mm256_castsi256_pd(_mm256_set1_epi64x(-1));
+  long k = 0;
+  for (; k + 4 <= len; k += 4)  // ordered ≤: a NaN compares false, as in the generic loop
+    ok = _mm256_and_pd(ok, _mm256_cmp_pd(_mm256_andnot_pd(sign, _mm256_loadu_pd(x + k)), vb, _CMP_LE_OQ));
+  const bool fail = _mm256_movemask_pd(ok) != 0xF || (k < len && countBeyondGeneric(len - k, x + k, bound) != 0);
+  return fail ? countBeyondGeneric(len, x, bound) : 0;
 }
 
 }  // namespace rclrc::kernels

@@ -161,15 +161,18 @@ void driveAndBlendAvx512(long len, double ad, double g, bool restate, double c, 
 }
 
 long countBeyondAvx512(long len, const double* x, double bound) noexcept {
+  // Whether any lane fails, in one mask (the check passes nearly always); only then the count, by the generic loop.
   const __m512d vb = _mm512_set1_pd(bound);
-  long bad = 0;
-  for (long k = 0; k < len; k += 8) {  // ordered ≤: a NaN compares false, as in the generic loop
+  unsigned fail = 0;
+  long k = 0;
+  for (; k + 8 <= len; k += 8)  // ordered ≤: a NaN compares false, as in the generic loop
+    fail |= 0xFFu & ~static_cast<unsigned>(_mm512_cmp_pd_mask(_mm512_abs_pd(_mm512_loadu_pd(x + k)), vb, _CMP_LE_OQ));
+  if (k < len) {
     const __mmask8 m = tail8(k, len);
     const __m512d a = _mm512_abs_pd(_mm512_maskz_loadu_pd(m, x + k));
-    const unsigned ok = _mm512_mask_cmp_pd_mask(m, a, vb, _CMP_LE_OQ);
-    bad += __builtin_popcount(static_cast<unsigned>(m)) - __builtin_popcount(ok);
+    fail |= static_cast<unsigned>(m) & ~static_cast<unsigned>(_mm512_mask_cmp_pd_mask(m, a, vb, _CMP_LE_OQ));
   }
-  return bad;
+  return fail == 0 ? 0 : countBeyondGeneric(len, x, bound);
 }
 
 }  // namespace rclrc::kernels
