@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "../src/learning/kernels.hpp"
+#include "../src/learning/rank_update.hpp"
 #include "rclrc/spatial/spatial.hpp"
 
 namespace rclrc {
@@ -298,6 +299,53 @@ TEST(Kernels, CountBeyondVariantsAgree) {
     }
   EXPECT_EQ(checked, 14 * 20 * 2);
   EXPECT_GT(counted, 150);  // most marked vectors have entries beyond the bound
+}
+
+TEST(Kernels, GemvColMajorEqualsEigen) {
+  // y += A x and y = A x in Eigen's order: every variant gives the same bits, and those of Eigen's product in the
+  // portable build (to a rounding where the compiler may fuse); rows with every tail, column counts on both sides
+  // of Eigen's blocking at 128, a leading dimension larger than the rows; nothing past the rows is written.
+  std::mt19937 rng(17);
+  int cases = 0;
+  for (int rows : {2, 3, 4, 5, 7, 8, 9, 12, 16, 17})  // one row: Eigen's dot product, left to Eigen (gemv)
+    for (int cols : {1, 7, 64, 127, 128, 130, 200})
+      for (const bool accumulate : {false, true}) {
+        const MatrixX big = randomMatrix(rows + 3, cols, rng);
+        const VectorX x = randomMatrix(cols, 1, rng), y0 = randomMatrix(rows + 4, 1, rng);
+        VectorX ref = y0.head(rows);
+        if (accumulate) ref.noalias() += big.topRows(rows) * x;
+        else ref.noalias() = big.topRows(rows) * x;
+        VectorX out[3] = {y0, y0, y0};
+        kernels::gemvColMajorGeneric(rows, cols, big.data(), rows + 3, x.data(), out[0].data(), accumulate);
+        if (kernels::avx2()) kernels::gemvColMajorAvx2(rows, cols, big.data(), rows + 3, x.data(), out[1].data(), accumulate);
+        if (kernels::avx512()) kernels::gemvColMajorAvx512(rows, cols, big.data(), rows + 3, x.data(), out[2].data(), accumulate);
+        for (int v = 0; v < 3; ++v) {
+          if ((v == 1 && !kernels::avx2()) || (v == 2 && !kernels::avx512())) continue;
+          ASSERT_TRUE(out[v].tail(4) == y0.tail(4)) << rows << "x" << cols << " variant " << v;
+          ASSERT_TRUE(out[v] == out[0]) << rows << "x" << cols << " variant " << v;
+        }
+#if defined(__FMA__)
+        EXPECT_LE((out[0].head(rows) - ref).cwiseAbs().maxCoeff(), 1e-15 * cols * 8) << rows << "x" << cols;
+#else
+        EXPECT_TRUE(out[0].head(rows) == ref) << rows << "x" << cols << (accumulate ? " +=" : " =");
+#endif
+        ++cases;
+      }
+  EXPECT_EQ(cases, 10 * 7 * 2);
+  // The callers' dispatch (rank_update.hpp), one row included, on a matrix and on a block of rows.
+  for (int rows : {1, 2, 7})
+    for (int cols : {1, 64, 200}) {
+      const MatrixX A = randomMatrix(rows, cols, rng);
+      const VectorX x = randomMatrix(cols, 1, rng);
+      VectorX y = randomMatrix(rows + 2, 1, rng), ref = y;
+      kernels::gemv(A, x, y.head(rows), true);
+      ref.head(rows).noalias() += A * x;
+#if defined(__FMA__)
+      EXPECT_LE((y - ref).cwiseAbs().maxCoeff(), 1e-15 * cols * 8) << rows << "x" << cols;
+#else
+      EXPECT_TRUE(y == ref) << rows << "x" << cols;
+#endif
+    }
 }
 
 TEST(Kernels, SymvLowerMatchesEigen) {

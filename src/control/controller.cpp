@@ -243,7 +243,7 @@ Status AdaptiveController::step(const Measurement& meas, const Reference& ref, C
   else
     controlRegressor(model_, rd_, bp_, meas.q, meas.qd, qr_d_, qr_dd_, Y_next_);
   tau_ = cfg_.K_c.cwiseProduct(es_next_);
-  tau_.noalias() += Y_next_ * W_;
+  kernels::gemv(Y_next_, W_, tau_, true);  // τ += Y Ŵ, Eigen's bits
   tmpN_.noalias() = Y_next_.transpose() * es_next_;  // Φᵀ e_s
   // Learns from the torque applied over the last period (the limited command); nothing is committed unless
   // the torque and everything adapt() computes are finite.

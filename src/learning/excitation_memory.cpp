@@ -342,11 +342,11 @@ bool ExcitationMemory::push(const Eigen::Ref<const MatrixX>& Phi_f, const Eigen:
   if (q_c_ok_ && version_ > 0) {  // xᵀC x follows the update (no quotient is needed before a selection)
     const VectorX& x = tracker_.eigenvector();
     auto p = px_.head(n_);
-    p.noalias() = Phi_f * x;
+    kernels::gemv(Phi_f, x, p, false);  // p = Φ_f x, Eigen's bits
     q_c_ += opt_.dt * p.squaredNorm();
     if (Z) {
       auto pz = px_.head(Z->rows());
-      pz.noalias() = *Z * x;
+      kernels::gemv(*Z, x, pz, false);
       q_c_ -= opt_.dt * pz.squaredNorm();
     }
   } else {

@@ -91,6 +91,19 @@ long countBeyondGeneric(long len, const double* x, double bound) noexcept {
   return bad;
 }
 
+void gemvColMajorGeneric(int rows, int cols, const double* A, int lda, const double* x, double* y,
+                         bool accumulate) noexcept {
+  const int bc = gemvBlockCols(rows, cols);
+  for (int j2 = 0; j2 < cols; j2 += bc) {
+    const int jend = j2 + bc < cols ? j2 + bc : cols;
+    for (int i = 0; i < rows; ++i) {
+      double c = 0.0;
+      for (int j = j2; j < jend; ++j) c += A[static_cast<long>(j) * lda + i] * x[j];
+      y[i] = accumulate || j2 > 0 ? y[i] + c : c;
+    }
+  }
+}
+
 #if !defined(RCLRC_AVX2_KERNELS)
 // Never called: avx2() is false.
 void syrkLowerAvx2(int, int, double, const double*, int, double*, int) noexcept {}
@@ -102,6 +115,7 @@ void cholPanelSolveAvx2(int, int, int, double*, int) noexcept {}
 void compensatedShiftAvx2(int, double*, double*, double*, double*, double*, bool) noexcept {}
 void blendAvx2(long, const double*, const double*, double, double*) noexcept {}
 long countBeyondAvx2(long, const double*, double) noexcept { return 0; }
+void gemvColMajorAvx2(int, int, const double*, int, const double*, double*, bool) noexcept {}
 void blendMeanAvx2(long, const double*, const double*, const double*, double, double*, double*) noexcept {}
 void driveAndBlendAvx2(long, double, double, bool, double, const double*, const double*, const double*,
                        const double*, const double*, const double*, const double*, double*, double*) noexcept {}
@@ -112,6 +126,7 @@ void symvLowerAvx2(int, const double*, int, const double*, double*) noexcept {}
 void syrkLowerAvx512(int, int, double, const double*, int, double*, int) noexcept {}
 void blendAvx512(long, const double*, const double*, double, double*) noexcept {}
 long countBeyondAvx512(long, const double*, double) noexcept { return 0; }
+void gemvColMajorAvx512(int, int, const double*, int, const double*, double*, bool) noexcept {}
 void blendMeanAvx512(long, const double*, const double*, const double*, double, double*, double*) noexcept {}
 void driveAndBlendAvx512(long, double, double, bool, double, const double*, const double*, const double*,
                          const double*, const double*, const double*, const double*, double*, double*) noexcept {}

@@ -138,6 +138,29 @@ inline long countBeyond(long len, const double* x, double bound) noexcept {
   return countBeyondGeneric(len, x, bound);
 }
 
+/// y ← y + A x (accumulate) or y ← A x, A rows × cols column-major with leading dimension lda, in the order of
+/// Eigen 3.4's column-major matrix-vector kernel: per row i and block of columns (all of them below 128 columns,
+/// else blocks of 16), c = +0, c ← c + A(i, j) x_j for j in order (a multiply and an add, unfused), then
+/// y_i ← y_i + c. So the variants give the bits of `y.noalias() += A * x` (and of `= A * x`, since +0 + c = c for
+/// a c that is never −0) in the portable build. The step's Y Ŵ and the memory's Φ_f x (n × N).
+void gemvColMajorGeneric(int rows, int cols, const double* A, int lda, const double* x, double* y,
+                         bool accumulate) noexcept;
+void gemvColMajorAvx2(int rows, int cols, const double* A, int lda, const double* x, double* y,
+                      bool accumulate) noexcept;
+void gemvColMajorAvx512(int rows, int cols, const double* A, int lda, const double* x, double* y,
+                        bool accumulate) noexcept;
+inline void gemvColMajor(int rows, int cols, const double* A, int lda, const double* x, double* y,
+                         bool accumulate) noexcept {
+  if (avx512()) gemvColMajorAvx512(rows, cols, A, lda, x, y, accumulate);
+  else if (avx2()) gemvColMajorAvx2(rows, cols, A, lda, x, y, accumulate);
+  else gemvColMajorGeneric(rows, cols, A, lda, x, y, accumulate);
+}
+/// Eigen's column blocking of that kernel, shared by the variants. (For one row Eigen takes a dot product
+/// instead: kernels::gemv in rank_update.hpp leaves that case to Eigen.)
+inline int gemvBlockCols(int rows, int cols) noexcept {
+  return cols < 128 ? cols : (static_cast<long>(rows) * 8 < 32000 ? 16 : 4);
+}
+
 /// y = A x for a symmetric A stored in its lower triangle (N × N column-major, leading dimension lda; the strict
 /// upper triangle is not read), in a fixed order of operations. Only call when avx2() is true.
 void symvLowerAvx2(int N, const double* A, int lda, const double* x, double* y) noexcept;

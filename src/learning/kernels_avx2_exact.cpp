@@ -66,4 +66,26 @@ long countBeyondAvx2(long len, const double* x, double bound) noexcept {
   return fail ? countBeyondGeneric(len, x, bound) : 0;
 }
 
+void gemvColMajorAvx2(int rows, int cols, const double* A, int lda, const double* x, double* y,
+                      bool accumulate) noexcept {
+  // Four rows per vector, the columns in order: each lane is the generic loop's chain for its row.
+  const int bc = gemvBlockCols(rows, cols);
+  for (int j2 = 0; j2 < cols; j2 += bc) {
+    const int jend = j2 + bc < cols ? j2 + bc : cols;
+    const bool acc = accumulate || j2 > 0;
+    int i = 0;
+    for (; i + 4 <= rows; i += 4) {
+      __m256d c = _mm256_setzero_pd();
+      for (int j = j2; j < jend; ++j)
+        c = _mm256_add_pd(c, _mm256_mul_pd(_mm256_loadu_pd(A + static_cast<long>(j) * lda + i), _mm256_set1_pd(x[j])));
+      _mm256_storeu_pd(y + i, acc ? _mm256_add_pd(_mm256_loadu_pd(y + i), c) : c);
+    }
+    for (; i < rows; ++i) {  // the last rows one by one, as in the generic loop
+      double c = 0.0;
+      for (int j = j2; j < jend; ++j) c += A[static_cast<long>(j) * lda + i] * x[j];
+      y[i] = acc ? y[i] + c : c;
+    }
+  }
+}
+
 }  // namespace rclrc::kernels

@@ -175,4 +175,23 @@ long countBeyondAvx512(long len, const double* x, double bound) noexcept {
   return fail == 0 ? 0 : countBeyondGeneric(len, x, bound);
 }
 
+void gemvColMajorAvx512(int rows, int cols, const double* A, int lda, const double* x, double* y,
+                        bool accumulate) noexcept {
+  // Eight rows per vector (the last ones under a mask), the columns in order: each lane is the generic loop's
+  // chain for its row.
+  const int bc = gemvBlockCols(rows, cols);
+  for (int j2 = 0; j2 < cols; j2 += bc) {
+    const int jend = j2 + bc < cols ? j2 + bc : cols;
+    const bool acc = accumulate || j2 > 0;
+    for (int i = 0; i < rows; i += 8) {
+      const __mmask8 m = tail8(i, rows);
+      __m512d c = _mm512_setzero_pd();
+      for (int j = j2; j < jend; ++j)
+        c = _mm512_add_pd(
+            c, _mm512_mul_pd(_mm512_maskz_loadu_pd(m, A + static_cast<long>(j) * lda + i), _mm512_set1_pd(x[j])));
+      _mm512_mask_storeu_pd(y + i, m, acc ? _mm512_add_pd(_mm512_maskz_loadu_pd(m, y + i), c) : c);
+    }
+  }
+}
+
 }  // namespace rclrc::kernels

@@ -1,7 +1,9 @@
 #pragma once
 // C += alpha PᵀP on the lower triangle, by the AVX2 kernel where it applies (kernels.hpp), else by Eigen. The one
-// dispatch for the learning step's rank updates (excitation memory, carc's Q). Internal header (not installed).
+// dispatch for the learning step's rank updates (excitation memory, carc's Q), and for its matrix-vector
+// products A x (the step's Y Ŵ, the memory's Φ_f x). Internal header (not installed).
 #include <Eigen/Core>
+#include <cassert>
 
 #include "kernels.hpp"
 #include "rclrc/spatial/spatial.hpp"
@@ -19,6 +21,21 @@ inline void rankUpdateLower(MatrixX& C, const Eigen::Ref<const MatrixX>& P, doub
   } else {
     C.selfadjointView<Eigen::Lower>().rankUpdate(P.transpose(), alpha);
   }
+}
+
+/// y ← y + A x (accumulate) or y ← A x, with the bits of Eigen's `y.noalias() (+)= A * x`: by
+/// kernels::gemvColMajor (Eigen's order, several doubles per vector), or by Eigen itself for one row, which
+/// Eigen computes as a dot product in another order. y: A.rows() contiguous doubles.
+template <class Out>
+inline void gemv(const Eigen::Ref<const MatrixX>& A, const VectorX& x, Out&& y, bool accumulate) noexcept {
+  assert(x.size() == A.cols() && y.size() == A.rows() && y.innerStride() == 1);
+  if (A.rows() == 1) {
+    if (accumulate) y.noalias() += A * x;
+    else y.noalias() = A * x;
+    return;
+  }
+  gemvColMajor(static_cast<int>(A.rows()), static_cast<int>(A.cols()), A.data(), static_cast<int>(A.outerStride()),
+               x.data(), y.data(), accumulate);
 }
 
 }  // namespace rclrc::kernels
