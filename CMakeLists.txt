@@ -92,8 +92,8 @@ set(_rclrc_avx2_exact_src ${CMAKE_CURRENT_SOURCE_DIR}/src/learning/kernels_avx2_
 set(_rclrc_avx512_src ${CMAKE_CURRENT_SOURCE_DIR}/src/learning/kernels_avx512.cpp)  # rank update, filter passes
 if(RCLRC_SIMD_DISPATCH AND CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")
   set_source_files_properties(${_rclrc_avx2_src} PROPERTIES COMPILE_OPTIONS "-mavx2;-mfma")
+  # -ffp-contract=off: the unfused kernels (filters' passes, mat-vec) must round as their generic loops do.
   set_source_files_properties(${_rclrc_avx2_exact_src} PROPERTIES COMPILE_OPTIONS "-mavx2;-ffp-contract=off")
-  # -ffp-contract=off: the filters' passes must not fuse a multiply and an add (their generic loops do not).
   set_source_files_properties(${_rclrc_avx512_src} PROPERTIES COMPILE_OPTIONS "-mavx512f;-mavx2;-mfma;-ffp-contract=off")
   set(_rclrc_avx2 ON)
 else()
@@ -106,7 +106,7 @@ if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
   set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/src/regressors/regressors.cpp
     PROPERTIES COMPILE_OPTIONS "-fno-tree-loop-distribute-patterns")
 endif()
-# The generic variants of the filters' passes, unfused like their AVX-512 ones (the native build has FMA).
+# The generic variants of the unfused kernels, unfused in the native build too (which has FMA).
 set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/src/learning/kernels.cpp
   PROPERTIES COMPILE_OPTIONS "-ffp-contract=off")
 add_library(rclrc SHARED ${RCLRC_SOURCES})

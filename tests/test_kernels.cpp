@@ -316,9 +316,12 @@ TEST(Kernels, GemvColMajorEqualsEigen) {
         if (accumulate) ref.noalias() += big.topRows(rows) * x;
         else ref.noalias() = big.topRows(rows) * x;
         VectorX out[3] = {y0, y0, y0};
-        kernels::gemvColMajorGeneric(rows, cols, big.data(), rows + 3, x.data(), out[0].data(), accumulate);
-        if (kernels::avx2()) kernels::gemvColMajorAvx2(rows, cols, big.data(), rows + 3, x.data(), out[1].data(), accumulate);
-        if (kernels::avx512()) kernels::gemvColMajorAvx512(rows, cols, big.data(), rows + 3, x.data(), out[2].data(), accumulate);
+        const int lda = rows + 3;
+        kernels::gemvColMajorGeneric(rows, cols, big.data(), lda, x.data(), out[0].data(), accumulate);
+        if (kernels::avx2())
+          kernels::gemvColMajorAvx2(rows, cols, big.data(), lda, x.data(), out[1].data(), accumulate);
+        if (kernels::avx512())
+          kernels::gemvColMajorAvx512(rows, cols, big.data(), lda, x.data(), out[2].data(), accumulate);
         for (int v = 0; v < 3; ++v) {
           if ((v == 1 && !kernels::avx2()) || (v == 2 && !kernels::avx512())) continue;
           ASSERT_TRUE(out[v].tail(4) == y0.tail(4)) << rows << "x" << cols << " variant " << v;

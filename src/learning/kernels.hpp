@@ -8,9 +8,9 @@ namespace rclrc::kernels {
 /// True when the AVX2 + FMA kernels are compiled in and the CPU has them, and the environment variable
 /// RCLRC_SIMD is not "generic" (read once, at library load). Deterministic for one build on one machine.
 bool avx2() noexcept;
-/// True when, in addition, the AVX-512F kernels (the rank update, the filters' passes) are compiled in and the
-/// CPU has AVX-512F, and RCLRC_SIMD is not "avx2" (nor "generic"). They give the same bits as the AVX2 rank
-/// update and the generic passes.
+/// True when, in addition, the AVX-512F kernels (the rank update and the unfused kernels below) are compiled in
+/// and the CPU has AVX-512F, and RCLRC_SIMD is not "avx2" (nor "generic"). They give the same bits as the AVX2
+/// rank update and as the AVX2 and generic variants of the others.
 bool avx512() noexcept;
 /// "avx512f+avx2+fma", "avx2+fma" or "generic": what avx2() and avx512() chose (rclrc_bench's context).
 const char* variant() noexcept;

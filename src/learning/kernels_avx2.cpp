@@ -16,7 +16,8 @@ __m256i lanes(int i, int lo, int hi) noexcept {
 
 // out[t] = Σ_{i0 ≤ i < N} c[t][i] x[i] for four columns at once, sharing every load of x: four partial sums per
 // column, added as (p0 + p1) + (p2 + p3), then the rows past the last whole vector one by one (a fixed order).
-[[gnu::always_inline]] inline void dots4(const double* const c[4], const double* x, int i0, int N, double out[4]) noexcept {
+[[gnu::always_inline]] inline void dots4(const double* const c[4], const double* x, int i0, int N,
+                                         double out[4]) noexcept {
   __m256d a[4] = {_mm256_setzero_pd(), _mm256_setzero_pd(), _mm256_setzero_pd(), _mm256_setzero_pd()};
   int i = i0;
   for (; i + 4 <= N; i += 4) {
@@ -221,8 +222,9 @@ void lowerInverseColumnsAvx2(int N, const double* L, int ldl, const double* inv_
 }
 
 namespace {
-// y(i0 … i0 + 4NV − 1) = Σ_{k < kend} Z(i0…, k) b_k: NV accumulators, a compile-time count so that they stay in
-// registers (with a run-time count GCC kept them in memory: the solve took 0.51 µs for N = 64 instead of 0.32).
+// y(i0 … i0 + 4NV − 1) = Σ_{k < kend} Z(i0…, k) b_k: NV accumulators, a compile-time count (with a run-time one,
+// the solve for N = 64 took about 40 ns more in a throwaway loop; 0.51 µs before this and dots4 inlined, 0.38–0.43
+// after).
 template <int NV>
 inline void lowerInverseRows(int kend, int i0, const double* Z, int ldz, const double* b, double* y) noexcept {
   __m256d acc[NV];

@@ -1,7 +1,7 @@
-// AVX2 variants of the learning filters' element-wise passes and of the step's bound check (kernels.hpp), 4 doubles
-// per vector, for CPUs with AVX2 but not AVX-512F. Compiled with -mavx2 alone, without -mfma (CMakeLists.txt), so that no multiply and add
-// can be fused: element by element the operations of the generic loops in kernels.cpp, hence their bits. The
-// tail (len mod 4 elements) is the generic loop itself.
+// AVX2 variants of the unfused kernels (kernels.hpp): the learning filters' element-wise passes, the step's
+// bound check and the column-major mat-vec, 4 doubles per vector, for CPUs with AVX2 but not AVX-512F. Compiled
+// with -mavx2 and -ffp-contract=off, without -mfma (CMakeLists.txt), so that no multiply and add is fused: element
+// by element the operations of the generic loops in kernels.cpp, hence their bits. Tails are those loops.
 #include <immintrin.h>
 
 #include "kernels.hpp"

@@ -1,8 +1,9 @@
-// AVX-512F kernels (kernels.hpp): the excitation memory's rank update and the learning filters' element-wise
-// passes, 8 doubles per vector. Compiled with -mavx512f -mfma -ffp-contract=off (CMakeLists.txt), chosen at load
-// time where the CPU has AVX-512F; no Eigen here, as in kernels_avx2.cpp. Each element of the rank update is the
-// same fused chain as in syrkLowerAvx2 (explicit fused multiply-adds), and the filters' passes are the generic
-// loops' multiplies and adds, unfused, so each gives the same bits as its other variant.
+// AVX-512F kernels (kernels.hpp): the excitation memory's rank update, the learning filters' element-wise
+// passes, the step's bound check and the column-major mat-vec, 8 doubles per vector. Compiled with -mavx512f
+// -mfma -ffp-contract=off (CMakeLists.txt), chosen at load time where the CPU has AVX-512F; no Eigen here, as in
+// kernels_avx2.cpp. Each element of the rank update is the same fused chain as in syrkLowerAvx2 (explicit fused
+// multiply-adds); the other kernels are the generic loops' multiplies and adds, unfused. So each gives the same
+// bits as its other variants.
 #include <immintrin.h>
 
 #include "kernels.hpp"
@@ -107,8 +108,8 @@ void syrkLowerAvx512(int N, int n, double alpha, const double* Phi, int ldp, dou
   }
 }
 
-// The filters' passes: full vectors, then the tail under a mask (its other lanes are loaded as zeros, and not
-// stored). Element by element the operations of the generic loops in kernels.cpp.
+// The unfused kernels: tails under a mask (their other lanes are loaded as zeros, and not stored). Element by
+// element the operations of the generic loops in kernels.cpp.
 namespace {
 inline __mmask8 tail8(long k, long len) noexcept {
   return len - k >= 8 ? __mmask8(0xFF) : static_cast<__mmask8>((1u << (len - k)) - 1u);
