@@ -54,6 +54,7 @@ void AccelerationFreeFilteredRegressor::prepareGiven(const Eigen::Ref<const Vect
     Xfr_next_.setZero();
     tau_next_.setZero();
     phi_next_.leftCols(m_) = ad * cur_.P1 + X_next_;
+    phi_next_.rightCols(3 * n_).setZero();  // = Xfr_next_
   } else {
     // Drive over the period just measured, blended into X, and the new Φ_f columns in one pass over the n × m
     // elements (−α_d Φ1_{k-1} − ½(Φ2_{k-1}+Φ2_k) + ½(Φ_G,k-1 + Φ_G,k), then α_d Φ1_k + X); a new step length
@@ -68,7 +69,6 @@ void AccelerationFreeFilteredRegressor::prepareGiven(const Eigen::Ref<const Vect
     blendInto(tau_next_, tau_f_, tau_prev, g);
   }
   a_next_ = ad;
-  if (!initialized_) phi_next_.rightCols(3 * n_) = Xfr_next_;
 }
 
 void AccelerationFreeFilteredRegressor::commit() noexcept {
