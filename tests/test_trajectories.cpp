@@ -289,13 +289,19 @@ TEST(Lemniscate, RejectsShortChainsAndBadSchedules) {
   EXPECT_THROW(LemniscateTrajectory(Model::panda(), o), std::invalid_argument);
 }
 
-TEST(StudyTrajectory, TransitionScheduleIsC2AndAllocationFree) {
-  const Model m = Model::panda();
-  const FourierTrajectory f = randomFourier(m, 9);
+// A study schedule around a 30 s Task 1 and shortTask2(): transition 33-37 s, Task 2 from 40 s.
+static StudyOptions shortSchedule() {
   StudyOptions so;
   so.transition_start = 33.0;
   so.transition_duration = 4.0;
   so.task2_start = 40.0;
+  return so;
+}
+
+TEST(StudyTrajectory, TransitionScheduleIsC2AndAllocationFree) {
+  const Model m = Model::panda();
+  const FourierTrajectory f = randomFourier(m, 9);
+  StudyOptions so = shortSchedule();
   const StudyTrajectory S(m, f, shortTask2(), so);
   EXPECT_DOUBLE_EQ(S.duration(), 57.5);
   VectorX q(7), qd(7), qdd(7);
@@ -320,6 +326,26 @@ TEST(StudyTrajectory, TransitionScheduleIsC2AndAllocationFree) {
     for (double t = -1.0; t < 60.0; t += 0.0137) S.evaluate(t, q, qd, qdd);
     EXPECT_EQ(guard.count(), 0);
   }
+}
+
+TEST(StudyTrajectory, ATask2BuiltBeforehandGivesTheSameSchedule) {
+  // rclrc reproduce builds Task 2 beside the Task 1 design and hands it over: the same bits as building it here.
+  const Model m = Model::panda();
+  const FourierTrajectory f = randomFourier(m, 9);
+  StudyOptions so = shortSchedule();
+  const StudyTrajectory A(m, f, shortTask2(), so);
+  const StudyTrajectory B(f, LemniscateTrajectory(m, shortTask2()), so);
+  EXPECT_EQ(A.duration(), B.duration());
+  VectorX qa(7), qda(7), qdda(7), qb(7), qdb(7), qddb(7);
+  for (double t = -1.0; t < 60.0; t += 0.0137) {
+    A.evaluate(t, qa, qda, qdda);
+    B.evaluate(t, qb, qdb, qddb);
+    ASSERT_TRUE(qa == qb && qda == qdb && qdda == qddb) << "at t = " << t;
+  }
+  // The same checks as the other constructor: the schedule, and the two tasks' joint counts.
+  so.transition_start = 20.0;  // before Task 1 ends
+  EXPECT_THROW(StudyTrajectory(f, LemniscateTrajectory(m, shortTask2()), so), std::invalid_argument);
+  EXPECT_THROW(StudyTrajectory(f, LemniscateTrajectory()), std::invalid_argument);  // no Task 2: 0 joints
 }
 
 TEST(StudyTrajectory, FullScheduleWithDesignedTask1) {

@@ -14,6 +14,7 @@
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
+#include <future>
 #include <memory>
 #include <random>
 #include <stdexcept>
@@ -24,6 +25,7 @@
 #include "rclrc/regressors/regressors.hpp"
 #include "rclrc/simulation/mujoco_plant.hpp"
 #include "rclrc/trajectories/study.hpp"
+#include "../learning/rank_update.hpp"
 
 namespace rclrc {
 namespace {
@@ -41,7 +43,8 @@ MatrixX idealExcitation(const Model& model, const BaseParameters& bp, const Four
   for (double t = 0.0; t <= traj.duration(); t += ts) {
     traj.evaluate(t, q, qd, qdd);
     controlRegressor(model, rd, bp, q, qd, qd, qdd, Y);
-    Theta.selfadjointView<Eigen::Lower>().rankUpdate(Y.transpose(), ts);
+    // The memory's rank-n kernel (Eigen's general product costs 3 µs for a 7 × 64 update; it was 45 % of the design)
+    kernels::rankUpdateLower(Theta, Y, ts);
   }
   return Theta.selfadjointView<Eigen::Lower>();
 }
@@ -376,11 +379,14 @@ StudyResult runStudy(const Model& robot, const StudyConfig& cfg, const std::stri
     return Eigen::SelfAdjointEigenSolver<MatrixX>(idealExcitation(ctrl_model, bp, tr, ts), Eigen::EigenvaluesOnly)
         .eigenvalues()[0];
   };
+  // Task 2 (its CLIK table, a quarter second) does not depend on Task 1: built beside the design (issue #12).
+  std::future<LemniscateTrajectory> task2 =
+      std::async(std::launch::async, [&plant] { return LemniscateTrajectory(plant, LemniscateOptions{}); });
   const ExcitationDesign design = designExcitingTrajectory(plant, eo, scorer);
   const auto ev = Eigen::SelfAdjointEigenSolver<MatrixX>(idealExcitation(ctrl_model, bp, design.trajectory, ts),
                                                          Eigen::EigenvaluesOnly)
                       .eigenvalues();
-  const StudyTrajectory traj(plant, design.trajectory);
+  const StudyTrajectory traj(design.trajectory, task2.get());
   const bool payload = cfg.payload_mass > 0.0;
   if (payload && cfg.payload_time < design.trajectory.duration())
     throw std::invalid_argument("reproduce: --payload-time: must be >= the end of Task 1 (" +

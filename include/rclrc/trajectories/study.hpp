@@ -23,6 +23,9 @@ class StudyTrajectory {
   /// not fit (T1 <= t_a, t_a + T_tr <= t_2) or the sizes disagree.
   StudyTrajectory(const Model& model, FourierTrajectory task1, const LemniscateOptions& task2_options = {},
                   const StudyOptions& options = {});
+  /// The same with Task 2 built beforehand (it does not depend on Task 1: `rclrc reproduce` builds it while
+  /// Task 1 is designed). Throws as above; also when the two tasks' joint counts differ.
+  StudyTrajectory(FourierTrajectory task1, LemniscateTrajectory task2, const StudyOptions& options = {});
 
   /// q_d, q̇_d, q̈_d at any t (each pre-sized to n); before 0 as at 0, after the end clamped. No allocation.
   void evaluate(double t, VectorX& q, VectorX& qd, VectorX& qdd) const noexcept;
