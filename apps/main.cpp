@@ -3,6 +3,7 @@
 #include <cmath>
 #include <cstdio>
 #include <iostream>
+#include <memory>
 
 #include "rclrc/dynamics/dynamics.hpp"
 #include "rclrc/model/loaders.hpp"
@@ -85,6 +86,19 @@ int runReproduce(const std::string& robot_name, rclrc::StudyConfig cfg, const st
   for (const auto& c : cfg.controllers) std::printf(" %s", c.c_str());
   std::printf(", %.0f s at 1 kHz, plant %s, RK4 x%d, Coulomb tanh(qd/%g)%s\n", cfg.duration, cfg.plant.c_str(), cfg.substeps,
               cfg.coulomb_smoothing, cfg.regressor_exact_sign ? ", regressor sign(qd)" : "");
+  // The plotting child is started now and imports matplotlib while the study runs (0.4-0.5 s that would otherwise
+  // follow it, issue #12); it draws only after the go-ahead, which a failed or diverged study never gives.
+  const std::string script = plots ? plotScript() : std::string();
+  std::unique_ptr<rclrc_cli::GatedProcess> plotter;
+  std::string plotter_error;
+  if (!script.empty()) {
+    try {
+      plotter = std::make_unique<rclrc_cli::GatedProcess>(
+          std::vector<std::string>{"/usr/bin/python3", script, "--wait", out});  // no shell: --out is one argument
+    } catch (const std::runtime_error& e) {
+      plotter_error = e.what();  // reported where the figures are made, after the study, as before
+    }
+  }
   const rclrc::StudyResult r = rclrc::runStudy(model, cfg, out);
   std::printf("Task 1: lambda_min(Theta) = %.4g, cond = %.3g (ideal trajectory, 30 s); designed in %.2f s\n",
               r.task1_lambda_min, r.task1_cond, r.design_s);
@@ -112,13 +126,12 @@ int runReproduce(const std::string& robot_name, rclrc::StudyConfig cfg, const st
     }
   if (diverged) return kExitDiverged;  // no figures of a diverged run
   if (plots) {
-    const std::string script = plotScript();
     if (script.empty()) {
       std::printf("plot script not found: figures skipped\n");
     } else {
-      // No shell: --out reaches the script as one argument, whatever it contains.
+      if (!plotter) throw std::runtime_error(plotter_error);
       std::fflush(stdout);
-      const int status = rclrc_cli::runProcess({"/usr/bin/python3", script, out});
+      const int status = plotter->release();
       if (status != 0) {
         std::fprintf(stderr, "rclrc: plotting failed (%s exited with status %d; it needs /usr/bin/python3 with "
                      "matplotlib): no figures made\n", script.c_str(), status);

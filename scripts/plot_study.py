@@ -1,7 +1,9 @@
 #!/usr/bin/python3
 """Figures of `rclrc reproduce` (the paper's Fig. 2 and Fig. 3), drawn from its CSV logs and summary.json.
 
-usage: plot_study.py DIR   -> DIR/fig2_trajectories.png, DIR/fig3_comparison.png
+usage: plot_study.py [--wait] DIR   -> DIR/fig2_trajectories.png, DIR/fig3_comparison.png
+--wait: import first, then read one line from stdin and draw only if it is "go" (end of input: exit 0, nothing
+drawn). `rclrc reproduce` starts the script so before the study, which then imports while the study runs.
 Uses only numpy and matplotlib from Debian (/usr/bin/python3); the C++ study does not depend on it.
 """
 import json
@@ -14,6 +16,7 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
+from matplotlib.ticker import LogLocator, NullLocator  # noqa: E402
 
 
 FIGURES = ["fig2_trajectories.png", "fig3_comparison.png"]
@@ -128,7 +131,11 @@ def fig3(out, logs, names, n, label):
     for a, title in zip(ax.flat, titles):
         a.set_title(title)
         a.set_xlabel("t [s]")
-        a.grid(alpha=0.3, which="both")
+        # Every decade labelled and gridded, no minor ticks: matplotlib's eight minor ticks per decade over up to
+        # twelve decades were 0.3 s of the figure's 0.7 s (issue #12: the figure ends the study's run).
+        a.yaxis.set_major_locator(LogLocator(base=10, numticks=30))
+        a.yaxis.set_minor_locator(NullLocator())
+        a.grid(alpha=0.3)
         a.legend()
     fig.suptitle(label)
     fig.tight_layout()
@@ -137,6 +144,12 @@ def fig3(out, logs, names, n, label):
 
 
 if __name__ == "__main__":
-    if len(sys.argv) != 2:
+    args = sys.argv[1:]
+    wait = args[:1] == ["--wait"]
+    if wait:
+        args = args[1:]
+    if len(args) != 1:
         sys.exit(__doc__)
-    main(sys.argv[1])
+    if wait and sys.stdin.readline().strip() != "go":
+        sys.exit(0)  # the study failed or diverged: no figures
+    main(args[0])

@@ -180,6 +180,34 @@ def case_noise_seed_changes_the_noise_only():
     assert columns(dirs[0], "qd") != columns(dirs[2], "qd")    # another stream
 
 
+def case_plotter_started_early_draws_only_a_complete_study():
+    # Issue #12: the plotting child starts before the study and imports while it runs; it must draw nothing for a
+    # study that fails or is interrupted, and a failed start of the study must not wait for its import.
+    out = tempfile.mkdtemp(prefix="rclrc_cli_gate_")
+    t0 = time.time()
+    proc = run("--out", out, "--substeps", "0", *SHORT)  # rejected when the study starts, plots on
+    assert proc.returncode == 1 and "--substeps: must be in [1, 1000]" in proc.stderr, proc.stderr
+    print("rejected in %.2f s" % (time.time() - t0))
+    assert not [f for f in os.listdir(out) if f.endswith((".png", ".tmp"))], os.listdir(out)
+    # Interrupted: the parent killed mid-study, its child reads the end of its input and draws nothing.
+    proc = subprocess.Popen([rclrc, "reproduce", "--out", out, "--duration", "60", "--candidates", "2",
+                             "--controllers", "rclrc"], stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    deadline = time.time() + 60
+    while not os.path.exists(os.path.join(out, "rclrc.csv.tmp")) and time.time() < deadline:
+        time.sleep(0.05)
+    proc.kill()
+    proc.wait(timeout=60)
+    time.sleep(2.0)  # time for an orphaned plotter to finish its import and (wrongly) draw
+    assert not [f for f in os.listdir(out) if f.endswith(".png")], os.listdir(out)
+    # The script itself: --wait draws on "go" only.
+    script = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "scripts", "plot_study.py")
+    for stdin in ["", "stop\n"]:  # end of input, or anything but "go": exit 0, nothing drawn
+        p = subprocess.run(["/usr/bin/python3", script, "--wait", out], input=stdin, capture_output=True, text=True,
+                           timeout=120)
+        assert p.returncode == 0, p.stderr
+        assert not [f for f in os.listdir(out) if f.endswith(".png")], os.listdir(out)
+
+
 CASES = [v for k, v in sorted(globals().items()) if k.startswith("case_")]
 for c in CASES:
     c()
