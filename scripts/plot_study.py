@@ -3,7 +3,7 @@
 
 usage: plot_study.py [--wait] DIR   -> DIR/fig2_trajectories.png, DIR/fig3_comparison.png
 --wait: import first, then read one line from stdin and draw only if it is "go" (end of input: exit 0, nothing
-drawn). `rclrc reproduce` starts the script so before the study, which then imports while the study runs.
+drawn). `rclrc reproduce` starts it that way before the study, so that the imports run beside the simulation.
 Uses only numpy and matplotlib from Debian (/usr/bin/python3); the C++ study does not depend on it.
 """
 import json

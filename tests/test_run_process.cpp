@@ -70,8 +70,9 @@ TEST(GatedProcess, CancelEndsAChildThatWouldWaitForever) {
   std::filesystem::create_directories(dir);
   const std::string marker = (dir / "drew").string();
   {
-    // Ignores the end of input and would draw after a minute: cancel must end it, not wait for it.
-    GatedProcess p({"/bin/sh", "-c", "sleep 60; touch " + marker});
+    // Ignores the end of input and would draw after a minute: cancel must end it, not wait for it (one process,
+    // so that nothing of it outlives the signal).
+    GatedProcess p({"/usr/bin/python3", "-c", "import sys, time; time.sleep(60); open(sys.argv[1], 'w')", marker});
     p.cancel();
     p.cancel();  // idempotent
     EXPECT_THROW(p.release(), std::logic_error);
