@@ -151,6 +151,7 @@ install(FILES models/panda.yaml models/ur5e.urdf models/ur5e.yaml models/iiwa14.
 # BSD-3-Clause: the license travels with every install (share/doc/rclrc/LICENSE).
 install(FILES LICENSE DESTINATION ${CMAKE_INSTALL_DOCDIR})
 install(PROGRAMS scripts/plot_study.py scripts/plot_identify.py scripts/plot_sweep.py DESTINATION ${CMAKE_INSTALL_DATADIR}/rclrc)
+install(FILES scripts/plot_gate.py DESTINATION ${CMAKE_INSTALL_DATADIR}/rclrc)  # imported by the two above
 install(TARGETS rclrc EXPORT rclrcTargets
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}

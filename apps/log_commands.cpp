@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <fstream>
 #include <limits>
+#include <memory>
 #include <sstream>
 #include <stdexcept>
 
@@ -91,16 +92,39 @@ std::string findScript(const std::string& name) {
   return "";
 }
 
-// The figure, drawn by a matplotlib child started without a shell. Returns false (with a message) on failure.
-bool plot(const std::string& script_name, const std::string& out, const std::string& figure) {
-  const std::string script = findScript(script_name);
-  if (script.empty()) {
-    std::printf("plot script %s not found: %s skipped\n", script_name.c_str(), figure.c_str());
+// The figure's matplotlib child, started without a shell before the work so that its imports run beside it
+// (issue #12); it draws only after release, and is ended unstarted if the command fails before.
+struct Plotter {
+  std::string script_name, script, error;
+  std::unique_ptr<rclrc_cli::GatedProcess> child;
+};
+
+Plotter startPlotter(const std::string& script_name, const std::string& out) {
+  Plotter p{script_name, findScript(script_name), "", nullptr};
+  if (p.script.empty()) return p;
+  try {
+    p.child = std::make_unique<rclrc_cli::GatedProcess>(std::vector<std::string>{"/usr/bin/python3", p.script,
+                                                                                 "--wait", out});
+  } catch (const std::exception& e) {
+    p.error = e.what();
+  }
+  return p;
+}
+
+// Draws the figure: returns false (with a message) on failure.
+bool plot(Plotter& p, const std::string& figure) {
+  if (p.script.empty()) {
+    std::printf("plot script %s not found: %s skipped\n", p.script_name.c_str(), figure.c_str());
     return false;
   }
+  if (!p.child) {
+    std::printf("plotting failed: %s\n", p.error.c_str());
+    return false;
+  }
+  std::fflush(stdout);
   int st = -1;
   try {
-    st = runProcess({"/usr/bin/python3", script, out});
+    st = p.child->release();
   } catch (const std::exception& e) {
     std::printf("plotting failed: %s\n", e.what());
     return false;
@@ -249,6 +273,7 @@ int runIdentify(const LogCommandArgs& a, const rclrc::Model& loaded) {
     }
     if (methods.empty()) throw std::invalid_argument("--method: give at least one of af, ddf, idim");
   }
+  Plotter plotter = a.no_plots ? Plotter{} : startPlotter("plot_identify.py", a.out);
   LogCommandArgs args = a;
   args.id.alpha = a.alpha;
   Prepared p = prepare(args, model);
@@ -357,7 +382,7 @@ int runIdentify(const LogCommandArgs& a, const rclrc::Model& loaded) {
   writeAtomically(a.out + "/summary.json", js.str());
   std::printf("wrote %s/identified.yaml, %s/summary.json, %s/validation.csv\n", a.out.c_str(), a.out.c_str(),
               a.out.c_str());
-  if (!a.no_plots && !plot("plot_identify.py", a.out, a.out + "/torques.png")) return 3;
+  if (!a.no_plots && !plot(plotter, a.out + "/torques.png")) return 3;
   return 0;
 }
 

@@ -1,6 +1,8 @@
 """Figure of `rclrc identify`: measured vs predicted joint torque per joint over the validation range.
 
-Usage: /usr/bin/python3 plot_identify.py DIR   (reads DIR/validation.csv, writes DIR/torques.png)
+Usage: /usr/bin/python3 plot_identify.py [--wait] DIR   (reads DIR/validation.csv, writes DIR/torques.png)
+--wait: import first, then read one line from stdin and draw only if it is "go" (end of input: exit 0, nothing
+drawn). `rclrc identify` starts it that way before its work, so that the imports run beside it.
 """
 import os
 import sys
@@ -10,6 +12,8 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
+
+import plot_gate  # noqa: E402  (beside this script)
 
 
 def main(out):
@@ -46,4 +50,4 @@ def main(out):
 
 
 if __name__ == "__main__":
-    main(sys.argv[1])
+    main(plot_gate.out_dir(__doc__))

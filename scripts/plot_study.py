@@ -16,6 +16,8 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
+
+import plot_gate  # noqa: E402  (beside this script)
 from matplotlib.ticker import LogLocator, NullLocator  # noqa: E402
 
 
@@ -144,12 +146,4 @@ def fig3(out, logs, names, n, label):
 
 
 if __name__ == "__main__":
-    args = sys.argv[1:]
-    wait = args[:1] == ["--wait"]
-    if wait:
-        args = args[1:]
-    if len(args) != 1:
-        sys.exit(__doc__)
-    if wait and sys.stdin.readline().strip() != "go":
-        sys.exit(0)  # the study failed or diverged: no figures
-    main(args[0])
+    main(plot_gate.out_dir(__doc__))

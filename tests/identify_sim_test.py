@@ -67,4 +67,6 @@ p = run("identify", log, "--out", bad_out, "--train", "0.9:0.1", expect=1)
 assert "--train" in p.stderr or "train" in p.stderr
 p = run("identify", log, "--out", bad_out, "--method", "af,ls", expect=1)
 assert "unknown identification method 'ls'" in p.stderr
+# The figure's child is started before the work (issue #12): a failed command ends it, nothing is drawn.
+assert not os.path.exists(os.path.join(bad_out, "torques.png"))
 print("ok")

@@ -30,4 +30,9 @@ grep -q "^rejected inputs: 0" "$tmp/loop.txt"
 
 # The installed command-line tool (when built) finds the installed library too.
 if [ -x "$tmp/prefix/bin/rclrc" ]; then "$tmp/prefix/bin/rclrc" info --robot panda; fi
+# The installed figure scripts find their helper module (plot_gate.py) beside them: with --wait and no go-ahead
+# they import everything and exit 0, drawing nothing.
+for s in plot_study.py plot_identify.py; do
+  /usr/bin/python3 "$tmp/prefix/share/rclrc/$s" --wait "$tmp/none" < /dev/null || { echo "installed $s fails"; exit 1; }
+done
 echo "install test passed"
