@@ -16,9 +16,9 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
+from matplotlib.ticker import LogLocator, NullLocator  # noqa: E402
 
 import plot_gate  # noqa: E402  (beside this script)
-from matplotlib.ticker import LogLocator, NullLocator  # noqa: E402
 
 
 FIGURES = ["fig2_trajectories.png", "fig3_comparison.png"]
