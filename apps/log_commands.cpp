@@ -15,6 +15,7 @@
 #include "rclrc/control/config.hpp"
 #include "rclrc/identification/replay.hpp"
 #include "rclrc/identification/smoothing.hpp"
+#include "plotter.hpp"
 #include "run_process.hpp"
 
 namespace rclrc_cli {
@@ -86,35 +87,10 @@ void writeAtomically(const std::string& path, const std::string& content) {
   }
 }
 
-std::string findScript(const std::string& name) {
-  for (const std::string& p : {std::string(RCLRC_SOURCE_DIR) + "/scripts/" + name, std::string(RCLRC_DATA_DIR) + "/" + name})
-    if (std::filesystem::exists(p)) return p;
-  return "";
-}
-
-// The figure's matplotlib child, started without a shell before the work so that its imports run beside it
-// (issue #12); it draws only after release, and is ended unstarted if the command fails before.
-struct Plotter {
-  std::string script_name, script, error;
-  std::unique_ptr<rclrc_cli::GatedProcess> child;
-};
-
-Plotter startPlotter(const std::string& script_name, const std::string& out) {
-  Plotter p{script_name, findScript(script_name), "", nullptr};
-  if (p.script.empty()) return p;
-  try {
-    p.child = std::make_unique<rclrc_cli::GatedProcess>(std::vector<std::string>{"/usr/bin/python3", p.script,
-                                                                                 "--wait", out});
-  } catch (const std::exception& e) {
-    p.error = e.what();
-  }
-  return p;
-}
-
 // Draws the figure: returns false (with a message) on failure.
-bool plot(Plotter& p, const std::string& figure) {
+bool plot(Plotter& p, const std::string& script_name, const std::string& figure) {
   if (p.script.empty()) {
-    std::printf("plot script %s not found: %s skipped\n", p.script_name.c_str(), figure.c_str());
+    std::printf("plot script %s not found: %s skipped\n", script_name.c_str(), figure.c_str());
     return false;
   }
   if (!p.child) {
@@ -382,7 +358,7 @@ int runIdentify(const LogCommandArgs& a, const rclrc::Model& loaded) {
   writeAtomically(a.out + "/summary.json", js.str());
   std::printf("wrote %s/identified.yaml, %s/summary.json, %s/validation.csv\n", a.out.c_str(), a.out.c_str(),
               a.out.c_str());
-  if (!a.no_plots && !plot(plotter, a.out + "/torques.png")) return 3;
+  if (!a.no_plots && !plot(plotter, "plot_identify.py", a.out + "/torques.png")) return 3;
   return 0;
 }
 

@@ -11,7 +11,7 @@
 #include "sweep.hpp"
 #include "rclrc/regressors/base_parameters.hpp"
 #include "rclrc/simulation/study.hpp"
-#include "run_process.hpp"
+#include "plotter.hpp"
 
 #include <filesystem>
 #include <sstream>
@@ -72,13 +72,6 @@ int runInfo(const std::string& robot_name) {
   return 0;
 }
 
-std::string plotScript() {
-  for (const std::string& p : {std::string(RCLRC_SOURCE_DIR) + "/scripts/plot_study.py",
-                              std::string(RCLRC_DATA_DIR) + "/plot_study.py"})
-    if (std::filesystem::exists(p)) return p;
-  return "";
-}
-
 int runReproduce(const std::string& robot_name, rclrc::StudyConfig cfg, const std::string& out, bool plots) {
   const rclrc::Model model = rclrc::loadRobot(robot_name);
   cfg.progress = isatty(STDERR_FILENO) != 0;
@@ -88,17 +81,7 @@ int runReproduce(const std::string& robot_name, rclrc::StudyConfig cfg, const st
               cfg.coulomb_smoothing, cfg.regressor_exact_sign ? ", regressor sign(qd)" : "");
   // The plotting child is started now and imports matplotlib while the study runs (0.4-0.5 s that would otherwise
   // follow it, issue #12); it draws only after the go-ahead, which a failed or diverged study never gives.
-  const std::string script = plots ? plotScript() : std::string();
-  std::unique_ptr<rclrc_cli::GatedProcess> plotter;
-  std::string plotter_error;
-  if (!script.empty()) {
-    try {
-      plotter = std::make_unique<rclrc_cli::GatedProcess>(
-          std::vector<std::string>{"/usr/bin/python3", script, "--wait", out});  // no shell: --out is one argument
-    } catch (const std::runtime_error& e) {
-      plotter_error = e.what();  // reported where the figures are made, after the study, as before
-    }
-  }
+  const rclrc_cli::Plotter plotter = plots ? rclrc_cli::startPlotter("plot_study.py", out) : rclrc_cli::Plotter{};
   const rclrc::StudyResult r = rclrc::runStudy(model, cfg, out);
   std::printf("Task 1: lambda_min(Theta) = %.4g, cond = %.3g (ideal trajectory, 30 s); designed in %.2f s\n",
               r.task1_lambda_min, r.task1_cond, r.design_s);
@@ -126,15 +109,15 @@ int runReproduce(const std::string& robot_name, rclrc::StudyConfig cfg, const st
     }
   if (diverged) return kExitDiverged;  // no figures of a diverged run
   if (plots) {
-    if (script.empty()) {
+    if (plotter.script.empty()) {
       std::printf("plot script not found: figures skipped\n");
     } else {
-      if (!plotter) throw std::runtime_error(plotter_error);
+      if (!plotter.child) throw std::runtime_error(plotter.error);
       std::fflush(stdout);
-      const int status = plotter->release();
+      const int status = plotter.child->release();
       if (status != 0) {
         std::fprintf(stderr, "rclrc: plotting failed (%s exited with status %d; it needs /usr/bin/python3 with "
-                     "matplotlib): no figures made\n", script.c_str(), status);
+                     "matplotlib): no figures made\n", plotter.script.c_str(), status);
         return kExitPlotFailed;
       }
       std::printf("figures: %s/fig2_trajectories.png, %s/fig3_comparison.png\n", out.c_str(), out.c_str());

@@ -25,6 +25,7 @@
 #include <stdexcept>
 #include <thread>
 
+#include "plotter.hpp"
 #include "run_process.hpp"
 
 extern char** environ;
@@ -390,13 +391,6 @@ std::string jsonTable(const std::string& grid_path, const SweepGrid& g, const st
   return s;
 }
 
-std::string plotScript() {
-  for (const std::string& p : {std::string(RCLRC_SOURCE_DIR) + "/scripts/plot_sweep.py",
-                               std::string(RCLRC_DATA_DIR) + "/plot_sweep.py"})
-    if (fs::exists(p)) return p;
-  return "";
-}
-
 }  // namespace
 
 SweepGrid loadSweepGrid(const std::string& path) {
@@ -531,7 +525,7 @@ int runSweep(const SweepArgs& a, const std::string& argv0) {
               runs.size(), std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(),
               a.out.c_str(), a.out.c_str());
   bool plotted = false;
-  const std::string script = plotScript();
+  const std::string script = findScript("plot_sweep.py");
   if (script.empty()) {
     std::printf("plot script plot_sweep.py not found: sweep.png skipped\n");
   } else {

@@ -80,11 +80,8 @@ void gemvColMajorAvx2(int rows, int cols, const double* A, int lda, const double
         c = _mm256_add_pd(c, _mm256_mul_pd(_mm256_loadu_pd(A + static_cast<long>(j) * lda + i), _mm256_set1_pd(x[j])));
       _mm256_storeu_pd(y + i, acc ? _mm256_add_pd(_mm256_loadu_pd(y + i), c) : c);
     }
-    for (; i < rows; ++i) {  // the last rows one by one, as in the generic loop
-      double c = 0.0;
-      for (int j = j2; j < jend; ++j) c += A[static_cast<long>(j) * lda + i] * x[j];
-      y[i] = acc ? y[i] + c : c;
-    }
+    if (i < rows)  // the last rows by the generic loop (one block of these columns: jend − j2 ≤ its blocking)
+      gemvColMajorGeneric(rows - i, jend - j2, A + static_cast<long>(j2) * lda + i, lda, x + j2, y + i, acc);
   }
 }
 
