@@ -3,17 +3,18 @@
 // targets any x86-64 (SSE2), where Eigen's kernels are 2 doubles wide; the AVX2 variants live in a translation
 // unit of their own, compiled with -mavx2 -mfma and free of Eigen, so that no Eigen template is instantiated
 // with two different vector ABIs (Debian's KDL and PyKDL are SSE2 builds). Internal header (not installed).
+#include "../spatial/cpu.hpp"
+
 namespace rclrc::kernels {
 
-/// True when the AVX2 + FMA kernels are compiled in and the CPU has them, and the environment variable
-/// RCLRC_SIMD is not "generic" (read once, at library load). Deterministic for one build on one machine.
-bool avx2() noexcept;
-/// True when, in addition, the AVX-512F kernels (the rank update and the unfused kernels below) are compiled in
-/// and the CPU has AVX-512F, and RCLRC_SIMD is not "avx2" (nor "generic"). They give the same bits as the AVX2
-/// rank update and as the AVX2 and generic variants of the others.
-bool avx512() noexcept;
-/// "avx512f+avx2+fma", "avx2+fma" or "generic": what avx2() and avx512() chose (rclrc_bench's context).
-const char* variant() noexcept;
+/// The CPU checks of spatial/cpu.hpp, which every layer's kernels share: true when the AVX2 + FMA kernels are
+/// compiled in, the CPU has them and RCLRC_SIMD is not "generic" (read once, at library load); avx512() when, in
+/// addition, the AVX-512F kernels (the rank update and the unfused kernels below) are compiled in, the CPU has
+/// AVX-512F and RCLRC_SIMD is not "avx2". The AVX-512 variants give the same bits as the AVX2 rank update and as
+/// the AVX2 and generic variants of the others. variant() names the choice (rclrc_bench's context).
+inline bool avx2() noexcept { return cpu::avx2(); }
+inline bool avx512() noexcept { return cpu::avx512(); }
+inline const char* variant() noexcept { return cpu::variant(); }
 
 /// Largest n·N the AVX2 rank update transposes on the stack (16 KiB; the AVX-512 one keeps Φᵀ and αΦᵀ with rows
 /// padded to 8, 2 × 18 KiB), and its largest n; larger problems take the generic path.
