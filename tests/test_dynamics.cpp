@@ -2,7 +2,14 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Eigenvalues>
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <random>
+#include <vector>
 
+#include "../src/dynamics/aba_kernel.hpp"
+#include "../src/spatial/cpu.hpp"
 #include "rclrc/dynamics/dynamics.hpp"
 #include "rclrc/model/inertia.hpp"
 #include "test_helpers.hpp"
@@ -141,6 +148,94 @@ TEST(Dynamics, ArticulatedBodyOnGeneralAxes) {
       }
     }
   }
+}
+
+// The AVX2 articulated-body pass (src/dynamics/aba_avx2.cpp, what forwardDynamicsAba runs where the CPU has it)
+// against the portable one, forwardDynamicsAbaGeneric, on every model of the suite, on chains of up to 56
+// bodies, on general and unit axes with armature, on a tilted gravity and with the friction's exact sign and
+// Stribeck term: the same q̈ to rounding (in torque
+// units, as above: 1e-12 up to 12 bodies, and within 5× of the portable pass's own distance to CRBA + Cholesky),
+// and the same bits on a rerun. The same sums in another order, one rounding per fused multiply-add.
+TEST(Dynamics, ArticulatedBodyAvx2EqualsPortable) {
+  if (!cpu::avx2()) GTEST_SKIP() << "no AVX2 pass here (" << cpu::variant() << ")";
+  std::vector<Model> ms = models();
+  for (int n : {14, 28, 56}) ms.push_back(randomChain(n, 40u + static_cast<unsigned>(n), true));
+  Model smooth = Model::panda(), stribeck = Model::panda();  // the built-in Panda has the exact sign
+  smooth.friction.smoothing.setConstant(0.01);                 // the study's tanh(q̇/0.01)
+  smooth.name = "panda, tanh";
+  stribeck.friction.smoothing.setConstant(0.01);
+  stribeck.friction.stribeck = 0.5 * stribeck.friction.coulomb;
+  stribeck.name = "panda, Stribeck";
+  ms.push_back(smooth);
+  ms.push_back(stribeck);
+  for (unsigned seed : {51u, 52u}) {
+    Model m = randomChain(8, seed, true);
+    std::mt19937 rng(seed);
+    for (int i = 0; i < m.dof(); i += 2) m.joints[i].axis = Vec3(randomVector(3, rng)).normalized();
+    m.armature = randomVector(m.dof(), rng, 0.2).cwiseAbs();
+    m.gravity = randomVector(3, rng, 9.81);
+    ms.push_back(m);
+  }
+  double worst = 0.0;
+  for (Model& m : ms) {
+    const int n = m.dof();
+    if (m.friction.viscous.size() == n) m.friction.viscous.setConstant(0.3);
+    Data d(m), d_generic(m);
+    std::mt19937 rng(61);
+    double err_max = 0.0, ref_max = 0.0;
+    for (int k = 0; k < 20; ++k) {
+      const VectorX q = randomVector(n, rng, 3.0), tau = randomVector(n, rng, 20.0);
+      const VectorX qd = randomVector(n, rng, k % 2 ? 2.0 : 0.02);  // also near the Coulomb shape's slope
+      const VectorX a = forwardDynamicsAba(m, d, q, qd, tau);
+      const VectorX b = forwardDynamicsAbaGeneric(m, d_generic, q, qd, tau);
+      const VectorX c = forwardDynamics(m, d_generic, q, qd, tau);  // CRBA + Cholesky: M in d_generic
+      const double scale = std::max(1.0, tau.norm());
+      const double err = (d_generic.M * (a - b)).norm() / scale, ref = (d_generic.M * (c - b)).norm() / scale;
+      err_max = std::max(err_max, err);
+      ref_max = std::max(ref_max, ref);
+      if (n <= 12) {
+        EXPECT_LT(err, 1e-12) << m.name << " n = " << n;
+      }
+      EXPECT_EQ(forwardDynamicsAba(m, d, q, qd, tau), a) << m.name;  // deterministic
+    }
+    // Long chains: M's conditioning grows, and the two passes then differ by about what the portable pass
+    // and CRBA + Cholesky differ by (56 bodies: 1.1e-11 against 1.2e-11).
+    EXPECT_LT(err_max, 5.0 * ref_max + 1e-14) << m.name << " n = " << n;
+    worst = std::max(worst, err_max);
+  }
+  std::printf("worst ‖M (q̈_avx2 − q̈_portable)‖ / max(1, ‖τ‖): %.2e\n", worst);
+}
+
+// The AVX2 pass's joint angles and friction shapes: libmvec's sin, cos and tanh within 4 ulp of std::sin,
+// std::cos and std::tanh (glibc's bound for them), for every count up to 13 (the tails of 1–3 after each group of
+// four), over ±50 (angles) and ±5 (tanh's q̇/ε), and tanh in place.
+TEST(Dynamics, VectorMathWithinFourUlp) {
+  if (!cpu::avx2()) GTEST_SKIP() << "no AVX2 pass here (" << cpu::variant() << ")";
+  std::mt19937 rng(71);
+  std::uniform_real_distribution<double> angle(-50.0, 50.0), arg(-5.0, 5.0);
+  // |y − e| in units of the ulp of e (a value near 0 has its own small ulp).
+  auto ulps = [](double y, double e) {
+    return std::abs(y - e) / std::max(std::nextafter(std::abs(e), 2.0) - std::abs(e), 5e-324);
+  };
+  double worst = 0.0;
+  for (int n = 1; n <= 13; ++n)
+    for (int rep = 0; rep < 200; ++rep) {
+      std::vector<double> q(n), s(n, -9.0), c(n, -9.0), x(n), t(n);
+      for (double& v : q) v = angle(rng);
+      for (double& v : x) v = arg(rng);
+      if (rep == 0) q[0] = x[0] = 0.0;
+      aba::sinCosAvx2(n, q.data(), s.data(), c.data());
+      t = x;
+      aba::tanhAvx2(n, t.data(), t.data());
+      for (int i = 0; i < n; ++i) {
+        const double us = ulps(s[i], std::sin(q[i])), uc = ulps(c[i], std::cos(q[i])), ut = ulps(t[i], std::tanh(x[i]));
+        worst = std::max({worst, us, uc, ut});
+        EXPECT_LE(us, 4.0) << q[i];
+        EXPECT_LE(uc, 4.0) << q[i];
+        EXPECT_LE(ut, 4.0) << x[i];
+      }
+    }
+  std::printf("worst: %.1f ulp\n", worst);
 }
 
 // Armature I_a: M gains diag(I_a), RNEA gains I_a ζ̇ and nothing else; zero armature is bit for bit the model

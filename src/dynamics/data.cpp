@@ -1,5 +1,7 @@
 #include "rclrc/dynamics/data.hpp"
 
+#include "aba_kernel.hpp"
+
 namespace rclrc {
 
 Data::Data(const Model& model)
@@ -28,6 +30,8 @@ Data::Data(const Model& model)
       D(VectorX::Zero(n)),
       D_inv(VectorX::Zero(n)),
       uu(VectorX::Zero(n)),
+      aba_scratch(VectorX::Zero(aba::kScratchPerBody * n + 4)),  // + 4: room to align it to 32 bytes
+      aba_W(VectorX::Zero(12 * n)),
       tmp_n(VectorX::Zero(n)),
       unit_n(VectorX::Zero(n)) {
   for (int i = 0; i < n; ++i) {

@@ -1,30 +1,40 @@
 #include "rclrc/dynamics/dynamics.hpp"
 
 #include <cassert>
+#include <cstddef>
+#include <cstdint>
+#include <type_traits>
 
+#include "../spatial/cpu.hpp"
+#include "aba_kernel.hpp"
 #include "rclrc/model/inertia.hpp"
 
 namespace rclrc {
 namespace {
 
-/// X_{i-1}^i(q_i) = X_J(q_i) X_tree_i.
-inline void jointTransform(const Joint& joint, double q, Transform& X) {
+/// X_{i-1}^i(q_i) = X_J(q_i) X_tree_i, given c = cos q_i and s = sin q_i (read for revolute joints only).
+inline void jointTransform(const Joint& joint, double q, double c, double s, Transform& X) {
   const Transform& T = joint.X_tree;
   if (joint.type == JointType::Revolute) {
-    const double c = std::cos(q), s = std::sin(q);
     if (joint.axis.x() == 0.0 && joint.axis.y() == 0.0 && joint.axis.z() == 1.0) {
       // RotZ(q)^T E_tree, written out (the common modified-DH case).
       X.E.row(0) = c * T.E.row(0) + s * T.E.row(1);
       X.E.row(1) = -s * T.E.row(0) + c * T.E.row(1);
       X.E.row(2) = T.E.row(2);
     } else {
-      X.E.noalias() = rotAxis(joint.axis, q).transpose() * T.E;
+      const Mat3 K = skew(joint.axis);  // Rodrigues, as rotAxis
+      const Mat3 R = Mat3::Identity() + s * K + (1.0 - c) * K * K;
+      X.E.noalias() = R.transpose() * T.E;
     }
     X.r = T.r;
   } else {
     X.E = T.E;
     X.r = T.r + T.E.transpose() * (joint.axis * q);
   }
+}
+inline void jointTransform(const Joint& joint, double q, Transform& X) {
+  const bool revolute = joint.type == JointType::Revolute;
+  jointTransform(joint, q, revolute ? std::cos(q) : 1.0, revolute ? std::sin(q) : 0.0, X);
 }
 
 /// Shared generalized RNEA. gravity_on = false drops G (used for C(q, q̇) columns).
@@ -160,8 +170,51 @@ const VectorX& forwardDynamics(const Model& model, Data& data, const VecIn& q, c
   return data.qdd;
 }
 
+// The AVX2 pass reads the workspace's transforms and axes as plain arrays.
+static_assert(std::is_standard_layout_v<Transform> && sizeof(Transform) == 12 * sizeof(double) &&
+              offsetof(Transform, r) == 9 * sizeof(double));
+static_assert(sizeof(Vec6) == 6 * sizeof(double) && sizeof(Vec10) == 10 * sizeof(double));
+
 const VectorX& forwardDynamicsAba(const Model& model, Data& data, const VecIn& q, const VecIn& qd,
                                   const VecIn& tau) {
+  if (!cpu::avx2() || data.n == 0) return forwardDynamicsAbaGeneric(model, data, q, qd, tau);
+  assert(q.size() == data.n && qd.size() == data.n && tau.size() == data.n);
+  const int n = data.n;
+  double* sin_q = data.aba_W.data() + 10 * n;  // the angles' sines and cosines after the parameters
+  double* cos_q = sin_q + n;
+  aba::sinCosAvx2(n, q.data(), sin_q, cos_q);
+  for (int i = 0; i < n; ++i) jointTransform(model.joints[i], q[i], cos_q[i], sin_q[i], data.X_up[i]);
+  // Friction as Model::jointFriction, its tanh(q̇/ε) four at a time (in data.friction, then replaced).
+  const FrictionModel& fr = model.friction;
+  for (int j = 0; j < n; ++j) data.friction[j] = fr.smoothing[j] > 0.0 ? qd[j] / fr.smoothing[j] : 0.0;
+  aba::tanhAvx2(n, data.friction.data(), data.friction.data());
+  for (int j = 0; j < n; ++j) {
+    double fc = fr.coulomb[j];
+    if (fr.stribeck.size() != 0) {
+      const double r = qd[j] / fr.stribeck_velocity;
+      fc += fr.stribeck[j] * std::exp(-r * r);
+    }
+    const double shape = fr.smoothing[j] > 0.0 ? data.friction[j] : model.coulombShape(j, qd[j]);
+    data.friction[j] = fr.viscous[j] * qd[j] + fc * shape + fr.offset[j];
+  }
+  for (int i = 0; i < n; ++i) data.aba_W.segment<10>(10 * i) = model.joints[i].W;
+  const aba::Inputs in{n,
+                       data.X_up[0].E.data(),
+                       data.S[0].data(),
+                       data.S_unit.data(),
+                       data.aba_W.data(),
+                       model.hasArmature() ? model.armature.data() : nullptr,
+                       qd.data(),
+                       tau.data(),
+                       data.friction.data(),
+                       model.gravity.data()};
+  const auto p = reinterpret_cast<std::uintptr_t>(data.aba_scratch.data());
+  aba::forwardDynamicsAvx2(in, reinterpret_cast<double*>((p + 31) & ~std::uintptr_t{31}), data.qdd.data());
+  return data.qdd;
+}
+
+const VectorX& forwardDynamicsAbaGeneric(const Model& model, Data& data, const VecIn& q, const VecIn& qd,
+                                         const VecIn& tau) {
   assert(q.size() == data.n && qd.size() == data.n && tau.size() == data.n);
   const int n = data.n;
   updateJointTransforms(model, data, q);
@@ -217,6 +270,13 @@ const VectorX& forwardDynamicsAba(const Model& model, Data& data, const VecIn& q
   }
   return data.qdd;
 }
+
+#if !defined(RCLRC_AVX2_KERNELS)
+// Never called: cpu::avx2() is false.
+void aba::forwardDynamicsAvx2(const Inputs&, double*, double*) noexcept {}
+void aba::sinCosAvx2(int, const double*, double*, double*) noexcept {}
+void aba::tanhAvx2(int, const double*, double*) noexcept {}
+#endif
 
 double kineticEnergy(const Model& model, Data& data, const VecIn& q, const VecIn& qd) {
   crba(model, data, q);

@@ -40,9 +40,14 @@ const VectorX& forwardDynamics(const Model& model, Data& data, const VecIn& q, c
 /// The same q̈ by the articulated-body algorithm (Featherstone, RBDA §7.3) in O(n), without forming or factoring
 /// M: the plant's integrator calls it 40 times per control period (issue #12). Agrees with forwardDynamics to
 /// rounding (tests/test_dynamics.cpp); armature enters as I_a,j added to each joint's sᵀ IA s. Uses data.X_up,
-/// data.v and the ABA fields; not data.M.
+/// data.friction and the ABA fields; not data.M. Where the CPU has AVX2 + FMA (and RCLRC_SIMD is not "generic")
+/// the passes run in 4-double registers with fused multiply-adds (src/dynamics/aba_avx2.cpp, in
+/// data.aba_scratch), else as forwardDynamicsAbaGeneric: the two agree to rounding, not bit for bit.
 const VectorX& forwardDynamicsAba(const Model& model, Data& data, const VecIn& q, const VecIn& qd,
                                   const VecIn& tau);
+/// The portable articulated-body pass (Eigen's fixed-size products; data.v, data.IA … data.uu), on every CPU.
+const VectorX& forwardDynamicsAbaGeneric(const Model& model, Data& data, const VecIn& q, const VecIn& qd,
+                                         const VecIn& tau);
 
 /// Kinetic energy ½ q̇ᵀ M q̇ and potential energy -Σ m_i gᵀ p_com,i (for energy tests).
 double kineticEnergy(const Model& model, Data& data, const VecIn& q, const VecIn& qd);

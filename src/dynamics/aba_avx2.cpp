@@ -1,0 +1,263 @@
+// The articulated-body algorithm with AVX2 + FMA (aba_kernel.hpp). Compiled with -mavx2 -mfma; no Eigen.
+// A 3-vector sits in lanes 0–2 of a 4-double register, lane 3 kept 0; a spatial 6-vector is two of them
+// ([angular; linear] or [moment; force]), stored as 8 doubles; a 6 × 6 matrix is 6 such columns (48 doubles).
+// The passes and their products are those of forwardDynamicsAba (dynamics.cpp), with X = [E 0; −E r× E]:
+//   X m = Σ_j Ec_j m_j ⊕ (Σ_j EX_j m_j + Σ_j Ec_j m_{3+j}),  EX_j = column j of −E r×;
+//   Xᵀ f = (Σ_m Er_m f_m + Σ_m RE_m f_{3+m}) ⊕ Σ_m Er_m f_{3+m},  Er_m = row m of E, RE_m = r × Er_m;
+//   Xᵀ Ia X = Xᵀ Y with Y = Ia X = [Ia_L E − (Ia_R E) r×, Ia_R E] (Ia_L, Ia_R its first and last 3 columns),
+// every sum a chain of fused multiply-adds over broadcast scalars.
+#include <immintrin.h>
+
+#include "aba_kernel.hpp"
+
+// glibc's vector math library (libmvec, part of libc6): sin and cos of four doubles, AVX2 variants.
+extern "C" __m256d _ZGVdN4v_sin(__m256d);
+extern "C" __m256d _ZGVdN4v_cos(__m256d);
+extern "C" __m256d _ZGVdN4v_tanh(__m256d);
+
+namespace rclrc::aba {
+namespace {
+
+using V = __m256d;
+
+// Offsets in a body's scratch (doubles; every block 32-byte aligned).
+constexpr int kIA = 0, kPA = 48, kC = 56, kU = 64, kEc = 80, kEX = 92, kEr = 104, kRE = 116, kScalars = 128;
+static_assert(kScalars + 2 <= kScratchPerBody && kScratchPerBody % 4 == 0);
+
+/// Index of entry j (0…5) of a stored 6-vector (two padded 3-vectors).
+constexpr int idx(int j) { return j < 3 ? j : j + 1; }
+
+inline V load3(const double* p) { return _mm256_maskload_pd(p, _mm256_set_epi64x(0, -1, -1, -1)); }
+inline V bc(const double* p) { return _mm256_broadcast_sd(p); }
+inline V bc(double x) { return _mm256_set1_pd(x); }
+inline V yzx(V a) { return _mm256_permute4x64_pd(a, 0xC9); }  // (a1, a2, a0, a3)
+/// a × b = yzx(a ∘ yzx(b) − yzx(a) ∘ b); lane 3 stays 0.
+inline V cross(V a, V b) { return yzx(_mm256_fmsub_pd(a, yzx(b), _mm256_mul_pd(yzx(a), b))); }
+inline double hsum(V x) {
+  const __m128d s = _mm_add_pd(_mm256_castpd256_pd128(x), _mm256_extractf128_pd(x, 1));
+  return _mm_cvtsd_f64(_mm_add_sd(s, _mm_unpackhi_pd(s, s)));
+}
+
+template <int j>
+inline V lane(V x) { return _mm256_permute4x64_pd(x, j * 0x55); }  // lane j in every lane
+
+/// (oa, ol) = X m + (ca, cl) for body scratch B and a 6-vector m in registers.
+inline void applyXreg(const double* B, V ma, V ml, V ca, V cl, V& oa, V& ol) {
+  const V Ec0 = _mm256_load_pd(B + kEc), Ec1 = _mm256_load_pd(B + kEc + 4), Ec2 = _mm256_load_pd(B + kEc + 8);
+  const V m0 = lane<0>(ma), m1 = lane<1>(ma), m2 = lane<2>(ma);
+  const V m3 = lane<0>(ml), m4 = lane<1>(ml), m5 = lane<2>(ml);
+  oa = _mm256_fmadd_pd(Ec2, m2, _mm256_fmadd_pd(Ec1, m1, _mm256_fmadd_pd(Ec0, m0, ca)));
+  const V l1 = _mm256_fmadd_pd(_mm256_load_pd(B + kEX + 8), m2,
+                               _mm256_fmadd_pd(_mm256_load_pd(B + kEX + 4), m1,
+                                               _mm256_fmadd_pd(_mm256_load_pd(B + kEX), m0, cl)));
+  const V l2 = _mm256_fmadd_pd(Ec2, m5, _mm256_fmadd_pd(Ec1, m4, _mm256_mul_pd(Ec0, m3)));
+  ol = _mm256_add_pd(l1, l2);
+}
+
+/// (na, nl) = Xᵀ f + (na, nl) for body scratch B and a stored 6-vector f: two chains of three per half.
+inline void addXT(const double* B, const double* f, V& na, V& nl) {
+  const V Er0 = _mm256_load_pd(B + kEr), Er1 = _mm256_load_pd(B + kEr + 4), Er2 = _mm256_load_pd(B + kEr + 8);
+  const V f3 = bc(f + 4), f4 = bc(f + 5), f5 = bc(f + 6);
+  const V n1 = _mm256_fmadd_pd(Er2, bc(f + 2), _mm256_fmadd_pd(Er1, bc(f + 1), _mm256_fmadd_pd(Er0, bc(f), na)));
+  const V n2 = _mm256_fmadd_pd(_mm256_load_pd(B + kRE + 8), f5,
+                               _mm256_fmadd_pd(_mm256_load_pd(B + kRE + 4), f4,
+                                               _mm256_mul_pd(_mm256_load_pd(B + kRE), f3)));
+  na = _mm256_add_pd(n1, n2);
+  nl = _mm256_fmadd_pd(Er2, f5, _mm256_fmadd_pd(Er1, f4, _mm256_fmadd_pd(Er0, f3, nl)));
+}
+
+}  // namespace
+
+void forwardDynamicsAvx2(const Inputs& in, double* scratch, double* qdd) noexcept {
+  const int n = in.n;
+  // Pass 1 (base to tip): the joint transforms' vectors, v_i, c_i = v_i × s_i q̇_i, I_i and v_i ×* I_i v_i.
+  V va_prev = _mm256_setzero_pd(), vl_prev = _mm256_setzero_pd();
+  for (int i = 0; i < n; ++i) {
+    double* B = scratch + kScratchPerBody * i;
+    const double* X = in.X + 12 * i;
+    const V Ec0 = load3(X), Ec1 = load3(X + 3), Ec2 = load3(X + 6), r = load3(X + 9);
+    const V r0 = bc(X + 9), r1 = bc(X + 10), r2 = bc(X + 11);
+    _mm256_store_pd(B + kEc, Ec0);
+    _mm256_store_pd(B + kEc + 4, Ec1);
+    _mm256_store_pd(B + kEc + 8, Ec2);
+    _mm256_store_pd(B + kEX, _mm256_fmsub_pd(Ec2, r1, _mm256_mul_pd(Ec1, r2)));
+    _mm256_store_pd(B + kEX + 4, _mm256_fmsub_pd(Ec0, r2, _mm256_mul_pd(Ec2, r0)));
+    _mm256_store_pd(B + kEX + 8, _mm256_fmsub_pd(Ec1, r0, _mm256_mul_pd(Ec0, r1)));
+    for (int m = 0; m < 3; ++m) {
+      const V Er = _mm256_set_pd(0.0, X[m + 6], X[m + 3], X[m]);
+      _mm256_store_pd(B + kEr + 4 * m, Er);
+      _mm256_store_pd(B + kRE + 4 * m, cross(r, Er));
+    }
+    const V q = bc(in.qd + i);
+    const V vJa = _mm256_mul_pd(q, load3(in.S + 6 * i)), vJl = _mm256_mul_pd(q, load3(in.S + 6 * i + 3));
+    V va = vJa, vl = vJl;
+    if (i > 0) applyXreg(B, va_prev, vl_prev, vJa, vJl, va, vl);
+    va_prev = va;
+    vl_prev = vl;
+    _mm256_store_pd(B + kC, cross(va, vJa));
+    _mm256_store_pd(B + kC + 4, _mm256_add_pd(cross(va, vJl), cross(vl, vJa)));
+    // The rigid-body inertia [J h×; −h× m1] by columns (inertia.hpp's spatialInertia), and I v.
+    const double* w = in.W + 10 * i;
+    const double m = w[0], hx = w[1], hy = w[2], hz = w[3];
+    const V cols[12] = {_mm256_set_pd(0, w[8], w[7], w[4]), _mm256_set_pd(0, hy, -hz, 0),
+                        _mm256_set_pd(0, w[9], w[5], w[7]), _mm256_set_pd(0, -hx, 0, hz),
+                        _mm256_set_pd(0, w[6], w[9], w[8]), _mm256_set_pd(0, 0, hx, -hy),
+                        _mm256_set_pd(0, -hy, hz, 0),       _mm256_set_pd(0, 0, 0, m),
+                        _mm256_set_pd(0, hx, 0, -hz),       _mm256_set_pd(0, 0, m, 0),
+                        _mm256_set_pd(0, 0, -hx, hy),       _mm256_set_pd(0, m, 0, 0)};
+    const V vs[6] = {lane<0>(va), lane<1>(va), lane<2>(va), lane<0>(vl), lane<1>(vl), lane<2>(vl)};
+    V Iva = _mm256_mul_pd(cols[0], vs[0]), Ivl = _mm256_mul_pd(cols[1], vs[0]);
+    for (int j = 0; j < 6; ++j) {
+      _mm256_store_pd(B + kIA + 8 * j, cols[2 * j]);
+      _mm256_store_pd(B + kIA + 8 * j + 4, cols[2 * j + 1]);
+      if (j == 0) continue;
+      Iva = _mm256_fmadd_pd(cols[2 * j], vs[j], Iva);
+      Ivl = _mm256_fmadd_pd(cols[2 * j + 1], vs[j], Ivl);
+    }
+    _mm256_store_pd(B + kPA, _mm256_add_pd(cross(va, Iva), cross(vl, Ivl)));
+    _mm256_store_pd(B + kPA + 4, cross(va, Ivl));
+  }
+  // Pass 2 (tip to base): U = IA s, D, u = τ − F − sᵀ pA. The parent receives Xᵀ Ia X and Xᵀ pa with
+  // Ia = IA − U Uᵀ / D and pa = pA + Ia c + (u / D) U, here as Xᵀ IA X − Ut Utᵀ / D and Xᵀ (pA + IA c) + (ũ / D) Ut,
+  // Ut = Xᵀ U and ũ = u − Uᵀc (the same sums, reordered): the products with X need not wait for the division.
+  alignas(32) double Y[48], pf[8];
+  for (int i = n - 1; i >= 0; --i) {
+    double* B = scratch + kScratchPerBody * i;
+    V Ca[6], Cl[6];
+    for (int j = 0; j < 6; ++j) {
+      Ca[j] = _mm256_load_pd(B + kIA + 8 * j);
+      Cl[j] = _mm256_load_pd(B + kIA + 8 * j + 4);
+    }
+    const int k = in.S_unit[i];
+    const double* s = in.S + 6 * i;
+    V Ua, Ul;
+    double D, sp;
+    if (k >= 0) {
+      Ua = Ca[k];
+      Ul = Cl[k];
+      D = B[kIA + 8 * k + idx(k)];
+      sp = B[kPA + idx(k)];
+    } else {
+      Ua = _mm256_mul_pd(Ca[0], bc(s));
+      Ul = _mm256_mul_pd(Cl[0], bc(s));
+      for (int j = 1; j < 6; ++j) {
+        Ua = _mm256_fmadd_pd(Ca[j], bc(s + j), Ua);
+        Ul = _mm256_fmadd_pd(Cl[j], bc(s + j), Ul);
+      }
+    }
+    alignas(32) double U[8];
+    _mm256_store_pd(U, Ua);
+    _mm256_store_pd(U + 4, Ul);
+    if (k < 0) {
+      D = 0.0;
+      sp = 0.0;
+      for (int j = 0; j < 6; ++j) {
+        D += s[j] * U[idx(j)];
+        sp += s[j] * B[kPA + idx(j)];
+      }
+    }
+    if (in.armature) D += in.armature[i];
+    const V ca = _mm256_load_pd(B + kC), cl = _mm256_load_pd(B + kC + 4);
+    const double D_inv = 1.0 / D;
+    const double ut = (in.tau[i] - in.friction[i] - sp) - hsum(_mm256_fmadd_pd(Ul, cl, _mm256_mul_pd(Ua, ca)));
+    V Uta = _mm256_setzero_pd(), Utl = _mm256_setzero_pd();
+    addXT(B, U, Uta, Utl);
+    _mm256_store_pd(B + kU, Uta);
+    _mm256_store_pd(B + kU + 4, Utl);
+    B[kScalars] = ut;
+    B[kScalars + 1] = D_inv;
+    if (i == 0) break;
+    // Y = IA X: G_j = IA_R E_j, H_j = IA_L E_j (E_j column j of E), Y_j = H_j − (G r×)_j, Y_{3+j} = G_j;
+    // pf = pA + IA c.
+    const double* X = in.X + 12 * i;
+    const V r0 = bc(X + 9), r1 = bc(X + 10), r2 = bc(X + 11);
+    V Ga[3], Gl[3], Ha[3], Hl[3];
+    for (int j = 0; j < 3; ++j) {
+      const V e0 = bc(X + 3 * j), e1 = bc(X + 3 * j + 1), e2 = bc(X + 3 * j + 2);
+      Ga[j] = _mm256_fmadd_pd(Ca[5], e2, _mm256_fmadd_pd(Ca[4], e1, _mm256_mul_pd(Ca[3], e0)));
+      Gl[j] = _mm256_fmadd_pd(Cl[5], e2, _mm256_fmadd_pd(Cl[4], e1, _mm256_mul_pd(Cl[3], e0)));
+      Ha[j] = _mm256_fmadd_pd(Ca[2], e2, _mm256_fmadd_pd(Ca[1], e1, _mm256_mul_pd(Ca[0], e0)));
+      Hl[j] = _mm256_fmadd_pd(Cl[2], e2, _mm256_fmadd_pd(Cl[1], e1, _mm256_mul_pd(Cl[0], e0)));
+      _mm256_store_pd(Y + 8 * (3 + j), Ga[j]);
+      _mm256_store_pd(Y + 8 * (3 + j) + 4, Gl[j]);
+    }
+    // (G r×) columns: G_1 r2 − G_2 r1, G_2 r0 − G_0 r2, G_0 r1 − G_1 r0.
+    _mm256_store_pd(Y, _mm256_fmadd_pd(Ga[2], r1, _mm256_fnmadd_pd(Ga[1], r2, Ha[0])));
+    _mm256_store_pd(Y + 4, _mm256_fmadd_pd(Gl[2], r1, _mm256_fnmadd_pd(Gl[1], r2, Hl[0])));
+    _mm256_store_pd(Y + 8, _mm256_fmadd_pd(Ga[0], r2, _mm256_fnmadd_pd(Ga[2], r0, Ha[1])));
+    _mm256_store_pd(Y + 12, _mm256_fmadd_pd(Gl[0], r2, _mm256_fnmadd_pd(Gl[2], r0, Hl[1])));
+    _mm256_store_pd(Y + 16, _mm256_fmadd_pd(Ga[1], r0, _mm256_fnmadd_pd(Ga[0], r1, Ha[2])));
+    _mm256_store_pd(Y + 20, _mm256_fmadd_pd(Gl[1], r0, _mm256_fnmadd_pd(Gl[0], r1, Hl[2])));
+    V pfa = _mm256_load_pd(B + kPA), pfl = _mm256_load_pd(B + kPA + 4);
+    for (int j = 0; j < 6; ++j) {
+      const V cj = bc(B + kC + idx(j));
+      pfa = _mm256_fmadd_pd(Ca[j], cj, pfa);
+      pfl = _mm256_fmadd_pd(Cl[j], cj, pfl);
+    }
+    _mm256_store_pd(pf, pfa);
+    _mm256_store_pd(pf + 4, pfl);
+    // The parent's IA += Xᵀ Y − Ut (Ut / D)ᵀ, column by column; its pA += Xᵀ pf + (ũ / D) Ut.
+    double* P = B - kScratchPerBody;
+    const V Wa = _mm256_mul_pd(bc(D_inv), Uta), Wl = _mm256_mul_pd(bc(D_inv), Utl);
+    for (int j = 0; j < 6; ++j) {
+      V za = _mm256_load_pd(P + kIA + 8 * j), zl = _mm256_load_pd(P + kIA + 8 * j + 4);
+      addXT(B, Y + 8 * j, za, zl);
+      const V Utj = bc(B + kU + idx(j));
+      _mm256_store_pd(P + kIA + 8 * j, _mm256_fnmadd_pd(Wa, Utj, za));
+      _mm256_store_pd(P + kIA + 8 * j + 4, _mm256_fnmadd_pd(Wl, Utj, zl));
+    }
+    V za = _mm256_load_pd(P + kPA), zl = _mm256_load_pd(P + kPA + 4);
+    addXT(B, pf, za, zl);
+    const V uD = bc(ut * D_inv);
+    _mm256_store_pd(P + kPA, _mm256_fmadd_pd(Uta, uD, za));
+    _mm256_store_pd(P + kPA + 4, _mm256_fmadd_pd(Utl, uD, zl));
+  }
+  // Pass 3 (base to tip): q̈_i = (u_i − U_i · (X a_{i−1} + c_i)) / D_i = (ũ_i − Ut_i · a_{i−1}) / D_i and
+  // a_i = X a_{i−1} + c_i + s_i q̈_i; the base "accelerates up" against gravity (NOTES E5).
+  V aa = _mm256_setzero_pd(), al = _mm256_set_pd(0.0, -in.gravity[2], -in.gravity[1], -in.gravity[0]);
+  for (int i = 0; i < n; ++i) {
+    const double* B = scratch + kScratchPerBody * i;
+    const double dot =
+        hsum(_mm256_fmadd_pd(_mm256_load_pd(B + kU + 4), al, _mm256_mul_pd(_mm256_load_pd(B + kU), aa)));
+    const double qddi = (B[kScalars] - dot) * B[kScalars + 1];
+    qdd[i] = qddi;
+    const V qv = bc(qddi);
+    V na, nl;
+    applyXreg(B, aa, al, _mm256_load_pd(B + kC), _mm256_load_pd(B + kC + 4), na, nl);
+    aa = _mm256_fmadd_pd(load3(in.S + 6 * i), qv, na);
+    al = _mm256_fmadd_pd(load3(in.S + 6 * i + 3), qv, nl);
+  }
+}
+
+void tanhAvx2(int n, const double* x, double* y) noexcept {
+  int i = 0;
+  for (; i + 4 <= n; i += 4) _mm256_storeu_pd(y + i, _ZGVdN4v_tanh(_mm256_loadu_pd(x + i)));
+  if (i < n) {  // the last 1–3, padded with zeros
+    alignas(32) double t[4] = {0, 0, 0, 0};
+    for (int j = i; j < n; ++j) t[j - i] = x[j];
+    _mm256_store_pd(t, _ZGVdN4v_tanh(_mm256_load_pd(t)));
+    for (int j = i; j < n; ++j) y[j] = t[j - i];
+  }
+}
+
+void sinCosAvx2(int n, const double* q, double* s, double* c) noexcept {
+  int i = 0;
+  for (; i + 4 <= n; i += 4) {
+    const V x = _mm256_loadu_pd(q + i);
+    _mm256_storeu_pd(s + i, _ZGVdN4v_sin(x));
+    _mm256_storeu_pd(c + i, _ZGVdN4v_cos(x));
+  }
+  if (i < n) {  // the last 1–3 angles, padded with zeros
+    alignas(32) double x[4] = {0, 0, 0, 0}, ys[4], yc[4];
+    for (int j = i; j < n; ++j) x[j - i] = q[j];
+    const V v = _mm256_load_pd(x);
+    _mm256_store_pd(ys, _ZGVdN4v_sin(v));
+    _mm256_store_pd(yc, _ZGVdN4v_cos(v));
+    for (int j = i; j < n; ++j) {
+      s[j] = ys[j - i];
+      c[j] = yc[j - i];
+    }
+  }
+}
+
+}  // namespace rclrc::aba
