@@ -1,16 +1,17 @@
 // The articulated-body algorithm with AVX2 + FMA (aba_kernel.hpp). Compiled with -mavx2 -mfma; no Eigen.
 // A 3-vector sits in lanes 0–2 of a 4-double register, lane 3 kept 0; a spatial 6-vector is two of them
 // ([angular; linear] or [moment; force]), stored as 8 doubles; a 6 × 6 matrix is 6 such columns (48 doubles).
-// The passes and their products are those of forwardDynamicsAba (dynamics.cpp), with X = [E 0; −E r× E]:
+// The passes are those of forwardDynamicsAbaGeneric (dynamics.cpp), with X = [E 0; −E r× E]:
 //   X m = Σ_j Ec_j m_j ⊕ (Σ_j EX_j m_j + Σ_j Ec_j m_{3+j}),  EX_j = column j of −E r×;
 //   Xᵀ f = (Σ_m Er_m f_m + Σ_m RE_m f_{3+m}) ⊕ Σ_m Er_m f_{3+m},  Er_m = row m of E, RE_m = r × Er_m;
-//   Xᵀ Ia X = Xᵀ Y with Y = Ia X = [Ia_L E − (Ia_R E) r×, Ia_R E] (Ia_L, Ia_R its first and last 3 columns),
-// every sum a chain of fused multiply-adds over broadcast scalars.
+//   Xᵀ A X = Xᵀ Y with Y = A X = [A_L E − (A_R E) r×, A_R E] (A_L, A_R its first and last 3 columns),
+// every sum a chain of fused multiply-adds over broadcast scalars; pass 2 hands the parent the same terms with
+// the rank-1 part subtracted after the congruence (below).
 #include <immintrin.h>
 
 #include "aba_kernel.hpp"
 
-// glibc's vector math library (libmvec, part of libc6): sin and cos of four doubles, AVX2 variants.
+// glibc's vector math library (libmvec, part of libc6): sin, cos and tanh of four doubles, AVX2 variants.
 extern "C" __m256d _ZGVdN4v_sin(__m256d);
 extern "C" __m256d _ZGVdN4v_cos(__m256d);
 extern "C" __m256d _ZGVdN4v_tanh(__m256d);
@@ -21,7 +22,7 @@ namespace {
 using V = __m256d;
 
 // Offsets in a body's scratch (doubles; every block 32-byte aligned).
-constexpr int kIA = 0, kPA = 48, kC = 56, kU = 64, kEc = 80, kEX = 92, kEr = 104, kRE = 116, kScalars = 128;
+constexpr int kIA = 0, kPA = 48, kC = 56, kU = 64, kEc = 72, kEX = 84, kEr = 96, kRE = 108, kScalars = 120;
 static_assert(kScalars + 2 <= kScratchPerBody && kScratchPerBody % 4 == 0);
 
 /// Index of entry j (0…5) of a stored 6-vector (two padded 3-vectors).

@@ -5,9 +5,9 @@
 // forwardDynamicsAba (dynamics.cpp) calls it when cpu::avx2(). Internal header (not installed).
 namespace rclrc::aba {
 
-/// Doubles of scratch per body: the articulated inertia and bias force, c, U, the body velocity and the joint
-/// transform's vectors, each 3-vector padded to 4 doubles.
-constexpr int kScratchPerBody = 136;
+/// Doubles of scratch per body: the articulated inertia and bias force, c, Xᵀ U, the joint transform's vectors
+/// and two scalars, each 3-vector padded to 4 doubles.
+constexpr int kScratchPerBody = 128;
 
 /// The inputs, as the workspace holds them: per body i, X + 12 i is the joint transform X_up[i] (E column-major,
 /// then r), S + 6 i the motion axis s_i with S_unit[i] = k when s_i = e_k (else −1), W + 10 i the inertial
@@ -26,10 +26,11 @@ struct Inputs {
   const double* gravity;
 };
 
-/// q̈ of the articulated-body algorithm (the three passes of forwardDynamicsAba, in the same order, each 6-vector
-/// as two 3-vectors in 4-double registers and each 6 × 6 product by columns: one rounding per fused
-/// multiply-add, so the result differs from the portable pass in the last bits). scratch: kScratchPerBody · n
-/// doubles, 32-byte aligned. Only call when cpu::avx2() is true.
+/// q̈ of the articulated-body algorithm: the three passes of forwardDynamicsAbaGeneric, each 6-vector as two
+/// 3-vectors in 4-double registers and each 6 × 6 product by columns, the parent's inertia as Xᵀ IA X − Ut Utᵀ/D
+/// (Ut = Xᵀ U) instead of Xᵀ (IA − U Uᵀ/D) X; one rounding per fused multiply-add, so the result differs from
+/// the portable pass in the last bits. scratch: kScratchPerBody · n doubles, 32-byte aligned. Only call when
+/// cpu::avx2() is true.
 void forwardDynamicsAvx2(const Inputs& in, double* scratch, double* qdd) noexcept;
 
 /// s[i] = sin(q[i]), c[i] = cos(q[i]) for i < n, four at a time by glibc's vector math library (libmvec's AVX2
