@@ -32,9 +32,15 @@ inline void jointTransform(const Joint& joint, double q, double c, double s, Tra
     X.r = T.r + T.E.transpose() * (joint.axis * q);
   }
 }
-inline void jointTransform(const Joint& joint, double q, Transform& X) {
-  const bool revolute = joint.type == JointType::Revolute;
-  jointTransform(joint, q, revolute ? std::cos(q) : 1.0, revolute ? std::sin(q) : 0.0, X);
+// Out of line, as GCC kept it before the (c, s) variant above existed: inlined into rnea it cost BM_RNEA/panda
+// 7 % (side by side, 3 rounds).
+[[gnu::noinline]] void jointTransform(const Joint& joint, double q, Transform& X) {
+  if (joint.type == JointType::Revolute) {
+    const double c = std::cos(q), s = std::sin(q);  // one sincos call
+    jointTransform(joint, q, c, s, X);
+  } else {
+    jointTransform(joint, q, 1.0, 0.0, X);
+  }
 }
 
 /// Shared generalized RNEA. gravity_on = false drops G (used for C(q, q̇) columns).
