@@ -114,7 +114,7 @@ set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/src/learning/kernels.cpp
 add_library(rclrc SHARED ${RCLRC_SOURCES})
 if(_rclrc_avx2)
   target_compile_definitions(rclrc PRIVATE RCLRC_AVX2_KERNELS RCLRC_AVX512_KERNELS)
-  target_link_libraries(rclrc PRIVATE mvec)  # glibc's vector sin and cos (libc6), for the AVX2 plant pass
+  target_link_libraries(rclrc PRIVATE mvec)  # glibc's vector sin, cos, tanh (libc6), for the AVX2 plant pass
 endif()
 add_library(rclrc::rclrc ALIAS rclrc)
 target_include_directories(rclrc PUBLIC

@@ -194,15 +194,9 @@ const VectorX& forwardDynamicsAba(const Model& model, Data& data, const VecIn& q
   const FrictionModel& fr = model.friction;
   for (int j = 0; j < n; ++j) data.friction[j] = fr.smoothing[j] > 0.0 ? qd[j] / fr.smoothing[j] : 0.0;
   aba::tanhAvx2(n, data.friction.data(), data.friction.data());
-  for (int j = 0; j < n; ++j) {
-    double fc = fr.coulomb[j];
-    if (fr.stribeck.size() != 0) {
-      const double r = qd[j] / fr.stribeck_velocity;
-      fc += fr.stribeck[j] * std::exp(-r * r);
-    }
-    const double shape = fr.smoothing[j] > 0.0 ? data.friction[j] : model.coulombShape(j, qd[j]);
-    data.friction[j] = fr.viscous[j] * qd[j] + fc * shape + fr.offset[j];
-  }
+  for (int j = 0; j < n; ++j)
+    data.friction[j] =
+        model.jointFriction(j, qd[j], fr.smoothing[j] > 0.0 ? data.friction[j] : model.coulombShape(j, qd[j]));
   for (int i = 0; i < n; ++i) data.aba_W.segment<10>(10 * i) = model.joints[i].W;
   const aba::Inputs in{n,
                        data.X_up[0].E.data(),

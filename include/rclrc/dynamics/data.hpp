@@ -29,10 +29,10 @@ struct Data {
   Eigen::LLT<MatrixX> M_llt;      ///< factor of M used by forwardDynamics
   Eigen::Matrix<double, 6, Eigen::Dynamic> J;  ///< flange geometric Jacobian (6 x n), [angular; linear], frame 0
   Vec6 Jdot_qd = Vec6::Zero();    ///< flange J̇ q̇, [angular; linear], frame 0
-  // Articulated-body algorithm (forwardDynamicsAba).
+  // Articulated-body algorithm (forwardDynamicsAba): the portable pass's fields, then the AVX2 pass's.
   std::vector<Mat6> IA;           ///< articulated inertias (n)
   std::vector<Vec6> pA, U, c;     ///< bias forces, IA s, velocity-product accelerations (n)
-  VectorX D, D_inv, uu;           ///< sᵀ IA s (+ armature), 1 / D, τ − F − sᵀ pA (n); the portable pass's
+  VectorX D, D_inv, uu;           ///< sᵀ IA s (+ armature), 1 / D, τ − F − sᵀ pA (n)
   VectorX aba_scratch;            ///< the AVX2 pass's workspace (its own layout, in place of IA … uu)
   VectorX aba_W;                  ///< the AVX2 pass's inputs: the inertial parameters (10 n), sin q, cos q (n each)
   VectorX tmp_n;                  ///< scratch (n)

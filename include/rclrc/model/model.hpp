@@ -90,13 +90,15 @@ class Model {
     return eps > 0.0 ? std::tanh(qd / eps) : (qd > 0.0 ? 1.0 : (qd < 0.0 ? -1.0 : 0.0));
   }
   /// Friction torque of joint j: f_v q̇ + (f_c [+ Δ_s e^{−(q̇/v_s)²}]) s(q̇) + f_o.
-  double jointFriction(int j, double qd) const {
+  double jointFriction(int j, double qd) const { return jointFriction(j, qd, coulombShape(j, qd)); }
+  /// The same with the Coulomb shape s(q̇) given (the AVX2 plant computes the tanh four joints at a time).
+  double jointFriction(int j, double qd, double shape) const {
     double fc = friction.coulomb[j];
     if (friction.stribeck.size() != 0) {
       const double r = qd / friction.stribeck_velocity;
       fc += friction.stribeck[j] * std::exp(-r * r);
     }
-    return friction.viscous[j] * qd + fc * coulombShape(j, qd) + friction.offset[j];
+    return friction.viscous[j] * qd + fc * shape + friction.offset[j];
   }
   /// Fills defaults (friction zeros, home zeros, names) and checks consistency; throws std::invalid_argument.
   void finalize();
