@@ -152,10 +152,10 @@ TEST(Dynamics, ArticulatedBodyOnGeneralAxes) {
 
 // The AVX2 articulated-body pass (src/dynamics/aba_avx2.cpp, what forwardDynamicsAba runs where the CPU has it)
 // against the portable one, forwardDynamicsAbaGeneric, on every model of the suite, on chains of up to 56
-// bodies, on general and unit axes with armature, on a tilted gravity and with the friction's exact sign and
-// Stribeck term: the same q̈ to rounding (in torque
-// units, as above: 1e-12 up to 12 bodies, and within 5× of the portable pass's own distance to CRBA + Cholesky),
-// and the same bits on a rerun. The same sums in another order, one rounding per fused multiply-add.
+// bodies, on general and unit axes with armature, on a tilted gravity and with the friction's exact sign, tanh
+// and Stribeck term, at fast and near-zero speeds: the same q̈ to rounding (in torque units, as above: 1e-12 up
+// to 12 bodies, and within 5× of the portable pass's own distance to CRBA + Cholesky), and the same bits on a
+// rerun. The same sums in another order, one rounding per fused multiply-add.
 TEST(Dynamics, ArticulatedBodyAvx2EqualsPortable) {
   if (!cpu::avx2()) GTEST_SKIP() << "no AVX2 pass here (" << cpu::variant() << ")";
   std::vector<Model> ms = models();
@@ -199,7 +199,7 @@ TEST(Dynamics, ArticulatedBodyAvx2EqualsPortable) {
       EXPECT_EQ(forwardDynamicsAba(m, d, q, qd, tau), a) << m.name;  // deterministic
     }
     // Long chains: M's conditioning grows, and the two passes then differ by about what the portable pass
-    // and CRBA + Cholesky differ by (56 bodies: 1.1e-11 against 1.2e-11).
+    // and CRBA + Cholesky differ by.
     EXPECT_LT(err_max, 5.0 * ref_max + 1e-14) << m.name << " n = " << n;
     worst = std::max(worst, err_max);
   }
