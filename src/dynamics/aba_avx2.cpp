@@ -28,7 +28,9 @@ static_assert(kScalars + 2 <= kScratchPerBody && kScratchPerBody % 4 == 0);
 /// Index of entry j (0…5) of a stored 6-vector (two padded 3-vectors).
 constexpr int idx(int j) { return j < 3 ? j : j + 1; }
 
-inline V load3(const double* p) { return _mm256_maskload_pd(p, _mm256_set_epi64x(0, -1, -1, -1)); }
+/// The mask of lanes 0 … k − 1.
+inline __m256i firstLanes(int k) { return _mm256_cmpgt_epi64(_mm256_set1_epi64x(k), _mm256_setr_epi64x(0, 1, 2, 3)); }
+inline V load3(const double* p) { return _mm256_maskload_pd(p, firstLanes(3)); }
 inline V bc(const double* p) { return _mm256_broadcast_sd(p); }
 inline V bc(double x) { return _mm256_set1_pd(x); }
 inline V yzx(V a) { return _mm256_permute4x64_pd(a, 0xC9); }  // (a1, a2, a0, a3)
@@ -230,34 +232,20 @@ void forwardDynamicsAvx2(const Inputs& in, double* scratch, double* qdd) noexcep
   }
 }
 
+// The vector math in groups of four, the last group's missing lanes read as 0 and not written.
 void tanhAvx2(int n, const double* x, double* y) noexcept {
-  int i = 0;
-  for (; i + 4 <= n; i += 4) _mm256_storeu_pd(y + i, _ZGVdN4v_tanh(_mm256_loadu_pd(x + i)));
-  if (i < n) {  // the last 1–3, padded with zeros
-    alignas(32) double t[4] = {0, 0, 0, 0};
-    for (int j = i; j < n; ++j) t[j - i] = x[j];
-    _mm256_store_pd(t, _ZGVdN4v_tanh(_mm256_load_pd(t)));
-    for (int j = i; j < n; ++j) y[j] = t[j - i];
+  for (int i = 0; i < n; i += 4) {
+    const __m256i m = firstLanes(n - i);
+    _mm256_maskstore_pd(y + i, m, _ZGVdN4v_tanh(_mm256_maskload_pd(x + i, m)));
   }
 }
 
 void sinCosAvx2(int n, const double* q, double* s, double* c) noexcept {
-  int i = 0;
-  for (; i + 4 <= n; i += 4) {
-    const V x = _mm256_loadu_pd(q + i);
-    _mm256_storeu_pd(s + i, _ZGVdN4v_sin(x));
-    _mm256_storeu_pd(c + i, _ZGVdN4v_cos(x));
-  }
-  if (i < n) {  // the last 1–3 angles, padded with zeros
-    alignas(32) double x[4] = {0, 0, 0, 0}, ys[4], yc[4];
-    for (int j = i; j < n; ++j) x[j - i] = q[j];
-    const V v = _mm256_load_pd(x);
-    _mm256_store_pd(ys, _ZGVdN4v_sin(v));
-    _mm256_store_pd(yc, _ZGVdN4v_cos(v));
-    for (int j = i; j < n; ++j) {
-      s[j] = ys[j - i];
-      c[j] = yc[j - i];
-    }
+  for (int i = 0; i < n; i += 4) {
+    const __m256i m = firstLanes(n - i);
+    const V x = _mm256_maskload_pd(q + i, m);
+    _mm256_maskstore_pd(s + i, m, _ZGVdN4v_sin(x));
+    _mm256_maskstore_pd(c + i, m, _ZGVdN4v_cos(x));
   }
 }
 

@@ -31,7 +31,7 @@ Data::Data(const Model& model)
       D_inv(VectorX::Zero(n)),
       uu(VectorX::Zero(n)),
       aba_scratch(VectorX::Zero(aba::kScratchPerBody * n + 4)),  // + 4: room to align it to 32 bytes
-      aba_W(VectorX::Zero(12 * n)),
+      aba_in(VectorX::Zero(12 * n)),
       tmp_n(VectorX::Zero(n)),
       unit_n(VectorX::Zero(n)) {
   for (int i = 0; i < n; ++i) {

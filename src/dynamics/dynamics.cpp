@@ -176,6 +176,17 @@ const VectorX& forwardDynamics(const Model& model, Data& data, const VecIn& q, c
   return data.qdd;
 }
 
+namespace {
+/// frictionTorque with each tanh(q̇/ε) four at a time (libmvec; in data.friction, then replaced by the torque).
+void frictionTorqueVectorTanh(const Model& model, Data& data, const VecIn& qd) {
+  const VectorX& eps = model.friction.smoothing;
+  for (int j = 0; j < data.n; ++j) data.friction[j] = eps[j] > 0.0 ? qd[j] / eps[j] : 0.0;
+  aba::tanhAvx2(data.n, data.friction.data(), data.friction.data());
+  for (int j = 0; j < data.n; ++j)
+    data.friction[j] = model.jointFriction(j, qd[j], eps[j] > 0.0 ? data.friction[j] : model.coulombShape(j, qd[j]));
+}
+}  // namespace
+
 // The AVX2 pass reads the workspace's transforms and axes as plain arrays.
 static_assert(std::is_standard_layout_v<Transform> && sizeof(Transform) == 12 * sizeof(double) &&
               offsetof(Transform, r) == 9 * sizeof(double));
@@ -186,23 +197,17 @@ const VectorX& forwardDynamicsAba(const Model& model, Data& data, const VecIn& q
   if (!cpu::avx2() || data.n == 0) return forwardDynamicsAbaGeneric(model, data, q, qd, tau);
   assert(q.size() == data.n && qd.size() == data.n && tau.size() == data.n);
   const int n = data.n;
-  double* sin_q = data.aba_W.data() + 10 * n;  // the angles' sines and cosines after the parameters
+  double* sin_q = data.aba_in.data() + 10 * n;  // the angles' sines and cosines after the parameters
   double* cos_q = sin_q + n;
   aba::sinCosAvx2(n, q.data(), sin_q, cos_q);
   for (int i = 0; i < n; ++i) jointTransform(model.joints[i], q[i], cos_q[i], sin_q[i], data.X_up[i]);
-  // Friction as Model::jointFriction, its tanh(q̇/ε) four at a time (in data.friction, then replaced).
-  const FrictionModel& fr = model.friction;
-  for (int j = 0; j < n; ++j) data.friction[j] = fr.smoothing[j] > 0.0 ? qd[j] / fr.smoothing[j] : 0.0;
-  aba::tanhAvx2(n, data.friction.data(), data.friction.data());
-  for (int j = 0; j < n; ++j)
-    data.friction[j] =
-        model.jointFriction(j, qd[j], fr.smoothing[j] > 0.0 ? data.friction[j] : model.coulombShape(j, qd[j]));
-  for (int i = 0; i < n; ++i) data.aba_W.segment<10>(10 * i) = model.joints[i].W;
+  frictionTorqueVectorTanh(model, data, qd);
+  for (int i = 0; i < n; ++i) data.aba_in.segment<10>(10 * i) = model.joints[i].W;
   const aba::Inputs in{n,
                        data.X_up[0].E.data(),
                        data.S[0].data(),
                        data.S_unit.data(),
-                       data.aba_W.data(),
+                       data.aba_in.data(),
                        model.hasArmature() ? model.armature.data() : nullptr,
                        qd.data(),
                        tau.data(),

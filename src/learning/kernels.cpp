@@ -1,8 +1,6 @@
 #include "kernels.hpp"
 
 #include <cmath>
-#include <cstdlib>
-#include <cstring>
 
 namespace rclrc::kernels {
 

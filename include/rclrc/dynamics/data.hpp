@@ -34,7 +34,7 @@ struct Data {
   std::vector<Vec6> pA, U, c;     ///< bias forces, IA s, velocity-product accelerations (n)
   VectorX D, D_inv, uu;           ///< sᵀ IA s (+ armature), 1 / D, τ − F − sᵀ pA (n)
   VectorX aba_scratch;            ///< the AVX2 pass's workspace (its own layout, in place of IA … uu)
-  VectorX aba_W;                  ///< the AVX2 pass's inputs: the inertial parameters (10 n), sin q, cos q (n each)
+  VectorX aba_in;                  ///< the AVX2 pass's inputs: the inertial parameters (10 n), sin q, cos q (n each)
   VectorX tmp_n;                  ///< scratch (n)
   VectorX unit_n;                 ///< scratch for unit vectors e_j (n), used by coriolisMatrix
 };
