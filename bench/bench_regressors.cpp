@@ -101,30 +101,47 @@ void BM_BaseRegressor(benchmark::State& state, const char* robot) {
   });
 }
 
-/// What the control step computes (RCLRC, issue #12): the base [Φ P_m, Φ_fric] and the filter's Φ1, Φ2, Φ_G in
-/// one pass (controlAndMomentumRegressors), against the momentum family alone in base form
-/// (baseMomentumRegressors): the difference is what the Slotine–Li rows cost inside the step.
-void BM_StepRegressors(benchmark::State& state, const char* robot, bool with_control) {
+/// What the control step computes (RCLRC, issue #12): the filter's Φ1, Φ2, Φ_G with the control
+/// law's products Y Ŵ and Yᵀe_s in one pass (controlProductsAndMomentumRegressors, `products_and_momentum`); the
+/// same with the whole base [Φ P_m, Φ_fric] formed (controlAndMomentumRegressors, `control_and_momentum`: what the
+/// step did before, and what forming Y costs); the momentum family alone in base form (baseMomentumRegressors).
+enum class StepPart { Momentum, ControlRows, Products };
+void BM_StepRegressors(benchmark::State& state, const char* robot, StepPart part) {
   BaseSetup b(robot);
   const States& s = b.s;
   BaseMomentumRegressors mom(b.n, b.bp.m);
+  VectorX W(b.Yb.cols()), tau(b.n), g(b.Yb.cols());
+  W << b.Wb, b.model.frictionParameters();
   auto build = [&](int k) {
-    if (with_control)
+    if (part == StepPart::ControlRows)
       controlAndMomentumRegressors(b.model, b.rd, b.bp, s.q[k], s.qd[k], s.qd_r[k], s.qdd[k], b.Yb, mom);
+    else if (part == StepPart::Products)
+      controlProductsAndMomentumRegressors(b.model, b.rd, b.bp, s.q[k], s.qd[k], s.qd_r[k], s.qdd[k], W,
+                                           s.qd_r[k], tau, g, mom);
     else
       baseMomentumRegressors(b.model, b.rd, b.bp, s.q[k], s.qd[k], mom);
   };
+  tau.setZero();
   build(0);
   const VectorX Mqd = crba(b.model, b.data, s.q[0]) * s.qd[0];
   const VectorX G = gravityTorque(b.model, b.data, s.q[0]);
-  if (scaledError(mom.P1 * b.Wb, Mqd) > kAgreeTol || scaledError(mom.PG * b.Wb, G) > kAgreeTol ||
-      (with_control && !b.reproducesTorque())) {
-    state.SkipWithError("the base regressors disagree with M qd, G or rnea + friction");
+  bool agree = scaledError(mom.P1 * b.Wb, Mqd) <= kAgreeTol && scaledError(mom.PG * b.Wb, G) <= kAgreeTol;
+  if (part == StepPart::ControlRows) agree = agree && b.reproducesTorque();
+  if (part == StepPart::Products) {  // against the formed regressor's products
+    controlRegressor(b.model, b.rd, b.bp, s.q[0], s.qd[0], s.qd_r[0], s.qdd[0], b.Yb);
+    agree = agree && scaledError(tau, b.Yb * W) <= kAgreeTol &&
+            scaledError(g, b.Yb.transpose() * s.qd_r[0]) <= kAgreeTol;
+  }
+  if (!agree) {
+    state.SkipWithError("the step's regressors disagree with M qd, G, rnea + friction or the formed Y");
     return;
   }
   runCycled(state, [&](int k) {
+    tau.setZero();
     build(k);
     benchmark::DoNotOptimize(b.Yb.data());
+    benchmark::DoNotOptimize(tau.data());
+    benchmark::DoNotOptimize(g.data());
     benchmark::DoNotOptimize(mom.P1.data());
     benchmark::ClobberMemory();
   });
@@ -135,8 +152,9 @@ void BM_StepRegressors(benchmark::State& state, const char* robot, bool with_con
 BENCHMARK_CAPTURE(BM_Regressor, panda, "panda");
 BENCHMARK_CAPTURE(BM_MomentumRegressors, panda, "panda");
 BENCHMARK_CAPTURE(BM_BaseRegressor, panda, "panda");
-BENCHMARK_CAPTURE(BM_StepRegressors, control_and_momentum_panda, "panda", true);
-BENCHMARK_CAPTURE(BM_StepRegressors, momentum_panda, "panda", false);
+BENCHMARK_CAPTURE(BM_StepRegressors, products_and_momentum_panda, "panda", StepPart::Products);
+BENCHMARK_CAPTURE(BM_StepRegressors, control_and_momentum_panda, "panda", StepPart::ControlRows);
+BENCHMARK_CAPTURE(BM_StepRegressors, momentum_panda, "panda", StepPart::Momentum);
 // Scaling with n (bench/summarize.py fits the exponent of the median time vs n over these).
 BENCHMARK_CAPTURE(BM_Regressor, chain7, "chain7");
 BENCHMARK_CAPTURE(BM_Regressor, chain14, "chain14");

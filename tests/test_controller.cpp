@@ -182,6 +182,43 @@ TEST_P(AdaptiveKinds, DeterministicBitIdentical) {
   EXPECT_TRUE(bitEqual(a.estimate(), c.estimate()));
 }
 
+TEST_P(AdaptiveKinds, CommandIsTheFormedRegressorTimesTheEstimate) {
+  // The step forms no regressor (controlProducts, O(n)); its command must still be K_c e_s + Y Ŵ with Y =
+  // [Φ(q, q̇, q̇_r, q̈_r) P_m, Φ_fric(q̇)] of the step's own sample and Ŵ the estimate before it, and (Slotine–Li:
+  // no memory term) its update Γ⁻¹(Ŵ⁺ − Ŵ) = T Yᵀ e_s. Checked against regressorMatrix(), which forms Y.
+  const Model m = pandaSmooth();
+  ControllerConfig cfg = configFor(m, GetParam());
+  cfg.saturate = false;  // the replayed states are not the closed loop's: the raw command is compared
+  cfg.projection_scale = 0.0;  // and the raw update
+  AdaptiveController a(m, cfg);
+  Replay r(m);
+  Command ca(m.dof());
+  int checked = 0;
+  for (int k = 0; k < 6000; ++k) {
+    r.at(k);
+    const VectorX W = a.estimate();
+    ASSERT_EQ(stepWith(a, r, ca), Status::Ok);
+    if (k % 500 != 7) continue;
+    const MatrixX& Y = a.regressorMatrix();
+    // Y itself: controlRegressor at the step's (q, q̇, q̇_r, q̈_r).
+    const VectorX e = r.q_d - r.q, ed = r.qd_d - r.qd;
+    const VectorX qr_d = r.qd_d + cfg.Lambda.cwiseProduct(e), qr_dd = r.qdd_d + cfg.Lambda.cwiseProduct(ed);
+    MatrixX Yref(m.dof(), a.numParameters());
+    RegressorData rd(m);
+    controlRegressor(m, rd, a.baseParameters(), r.q, r.qd, qr_d, qr_dd, Yref);
+    ASSERT_TRUE(bitEqual(Y, Yref)) << k;
+    const VectorX es = a.slidingError();
+    const VectorX expect = cfg.K_c.cwiseProduct(es) + Y * W;
+    EXPECT_LT((ca.tau - expect).cwiseAbs().maxCoeff(), 1e-12 * (Y.cwiseAbs() * W.cwiseAbs()).maxCoeff()) << k;
+    if (GetParam() == ControllerKind::SlotineLi) {
+      const VectorX step = cfg.Gamma.llt().solve(a.estimate() - W) / cfg.dt, g = Y.transpose() * es;
+      EXPECT_LT((step - g).cwiseAbs().maxCoeff(), 1e-6 * g.cwiseAbs().maxCoeff()) << k;
+    }
+    ++checked;
+  }
+  EXPECT_EQ(checked, 12);
+}
+
 TEST_P(AdaptiveKinds, BadInputLeavesStateUnchanged) {
   const Model m = pandaSmooth();
   const int n = m.dof();

@@ -128,3 +128,53 @@ TEST(Regressors, OnePassEqualsSeparateCallsBitForBit) {
     }
   }
 }
+
+TEST(Regressors, ProductsEqualTheFormedRegressors) {
+  // controlProducts (the control step's Y Ŵ and Yᵀe_s without forming Y, O(n)) against controlRegressor's Y:
+  // the dispatched pass (AVX2 where the CPU has it) and the portable one, on the chains, the arms, the armature
+  // chain and a tilted gravity; ζ ≠ q̇ and ζ = q̇. τ is accumulated into (it starts nonzero), g starts as
+  // garbage (every entry must be written). controlProductsAndMomentumRegressors gives the same bits as
+  // controlProducts and as baseMomentumRegressors.
+  std::vector<Model> ms = models();
+  Model tilted = randomChain(5, 141, true);
+  tilted.gravity = Vec3(1.5, -2.5, -9.2);
+  ms.push_back(tilted);
+  std::mt19937 rng(78);
+  for (const Model& m : ms) {
+    const int n = m.dof();
+    const BaseParameters bp = computeBaseParameters(m);
+    const int N = bp.m + 3 * n;
+    RegressorData rd1(m), rd2(m);
+    MatrixX Y(n, N);
+    for (int trial = 0; trial < 4; ++trial) {
+      const VectorX q = randomVector(n, rng, 3.0), qd = randomVector(n, rng, 2.0), z = randomVector(n, rng, 2.0),
+                    zd = randomVector(n, rng, 4.0), y = randomVector(n, rng, 1.0), W = randomVector(N, rng, 2.0),
+                    tau0 = randomVector(n, rng, 5.0);
+      for (const bool same : {false, true}) {
+        const VectorX& zeta = same ? qd : z;
+        controlRegressor(m, rd1, bp, q, qd, zeta, zd, Y);
+        // The scales of the sums (no cancellation can hide an error below them).
+        const double st = (Y.cwiseAbs() * W.cwiseAbs()).maxCoeff();
+        const double sg = (Y.cwiseAbs().transpose() * y.cwiseAbs()).maxCoeff();
+        const VectorX tau_ref = Y * W, g_ref = Y.transpose() * y;
+        VectorX tau = tau0, g = VectorX::Constant(N, 1e300), tau_p = tau0, g_p = VectorX::Constant(N, -1e300);
+        controlProducts(m, rd2, bp, q, qd, zeta, zd, W, y, tau, g);
+        controlProductsGeneric(m, rd2, bp, q, qd, zeta, zd, W, y, tau_p, g_p);
+        EXPECT_LT((tau - tau0 - tau_ref).cwiseAbs().maxCoeff(), 1e-13 * st) << m.name << " same=" << same;
+        EXPECT_LT((g - g_ref).cwiseAbs().maxCoeff(), 1e-13 * sg) << m.name << " same=" << same;
+        EXPECT_LT((tau_p - tau0 - tau_ref).cwiseAbs().maxCoeff(), 1e-13 * st) << m.name << " same=" << same;
+        EXPECT_LT((g_p - g_ref).cwiseAbs().maxCoeff(), 1e-13 * sg) << m.name << " same=" << same;
+        BaseMomentumRegressors ref(n, bp.m), mom(n, bp.m);
+        mom.P1.setConstant(1e300);
+        mom.P2.setConstant(-7.0);
+        mom.PG.setConstant(3.0);
+        mom.Pfr.setConstant(1e300);
+        baseMomentumRegressors(m, rd1, bp, q, qd, ref);
+        VectorX tau2 = tau0, g2 = VectorX::Constant(N, 3e300);
+        controlProductsAndMomentumRegressors(m, rd2, bp, q, qd, zeta, zd, W, y, tau2, g2, mom);
+        EXPECT_TRUE(tau2 == tau && g2 == g) << m.name << " same=" << same;
+        EXPECT_TRUE(mom.P1 == ref.P1 && mom.P2 == ref.P2 && mom.PG == ref.PG && mom.Pfr == ref.Pfr) << m.name;
+      }
+    }
+  }
+}

@@ -119,7 +119,8 @@ AdaptiveController::AdaptiveController(const Model& model, const ControllerConfi
               memoryOptions(checked(config, model.dof(), bp_.m + 3 * model.dof()))),
       // Same stage plan for both: they trade places on adoption (finish() runs every stage of active_).
       active_(bp_.m + 3 * model.dof(), config.spread_steps >= 1 ? config.spread_steps : 1, 8, true),
-      pending_(bp_.m + 3 * model.dof(), config.spread_steps >= 1 ? config.spread_steps : 1, 8, true) {
+      pending_(bp_.m + 3 * model.dof(), config.spread_steps >= 1 ? config.spread_steps : 1, 8, true),
+      rd_y_(model) {
   m_ = bp_.m;
   N_ = m_ + 3 * n_;  // cfg_ was validated in memory_'s initializer
   if (cfg_.kind == ControllerKind::Clrc)
@@ -142,7 +143,8 @@ AdaptiveController::AdaptiveController(const Model& model, const ControllerConfi
   }
   W_ = cfg_.W0;
   rhs_ = xi_ = tmpN_ = b_e_ = pending_b_ = W_next_ = gW_next_ = dW_ = VectorX::Zero(N_);
-  Y_ = Y_next_ = MatrixX::Zero(n_, N_);
+  Y_ = MatrixX::Zero(n_, N_);
+  last_q_ = last_qd_ = last_qr_d_ = last_qr_dd_ = VectorX::Zero(n_);
   Ginv_ = cfg_.Gamma.llt().solve(MatrixX::Identity(N_, N_));
   Ginv_ = 0.5 * (Ginv_ + Ginv_.transpose()).eval();
   // A diagonal Γ (the default, 0.2 I) makes Γ⁻¹W an O(N) product instead of an N × N mat-vec (issue #12); the
@@ -205,6 +207,11 @@ bool AdaptiveController::factorNow(bool inverse) noexcept {
   return active_.finish() == StagedCholesky::State::Ready;
 }
 
+const MatrixX& AdaptiveController::regressorMatrix() const noexcept {
+  if (stepped_) controlRegressor(model_, rd_y_, bp_, last_q_, last_qd_, last_qr_d_, last_qr_dd_, Y_);
+  return Y_;
+}
+
 const MatrixX& AdaptiveController::filteredRegressor() const noexcept {
   return filt_->phiF();
 }
@@ -235,16 +242,16 @@ Status AdaptiveController::step(const Measurement& meas, const Reference& ref, C
   es_next_ = ed_ + L.cwiseProduct(e_);
   qr_d_ = ref.qd_d + L.cwiseProduct(e_);
   qr_dd_ = ref.qdd_d + L.cwiseProduct(ed_);
-  // Control law (10) with [Φ(q, q̇, q̇_r, q̈_r) P_m, Φ_fric(q̇)]; in the same pass the filter's Φ1, Φ2, Φ_G of
-  // this (q, q̇) when it takes them (RCLRC's filters).
+  // Control law (10) τ = K_c e_s + Y Ŵ with Y = [Φ(q, q̇, q̇_r, q̈_r) P_m, Φ_fric(q̇)], and the tracking term Yᵀe_s,
+  // both without forming Y (O(n), issue #12); in the same pass the filter's Φ1, Φ2, Φ_G of this (q, q̇) when it
+  // takes them (RCLRC's filters).
   BaseMomentumRegressors* mom = cfg_.kind != ControllerKind::SlotineLi ? filt_->momentumInput() : nullptr;
-  if (mom)
-    controlAndMomentumRegressors(model_, rd_, bp_, meas.q, meas.qd, qr_d_, qr_dd_, Y_next_, *mom);
-  else
-    controlRegressor(model_, rd_, bp_, meas.q, meas.qd, qr_d_, qr_dd_, Y_next_);
   tau_ = cfg_.K_c.cwiseProduct(es_next_);
-  kernels::gemv(Y_next_, W_, tau_, true);  // τ += Y Ŵ, Eigen's bits
-  tmpN_.noalias() = Y_next_.transpose() * es_next_;  // Φᵀ e_s
+  if (mom)
+    controlProductsAndMomentumRegressors(model_, rd_, bp_, meas.q, meas.qd, qr_d_, qr_dd_, W_, es_next_, tau_,
+                                         tmpN_, *mom);
+  else
+    controlProducts(model_, rd_, bp_, meas.q, meas.qd, qr_d_, qr_dd_, W_, es_next_, tau_, tmpN_);
   // Learns from the torque applied over the last period (the limited command); nothing is committed unless
   // the torque and everything adapt() computes are finite.
   if (!finite(tau_) || !finite(tmpN_) || !adapt(meas, tau_prev_, mom != nullptr)) {
@@ -252,7 +259,11 @@ Status AdaptiveController::step(const Measurement& meas, const Reference& ref, C
     return Status::NonFiniteResult;
   }
   es_.swap(es_next_);
-  Y_.swap(Y_next_);
+  last_q_ = meas.q;
+  last_qd_ = meas.qd;
+  last_qr_d_.swap(qr_d_);
+  last_qr_dd_.swap(qr_dd_);
+  stepped_ = true;
   applyActuatorLimits(model_, cfg_, tau_prev_, tau_, cmd.saturated, cmd.rate_limited);
   tau_prev_ = tau_;
   cmd.tau = tau_;

@@ -1,14 +1,12 @@
 // The articulated-body algorithm with AVX2 + FMA (aba_kernel.hpp). Compiled with -mavx2 -mfma; no Eigen.
-// A 3-vector sits in lanes 0–2 of a 4-double register, lane 3 kept 0; a spatial 6-vector is two of them
-// ([angular; linear] or [moment; force]), stored as 8 doubles; a 6 × 6 matrix is 6 such columns (48 doubles).
-// The passes are those of forwardDynamicsAbaGeneric (dynamics.cpp), with X = [E 0; −E r× E]:
-//   X m = Σ_j Ec_j m_j ⊕ (Σ_j EX_j m_j + Σ_j Ec_j m_{3+j}),  EX_j = column j of −E r×;
-//   Xᵀ f = (Σ_m Er_m f_m + Σ_m RE_m f_{3+m}) ⊕ Σ_m Er_m f_{3+m},  Er_m = row m of E, RE_m = r × Er_m;
+// Vectors and transforms as in spatial/avx2_spatial.hpp; a 6 × 6 matrix is 6 stored 6-vector columns (48
+// doubles). The passes are those of forwardDynamicsAbaGeneric (dynamics.cpp), with
 //   Xᵀ A X = Xᵀ Y with Y = A X = [A_L E − (A_R E) r×, A_R E] (A_L, A_R its first and last 3 columns),
 // every sum a chain of fused multiply-adds over broadcast scalars; pass 2 hands the parent the same terms with
 // the rank-1 part subtracted after the congruence (below).
 #include <immintrin.h>
 
+#include "../spatial/avx2_spatial.hpp"
 #include "aba_kernel.hpp"
 
 // glibc's vector math library (libmvec, part of libc6): sin, cos and tanh of four doubles, AVX2 variants.
@@ -19,55 +17,18 @@ extern "C" __m256d _ZGVdN4v_tanh(__m256d);
 namespace rclrc::aba {
 namespace {
 
-using V = __m256d;
+using namespace avx2;
 
 // Offsets in a body's scratch (doubles; every block 32-byte aligned).
 constexpr int kIA = 0, kPA = 48, kC = 56, kU = 64, kEc = 72, kEX = 84, kEr = 96, kRE = 108, kScalars = 120;
 static_assert(kScalars + 2 <= kScratchPerBody && kScratchPerBody % 4 == 0);
 
-/// Index of entry j (0…5) of a stored 6-vector (two padded 3-vectors).
-constexpr int idx(int j) { return j < 3 ? j : j + 1; }
-
-/// The mask of lanes 0 … k − 1.
-inline __m256i firstLanes(int k) { return _mm256_cmpgt_epi64(_mm256_set1_epi64x(k), _mm256_setr_epi64x(0, 1, 2, 3)); }
-inline V load3(const double* p) { return _mm256_maskload_pd(p, firstLanes(3)); }
-inline V bc(const double* p) { return _mm256_broadcast_sd(p); }
-inline V bc(double x) { return _mm256_set1_pd(x); }
-inline V yzx(V a) { return _mm256_permute4x64_pd(a, 0xC9); }  // (a1, a2, a0, a3)
-/// a × b = yzx(a ∘ yzx(b) − yzx(a) ∘ b); lane 3 stays 0.
-inline V cross(V a, V b) { return yzx(_mm256_fmsub_pd(a, yzx(b), _mm256_mul_pd(yzx(a), b))); }
-inline double hsum(V x) {
-  const __m128d s = _mm_add_pd(_mm256_castpd256_pd128(x), _mm256_extractf128_pd(x, 1));
-  return _mm_cvtsd_f64(_mm_add_sd(s, _mm_unpackhi_pd(s, s)));
-}
-
-template <int j>
-inline V lane(V x) { return _mm256_permute4x64_pd(x, j * 0x55); }  // lane j in every lane
-
 /// (oa, ol) = X m + (ca, cl) for body scratch B and a 6-vector m in registers.
 inline void applyXreg(const double* B, V ma, V ml, V ca, V cl, V& oa, V& ol) {
-  const V Ec0 = _mm256_load_pd(B + kEc), Ec1 = _mm256_load_pd(B + kEc + 4), Ec2 = _mm256_load_pd(B + kEc + 8);
-  const V m0 = lane<0>(ma), m1 = lane<1>(ma), m2 = lane<2>(ma);
-  const V m3 = lane<0>(ml), m4 = lane<1>(ml), m5 = lane<2>(ml);
-  oa = _mm256_fmadd_pd(Ec2, m2, _mm256_fmadd_pd(Ec1, m1, _mm256_fmadd_pd(Ec0, m0, ca)));
-  const V l1 = _mm256_fmadd_pd(_mm256_load_pd(B + kEX + 8), m2,
-                               _mm256_fmadd_pd(_mm256_load_pd(B + kEX + 4), m1,
-                                               _mm256_fmadd_pd(_mm256_load_pd(B + kEX), m0, cl)));
-  const V l2 = _mm256_fmadd_pd(Ec2, m5, _mm256_fmadd_pd(Ec1, m4, _mm256_mul_pd(Ec0, m3)));
-  ol = _mm256_add_pd(l1, l2);
+  applyX(B + kEc, B + kEX, ma, ml, ca, cl, oa, ol);
 }
-
-/// (na, nl) = Xᵀ f + (na, nl) for body scratch B and a stored 6-vector f: two chains of three per half.
-inline void addXT(const double* B, const double* f, V& na, V& nl) {
-  const V Er0 = _mm256_load_pd(B + kEr), Er1 = _mm256_load_pd(B + kEr + 4), Er2 = _mm256_load_pd(B + kEr + 8);
-  const V f3 = bc(f + 4), f4 = bc(f + 5), f5 = bc(f + 6);
-  const V n1 = _mm256_fmadd_pd(Er2, bc(f + 2), _mm256_fmadd_pd(Er1, bc(f + 1), _mm256_fmadd_pd(Er0, bc(f), na)));
-  const V n2 = _mm256_fmadd_pd(_mm256_load_pd(B + kRE + 8), f5,
-                               _mm256_fmadd_pd(_mm256_load_pd(B + kRE + 4), f4,
-                                               _mm256_mul_pd(_mm256_load_pd(B + kRE), f3)));
-  na = _mm256_add_pd(n1, n2);
-  nl = _mm256_fmadd_pd(Er2, f5, _mm256_fmadd_pd(Er1, f4, _mm256_fmadd_pd(Er0, f3, nl)));
-}
+/// (na, nl) = Xᵀ f + (na, nl) for body scratch B and a stored 6-vector f.
+inline void addXT(const double* B, const double* f, V& na, V& nl) { avx2::addXT(B + kEr, B + kRE, f, na, nl); }
 
 }  // namespace
 
@@ -77,20 +38,7 @@ void forwardDynamicsAvx2(const Inputs& in, double* scratch, double* qdd) noexcep
   V va_prev = _mm256_setzero_pd(), vl_prev = _mm256_setzero_pd();
   for (int i = 0; i < n; ++i) {
     double* B = scratch + kScratchPerBody * i;
-    const double* X = in.X + 12 * i;
-    const V Ec0 = load3(X), Ec1 = load3(X + 3), Ec2 = load3(X + 6), r = load3(X + 9);
-    const V r0 = bc(X + 9), r1 = bc(X + 10), r2 = bc(X + 11);
-    _mm256_store_pd(B + kEc, Ec0);
-    _mm256_store_pd(B + kEc + 4, Ec1);
-    _mm256_store_pd(B + kEc + 8, Ec2);
-    _mm256_store_pd(B + kEX, _mm256_fmsub_pd(Ec2, r1, _mm256_mul_pd(Ec1, r2)));
-    _mm256_store_pd(B + kEX + 4, _mm256_fmsub_pd(Ec0, r2, _mm256_mul_pd(Ec2, r0)));
-    _mm256_store_pd(B + kEX + 8, _mm256_fmsub_pd(Ec1, r0, _mm256_mul_pd(Ec0, r1)));
-    for (int m = 0; m < 3; ++m) {
-      const V Er = _mm256_set_pd(0.0, X[m + 6], X[m + 3], X[m]);
-      _mm256_store_pd(B + kEr + 4 * m, Er);
-      _mm256_store_pd(B + kRE + 4 * m, cross(r, Er));
-    }
+    transformBlocks(in.X + 12 * i, B + kEc, B + kEX, B + kEr, B + kRE);
     const V q = bc(in.qd + i);
     const V vJa = _mm256_mul_pd(q, load3(in.S + 6 * i)), vJl = _mm256_mul_pd(q, load3(in.S + 6 * i + 3));
     V va = vJa, vl = vJl;

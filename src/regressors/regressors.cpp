@@ -2,12 +2,26 @@
 
 #include <algorithm>
 #include <cassert>
+#include <cstddef>
+#include <cstdint>
 #include <cstring>
+#include <type_traits>
 
 #include "rclrc/dynamics/dynamics.hpp"
 #include "rclrc/regressors/base_parameters.hpp"
+#include "../spatial/cpu.hpp"
+#include "products_kernel.hpp"
 
 namespace rclrc {
+
+#if !defined(RCLRC_AVX2_KERNELS)
+void sl::productsAvx2(const Inputs&, double*, double*, double*) noexcept {}  // never called: cpu::avx2() is false
+#endif
+
+// productsAvx2 reads the workspace's transforms, axes and velocities as plain arrays.
+static_assert(std::is_standard_layout_v<Transform> && sizeof(Transform) == 12 * sizeof(double) &&
+              offsetof(Transform, r) == 9 * sizeof(double));
+static_assert(sizeof(Vec6) == 6 * sizeof(double));
 
 RegressorData::RegressorData(const Model& model)
     : n(model.dof()),
@@ -24,7 +38,14 @@ RegressorData::RegressorData(const Model& model)
       ud(n),
       ag(n),
       axes(MatrixX::Zero((n + 3) / 4 * 4, 12)),
-      dst(40, nullptr) {
+      dst(40, nullptr),
+      pi(VectorX::Zero(10 * n)),
+      pi_arm(VectorX::Zero(n_a)),
+      sl_scratch(VectorX::Zero(sl::kScratchPerBody * n + 4)),  // + 4: room to align it to 32 bytes
+      rows(VectorX::Zero(sl::kRowStride * n)),
+      tau_body(VectorX::Zero(n)),
+      z(n),
+      f(n) {
   for (int i = 0; i < n; ++i) S[i] = model.joints[i].motionAxis();
 }
 
@@ -249,6 +270,78 @@ const MatrixX& frictionRegressor(const Model& model, RegressorData& rd, const Ve
 }
 
 namespace {
+// I(π) x for one body's 10 parameters π = [m, h, I_xx, I_yy, I_zz, I_xy, I_xz, I_yz] (h = m c, the inertia about
+// the frame's origin): the matrix whose rows inertiaRegressorRow gives, zᵀ I(π) x = Row(z, x) π.
+inline Vec6 inertiaTimes(const Vec10& p, const Vec6& x) {
+  const Vec3 w = x.head<3>(), nu = x.tail<3>(), h(p[1], p[2], p[3]);
+  Vec6 out;
+  out[0] = p[4] * w.x() + p[7] * w.y() + p[8] * w.z();
+  out[1] = p[7] * w.x() + p[5] * w.y() + p[9] * w.z();
+  out[2] = p[8] * w.x() + p[9] * w.y() + p[6] * w.z();
+  out.head<3>() += h.cross(nu);
+  out.tail<3>() = p[0] * nu + w.cross(h);
+  return out;
+}
+
+// controlProducts' O(n) pass after a velocity sweep and frictionRegressor (rd.X_up, v, Yfric current): tau += Y W,
+// g = Yᵀ y. The AVX2 pass (products_kernel.hpp, when `vector`) sweeps u and u̇ itself; the portable one runs
+// slotineLiSweep.
+void slotineLiProducts(const Model& model, RegressorData& rd, const BaseParameters& bp, const VecIn& qd,
+                       const VecIn& zeta, const VecIn& zetad, const VecIn& W, const VecIn& y, VectorX& tau,
+                       VectorX& g, bool vector) {
+  const int n = rd.n, m = bp.m;
+  rd.pi.setZero();
+  rd.pi_arm.setZero();
+  for (int c = 0; c < m; ++c) {  // π = P_m W
+    const int col = bp.selected[static_cast<std::size_t>(c)];
+    if (col < 10 * n) rd.pi[col] = W[c];
+    else rd.pi_arm[col - 10 * n] = W[c];
+  }
+  if (vector) {
+    Vec6 a0 = Vec6::Zero();
+    a0.tail<3>() = -model.gravity;
+    const sl::Inputs in{n,         rd.X_up[0].E.data(), rd.S[0].data(), rd.v[0].data(), rd.pi.data(),
+                        zeta.data(), zetad.data(),        y.data(),       a0.data()};
+    const auto p = reinterpret_cast<std::uintptr_t>(rd.sl_scratch.data());
+    sl::productsAvx2(in, reinterpret_cast<double*>((p + 31) & ~std::uintptr_t{31}), rd.tau_body.data(),
+                     rd.rows.data());
+  } else {
+    slotineLiSweep(model, rd, qd, zeta, zetad, false, false);  // u, u̇ (v again, the same bits)
+    for (int i = 0; i < n; ++i) {
+      const Vec6 &v = rd.v[i], &u = rd.u[i];
+      const Vec6 acc = rd.ud[i] - 0.5 * crossMotion(v, u);
+      const Vec10 p = rd.pi.segment<10>(10 * i);
+      // The body block F_i π_i = I(u̇ − ½ v × u) + ½[v ×* (I u) + u ×* (I v)] (E7 with K(x)π = I x).
+      rd.f[i] = inertiaTimes(p, acc) + 0.5 * (crossForce(v, inertiaTimes(p, u)) + crossForce(u, inertiaTimes(p, v)));
+      rd.z[i] = (i == 0 ? Vec6::Zero() : rd.X_up[i].apply(rd.z[i - 1])) + y[i] * rd.S[i];
+      const Vec6& zi = rd.z[i];
+      const Eigen::Matrix<double, 1, 10> r =
+          inertiaRegressorRow(zi, acc) -
+          0.5 * (inertiaRegressorRow(crossMotion(v, zi), u) + inertiaRegressorRow(crossMotion(u, zi), v));
+      for (int l = 0; l < 10; ++l) rd.rows[sl::kRowStride * i + sl::rowSlot(l)] = r[l];
+    }
+    Vec6 F = rd.f[n - 1];  // the subtree's force at body i: F_i = f_i + X_{i+1}ᵀ F_{i+1}
+    for (int i = n - 1; i >= 0; --i) {
+      if (i < n - 1) F = rd.f[i] + rd.X_up[i + 1].applyTranspose(F);
+      rd.tau_body[i] = rd.S[i].dot(F);
+    }
+  }
+  for (int i = 0; i < n; ++i) {
+    double t = rd.tau_body[i];
+    if (i < rd.n_a) t += rd.pi_arm[i] * zetad[i];  // rotor: I_a,i ζ̇_i in row i
+    const double s = rd.Yfric(i, n + i);  // Φ_fric = [diag(q̇), diag(s(q̇)), I], frictionRegressor's
+    tau[i] += t + (W[m + i] * qd[i] + W[m + n + i] * s + W[m + 2 * n + i]);
+    g[m + i] = y[i] * qd[i];
+    g[m + n + i] = y[i] * s;
+    g[m + 2 * n + i] = y[i];
+  }
+  for (int c = 0; c < m; ++c) {
+    const int col = bp.selected[static_cast<std::size_t>(c)];
+    g[c] = col < 10 * n ? rd.rows[sl::kRowStride * (col / 10) + sl::rowSlot(col % 10)]
+                        : y[col - 10 * n] * zetad[col - 10 * n];
+  }
+}
+
 // controlAndMomentumRegressors (Y and mom: the Slotine–Li rows and the momentum family), controlRegressor (Y
 // alone, mom null) and baseMomentumRegressors (mom alone, Y null): the selected base columns written in one pass
 // over the bodies, with the expressions of regressor() and momentumRegressors() (hence their rounding).
@@ -329,6 +422,42 @@ void baseMomentumRegressors(const Model& model, RegressorData& rd, const BasePar
                             const VecIn& qd, BaseMomentumRegressors& out) {
   assert(q.size() == rd.n && qd.size() == rd.n && out.P1.rows() == rd.n && out.P1.cols() == bp.m);
   baseRowsOnePass(model, rd, bp, q, qd, qd, qd, nullptr, &out);
+}
+
+namespace {
+void productsPass(const Model& model, RegressorData& rd, const BaseParameters& bp, const VecIn& q, const VecIn& qd,
+                  const VecIn& zeta, const VecIn& zetad, const VecIn& W, const VecIn& y, VectorX& tau, VectorX& g,
+                  bool vector) {
+  assert(q.size() == rd.n && qd.size() == rd.n && zeta.size() == rd.n && zetad.size() == rd.n);
+  assert(W.size() == bp.m + 3 * rd.n && y.size() == rd.n && tau.size() == rd.n && g.size() == W.size());
+  computeJointTransforms(model, q, rd.X_up);
+  momentumSweep(model, rd, qd);  // v (a^g unused)
+  frictionRegressor(model, rd, qd);
+  slotineLiProducts(model, rd, bp, qd, zeta, zetad, W, y, tau, g, vector);
+}
+}  // namespace
+
+void controlProducts(const Model& model, RegressorData& rd, const BaseParameters& bp, const VecIn& q,
+                     const VecIn& qd, const VecIn& zeta, const VecIn& zetad, const VecIn& W, const VecIn& y,
+                     VectorX& tau, VectorX& g) {
+  productsPass(model, rd, bp, q, qd, zeta, zetad, W, y, tau, g, cpu::avx2());
+}
+
+void controlProductsGeneric(const Model& model, RegressorData& rd, const BaseParameters& bp, const VecIn& q,
+                            const VecIn& qd, const VecIn& zeta, const VecIn& zetad, const VecIn& W, const VecIn& y,
+                            VectorX& tau, VectorX& g) {
+  productsPass(model, rd, bp, q, qd, zeta, zetad, W, y, tau, g, false);
+}
+
+void controlProductsAndMomentumRegressors(const Model& model, RegressorData& rd, const BaseParameters& bp,
+                                          const VecIn& q, const VecIn& qd, const VecIn& zeta, const VecIn& zetad,
+                                          const VecIn& W, const VecIn& y, VectorX& tau, VectorX& g,
+                                          BaseMomentumRegressors& mom) {
+  assert(q.size() == rd.n && qd.size() == rd.n && zeta.size() == rd.n && zetad.size() == rd.n);
+  assert(W.size() == bp.m + 3 * rd.n && y.size() == rd.n && tau.size() == rd.n && g.size() == W.size());
+  assert(mom.P1.rows() == rd.n && mom.P1.cols() == bp.m);
+  baseRowsOnePass(model, rd, bp, q, qd, qd, qd, nullptr, &mom);  // its sweep gives v; Yfric is mom.Pfr's
+  slotineLiProducts(model, rd, bp, qd, zeta, zetad, W, y, tau, g, cpu::avx2());
 }
 
 }  // namespace rclrc

@@ -106,9 +106,10 @@ class AdaptiveController final : public Controller {
   int numParameters() const noexcept { return N_; }  ///< N = m + 3n
   const BaseParameters& baseParameters() const noexcept { return bp_; }
   const VectorX& estimate() const noexcept { return W_; }  ///< Ŵ (N)
-  const MatrixX& regressorMatrix() const noexcept {
-    return Y_;
-  }                                                   ///< [Φ P_m, Φ_fric] of the last step (n × N)
+  /// [Φ(q, q̇, q̇_r, q̈_r) P_m, Φ_fric(q̇)] of the last accepted step (n × N; zero before the first), formed on each
+  /// call: the step itself computes only Y Ŵ and Yᵀe_s, in O(n) (controlProducts), so this is for inspection,
+  /// not for the real-time loop (it does not allocate, but costs a full regressor).
+  const MatrixX& regressorMatrix() const noexcept;
   const MatrixX& filteredRegressor() const noexcept;  ///< Φ_f of the last step (n × N)
   const VectorX& filteredTorque() const noexcept;     ///< τ_f of the last step (n)
   const ExcitationMemory& memory() const noexcept { return memory_; }
@@ -168,12 +169,17 @@ class AdaptiveController final : public Controller {
   VectorX W_nom_, g_nom_, dW_, qd_bound_;  // projection center, Γ⁻¹W_nom, scratch; speed bound
   double R2_ = 0.0;
   std::int64_t projections_ = 0;
-  MatrixX Y_, Y_next_, Ginv_, A_;
+  MatrixX Ginv_, A_;
   StagedCholesky active_;   // factor of Γ⁻¹ + TκQ in use
   StagedCholesky pending_;  // factor of Γ⁻¹ + TκΘ_e for a newer Θ_e, in progress
   VectorX pending_b_;       // its N_e
   std::int64_t factored_version_ = -1, pending_version_ = -1, failed_version_ = -1;
   bool factored_excited_ = false;
+  // regressorMatrix(): the last accepted step's inputs, its workspace and result.
+  VectorX last_q_, last_qd_, last_qr_d_, last_qr_dd_;
+  bool stepped_ = false;
+  mutable RegressorData rd_y_;
+  mutable MatrixX Y_;
   VectorX e_, ed_, es_, es_next_, qr_d_, qr_dd_, tau_, tau_prev_, eps_;
 };
 

@@ -81,4 +81,27 @@ void controlAndMomentumRegressors(const Model& model, RegressorData& rd, const B
                                   const VecIn& qd, const VecIn& zeta, const VecIn& zetad, MatrixX& Y,
                                   BaseMomentumRegressors& mom);
 
+/// The control law's two products with Y = [Φ(q, q̇, ζ, ζ̇) P_m, Φ_fric(q̇)], without forming Y (issue #12), in
+/// O(n) instead of O(n²): tau += Y W (a Slotine–Li Newton–Euler pass, NOTES §3 E7, over the parameters π = P_m W
+/// scattered to their standard columns) and g = Yᵀ y (N), from Σ_k y_k Φ[k, (i, ·)] = Row(z_i, u̇ − ½ v × u) −
+/// ½[Row(v × z_i, u) + Row(u × z_i, v)] with z_i = Σ_{k≤i} y_k X_{k→i} s_k carried up the chain like a velocity.
+/// Equal to controlRegressor()'s Y W and Yᵀ y up to rounding (a different order of the same sums). With AVX2
+/// (cpu::avx2()) the pass runs in AVX2 + FMA registers, else as controlProductsGeneric: the two agree to rounding,
+/// not bit for bit. Uses rd; no allocation.
+void controlProducts(const Model& model, RegressorData& rd, const BaseParameters& bp, const VecIn& q,
+                     const VecIn& qd, const VecIn& zeta, const VecIn& zetad, const VecIn& W, const VecIn& y,
+                     VectorX& tau, VectorX& g);
+/// controlProducts' portable pass (Eigen), whatever the CPU.
+void controlProductsGeneric(const Model& model, RegressorData& rd, const BaseParameters& bp, const VecIn& q,
+                            const VecIn& qd, const VecIn& zeta, const VecIn& zetad, const VecIn& W, const VecIn& y,
+                            VectorX& tau, VectorX& g);
+
+/// controlProducts() and baseMomentumRegressors() of the same (q, q̇) in one pass: one set of joint transforms and
+/// one forward sweep. mom is bit for bit baseMomentumRegressors()'s, tau and g controlProducts()'. Uses rd; no
+/// allocation.
+void controlProductsAndMomentumRegressors(const Model& model, RegressorData& rd, const BaseParameters& bp,
+                                          const VecIn& q, const VecIn& qd, const VecIn& zeta, const VecIn& zetad,
+                                          const VecIn& W, const VecIn& y, VectorX& tau, VectorX& g,
+                                          BaseMomentumRegressors& mom);
+
 }  // namespace rclrc

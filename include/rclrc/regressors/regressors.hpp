@@ -27,6 +27,11 @@ struct RegressorData {
   MatrixX axes;
   /// Where body i's rows go: Φ's 10 columns, then Φ1's, Φ2's, Φ_G's (null: not written).
   std::vector<double*> dst;
+  /// controlProducts(): π = P_m W in standard columns (10n) and the rotors' (n_a), the AVX2 pass's scratch, the
+  /// bodies' row sums (products_kernel.hpp's layout) and s_iᵀ of the subtree forces; the portable pass's carried
+  /// sums z_i and body forces.
+  VectorX pi, pi_arm, sl_scratch, rows, tau_body;
+  std::vector<Vec6> z, f;
 };
 
 /// Φ(q, q̇, ζ, ζ̇) into rd.Y, with the Christoffel-consistent body block
