@@ -47,6 +47,7 @@ inline RowParts rowParts(const M6& z, const M6& x) {
 
 void productsAvx2(const Inputs& in, double* scratch, double* tau_body, double* rows) noexcept {
   const int n = in.n;
+  if (n <= 0) return;
   const V half = bc(0.5);
   M6 u{}, ud{}, z{};
   for (int i = 0; i < n; ++i) {

@@ -320,9 +320,9 @@ void slotineLiProducts(const Model& model, RegressorData& rd, const BaseParamete
           0.5 * (inertiaRegressorRow(crossMotion(v, zi), u) + inertiaRegressorRow(crossMotion(u, zi), v));
       for (int l = 0; l < 10; ++l) rd.rows[sl::kRowStride * i + sl::rowSlot(l)] = r[l];
     }
-    Vec6 F = rd.f[n - 1];  // the subtree's force at body i: F_i = f_i + X_{i+1}ᵀ F_{i+1}
+    Vec6 F = Vec6::Zero();  // the subtree's force at body i: F_i = f_i + X_{i+1}ᵀ F_{i+1}
     for (int i = n - 1; i >= 0; --i) {
-      if (i < n - 1) F = rd.f[i] + rd.X_up[i + 1].applyTranspose(F);
+      F = i == n - 1 ? rd.f[i] : Vec6(rd.f[i] + rd.X_up[i + 1].applyTranspose(F));
       rd.tau_body[i] = rd.S[i].dot(F);
     }
   }
