@@ -18,8 +18,12 @@ struct M6 {
   V a, l;  // angular, linear (or moment, force)
 };
 inline M6 add(const M6& x, const M6& y) { return {_mm256_add_pd(x.a, y.a), _mm256_add_pd(x.l, y.l)}; }
-inline M6 crossMotion(const M6& v, const M6& m) { return {cross(v.a, m.a), _mm256_add_pd(cross(v.a, m.l), cross(v.l, m.a))}; }
-inline M6 crossForce(const M6& v, const M6& f) { return {_mm256_add_pd(cross(v.a, f.a), cross(v.l, f.l)), cross(v.a, f.l)}; }
+inline M6 crossMotion(const M6& v, const M6& m) {
+  return {cross(v.a, m.a), _mm256_add_pd(cross(v.a, m.l), cross(v.l, m.a))};
+}
+inline M6 crossForce(const M6& v, const M6& f) {
+  return {_mm256_add_pd(cross(v.a, f.a), cross(v.l, f.l)), cross(v.a, f.l)};
+}
 inline M6 load6(const double* p) { return {load3(p), load3(p + 3)}; }
 
 // One body's inertia: the columns of its rotational inertia Ī about the frame's origin, h = m c and m.
@@ -28,7 +32,8 @@ struct Inertia {
 };
 // I x = (Ī x_a + h × x_l, m x_l + x_a × h) (the rows of inertiaRegressorRow, regressors.hpp).
 inline M6 times(const Inertia& I, const M6& x) {
-  const V Iw = _mm256_fmadd_pd(I.c2, lane<2>(x.a), _mm256_fmadd_pd(I.c1, lane<1>(x.a), _mm256_mul_pd(I.c0, lane<0>(x.a))));
+  const V Iw =
+      _mm256_fmadd_pd(I.c2, lane<2>(x.a), _mm256_fmadd_pd(I.c1, lane<1>(x.a), _mm256_mul_pd(I.c0, lane<0>(x.a))));
   return {_mm256_add_pd(Iw, cross(I.h, x.l)), _mm256_fmadd_pd(I.m, x.l, cross(x.a, I.h))};
 }
 

@@ -26,7 +26,7 @@ struct Inputs {
   const double* a0;
 };
 
-/// The Slotine–Li sweep of u = q̇_r-like ζ and u̇, the carried sum z_i = X_i z_{i−1} + y_i s_i, the body forces
+/// The Slotine–Li sweep of u (the velocities of ζ, q̇_r in the step) and u̇, the carried sum z_i = X_i z_{i−1} + y_i s_i, the body forces
 /// F_i π_i = I(u̇ − ½ v × u) + ½[v ×* (I u) + u ×* (I v)] summed from the tip (tau_body[i] = s_iᵀ of the subtree's
 /// force, without rotor or friction), and the row sums Row(z, u̇ − ½ v × u) − ½[Row(v × z, u) + Row(u × z, v)]
 /// into rows (kRowStride per body). The portable pass's expressions (regressors.cpp) in fused multiply-adds: the
