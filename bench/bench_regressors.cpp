@@ -155,6 +155,16 @@ BENCHMARK_CAPTURE(BM_BaseRegressor, panda, "panda");
 BENCHMARK_CAPTURE(BM_StepRegressors, products_and_momentum_panda, "panda", StepPart::Products);
 BENCHMARK_CAPTURE(BM_StepRegressors, control_and_momentum_panda, "panda", StepPart::ControlRows);
 BENCHMARK_CAPTURE(BM_StepRegressors, momentum_panda, "panda", StepPart::Momentum);
+// The step's pass with and without Y formed against n: O(n) products beside the O(n²) momentum rows, against the
+// O(n²) Slotine–Li rows and their two mat-vecs' worth (bench/summarize.py fits the exponents).
+BENCHMARK_CAPTURE(BM_StepRegressors, products_and_momentum/chain7, "chain7", StepPart::Products);
+BENCHMARK_CAPTURE(BM_StepRegressors, products_and_momentum/chain14, "chain14", StepPart::Products);
+BENCHMARK_CAPTURE(BM_StepRegressors, products_and_momentum/chain28, "chain28", StepPart::Products);
+BENCHMARK_CAPTURE(BM_StepRegressors, products_and_momentum/chain56, "chain56", StepPart::Products);
+BENCHMARK_CAPTURE(BM_StepRegressors, control_and_momentum/chain7, "chain7", StepPart::ControlRows);
+BENCHMARK_CAPTURE(BM_StepRegressors, control_and_momentum/chain14, "chain14", StepPart::ControlRows);
+BENCHMARK_CAPTURE(BM_StepRegressors, control_and_momentum/chain28, "chain28", StepPart::ControlRows);
+BENCHMARK_CAPTURE(BM_StepRegressors, control_and_momentum/chain56, "chain56", StepPart::ControlRows);
 // Scaling with n (bench/summarize.py fits the exponent of the median time vs n over these).
 BENCHMARK_CAPTURE(BM_Regressor, chain7, "chain7");
 BENCHMARK_CAPTURE(BM_Regressor, chain14, "chain14");
