@@ -8,6 +8,7 @@
 #include <type_traits>
 
 #include "rclrc/dynamics/dynamics.hpp"
+#include "rclrc/model/inertia.hpp"
 #include "rclrc/regressors/base_parameters.hpp"
 #include "../spatial/cpu.hpp"
 #include "products_kernel.hpp"
@@ -108,15 +109,15 @@ void slotineLiSweep(const Model& model, RegressorData& rd, const VecIn& qd, cons
   }
 }
 
-// The forward sweep of the momentum regressors alone: v (q̇) and the pure gravity acceleration a^g, with the
-// expressions of slotineLiSweep (the same rounding). rd.X_up must be current.
-void momentumSweep(const Model& model, RegressorData& rd, const VecIn& qd) {
+// The forward sweep of the momentum regressors alone: v (q̇) and, when `gravity`, the pure gravity acceleration
+// a^g, with the expressions of slotineLiSweep (the same rounding). rd.X_up must be current.
+void momentumSweep(const Model& model, RegressorData& rd, const VecIn& qd, bool gravity = true) {
   Vec6 ag0 = Vec6::Zero();
   ag0.tail<3>() = -model.gravity;
   for (int i = 0; i < rd.n; ++i) {
     const Transform& X = rd.X_up[i];
     rd.v[i] = (i == 0 ? Vec6::Zero() : X.apply(rd.v[i - 1])) + qd[i] * rd.S[i];
-    rd.ag[i] = X.apply(i == 0 ? ag0 : rd.ag[i - 1]);
+    if (gravity) rd.ag[i] = X.apply(i == 0 ? ag0 : rd.ag[i - 1]);
   }
 }
 
@@ -270,22 +271,9 @@ const MatrixX& frictionRegressor(const Model& model, RegressorData& rd, const Ve
 }
 
 namespace {
-// I(π) x for one body's 10 parameters π = [m, h, I_xx, I_yy, I_zz, I_xy, I_xz, I_yz] (h = m c, the inertia about
-// the frame's origin): the matrix whose rows inertiaRegressorRow gives, zᵀ I(π) x = Row(z, x) π.
-inline Vec6 inertiaTimes(const Vec10& p, const Vec6& x) {
-  const Vec3 w = x.head<3>(), nu = x.tail<3>(), h(p[1], p[2], p[3]);
-  Vec6 out;
-  out[0] = p[4] * w.x() + p[7] * w.y() + p[8] * w.z();
-  out[1] = p[7] * w.x() + p[5] * w.y() + p[9] * w.z();
-  out[2] = p[8] * w.x() + p[9] * w.y() + p[6] * w.z();
-  out.head<3>() += h.cross(nu);
-  out.tail<3>() = p[0] * nu + w.cross(h);
-  return out;
-}
-
-// controlProducts' O(n) pass after a velocity sweep and frictionRegressor (rd.X_up, v, Yfric current): tau += Y W,
-// g = Yᵀ y. The AVX2 pass (products_kernel.hpp, when `vector`) sweeps u and u̇ itself; the portable one runs
-// slotineLiSweep.
+// controlProducts' O(n) pass after the joint transforms and frictionRegressor (rd.X_up, Yfric current): tau += Y W,
+// g = Yᵀ y. The AVX2 pass (products_kernel.hpp, when `vector`) takes v from a sweep before it and sweeps u and u̇
+// itself; the portable one runs slotineLiSweep (v, u, u̇).
 void slotineLiProducts(const Model& model, RegressorData& rd, const BaseParameters& bp, const VecIn& qd,
                        const VecIn& zeta, const VecIn& zetad, const VecIn& W, const VecIn& y, VectorX& tau,
                        VectorX& g, bool vector) {
@@ -431,7 +419,7 @@ void productsPass(const Model& model, RegressorData& rd, const BaseParameters& b
   assert(q.size() == rd.n && qd.size() == rd.n && zeta.size() == rd.n && zetad.size() == rd.n);
   assert(W.size() == bp.m + 3 * rd.n && y.size() == rd.n && tau.size() == rd.n && g.size() == W.size());
   computeJointTransforms(model, q, rd.X_up);
-  momentumSweep(model, rd, qd);  // v (a^g unused)
+  if (vector) momentumSweep(model, rd, qd, false);  // v; the portable pass sweeps v with u and u̇ itself
   frictionRegressor(model, rd, qd);
   slotineLiProducts(model, rd, bp, qd, zeta, zetad, W, y, tau, g, vector);
 }
