@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Cholesky>
+#include <cmath>
 #include <cstdio>
 #include <limits>
 #include <random>
@@ -58,6 +59,54 @@ TEST(Kernels, SyrkLowerMatchesEigen) {
   EXPECT_GT(cases, 60);
   if (!kernels::avx512()) std::printf("no AVX-512F variant here (%s): only the AVX2 one checked\n", kernels::variant());
   else EXPECT_EQ(wide, cases);
+}
+
+// Each element of the rank update is the fused chain c ← fma(αΦ(r, j), Φ(r, i), c) over r = 0…n−1 in that
+// order (the kernels' contract, which makes their variants agree and the memory's sums reproducible): compared
+// bit for bit with that chain written out, on dense matrices and on ones with zero entries, zero rows of a
+// column, zero columns and zero column pairs, at random and in the filtered regressors' pattern (column j nonzero
+// in rows 0…b(j) only, or in one row).
+TEST(Kernels, SyrkLowerIsTheFusedChainBitForBit) {
+  if (!kernels::avx2()) GTEST_SKIP() << "no AVX2 variant here (" << kernels::variant() << ")";
+  std::mt19937 rng(2026);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  int cases = 0, zeros = 0;
+  for (int N : {2, 3, 5, 8, 9, 17, 33, 64, 65, 70})
+    for (int n : {1, 2, 7, 12})
+      for (int pattern = 0; pattern < 4; ++pattern) {
+        if (n * N > kernels::kSyrkMaxScratch) continue;
+        MatrixX P = randomMatrix(n + 2, N, rng);  // leading dimension n + 2
+        for (int j = 0; j < N; ++j) {
+          const int last = static_cast<int>(u(rng) * n), only = static_cast<int>(u(rng) * n);
+          for (int r = 0; r < n; ++r) {
+            bool zero = false;
+            if (pattern == 0) zero = u(rng) < 0.5;                                        // scattered
+            else if (pattern == 1) zero = j % 3 == 2 ? r != only : r > last;               // the regressors'
+            else if (pattern == 2) zero = (j / 2) % 3 == 1 || (j % 5 == 0 && r % 2 == 0);  // zero pairs, rows
+            if (zero) P(r, j) = 0.0, ++zeros;  // pattern 3: none
+          }
+        }
+        const MatrixX before = randomMatrix(N + 3, N, rng);
+        MatrixX ref = before;
+        const double alpha = 0.37;
+        for (int j = 0; j < N; ++j)
+          for (int i = j; i < N; ++i) {
+            double c = ref(i, j);
+            for (int r = 0; r < n; ++r) c = std::fma(alpha * P(r, j), P(r, i), c);
+            ref(i, j) = c;
+          }
+        MatrixX C = before;
+        kernels::syrkLowerAvx2(N, n, alpha, P.data(), n + 2, C.data(), N + 3);
+        ASSERT_TRUE(C == ref) << "AVX2 " << N << "x" << n << " pattern " << pattern;
+        if (kernels::avx512()) {
+          MatrixX C512 = before;
+          kernels::syrkLowerAvx512(N, n, alpha, P.data(), n + 2, C512.data(), N + 3);
+          ASSERT_TRUE(C512 == ref) << "AVX-512 " << N << "x" << n << " pattern " << pattern;
+        }
+        ++cases;
+      }
+  EXPECT_GT(cases, 130);
+  EXPECT_GT(zeros, 1000);
 }
 
 TEST(Kernels, CholSolveMatchesEigen) {
