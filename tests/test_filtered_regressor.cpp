@@ -3,6 +3,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <memory>
 #include <vector>
 
 #include "rclrc/dynamics/dynamics.hpp"
@@ -131,6 +132,56 @@ TEST(FilteredRegressor, SimulatedPandaSmoothCoulomb) {
   std::printf("simulated Panda, smooth Coulomb: acceleration-free %.3e N m, DDF %.3e N m\n", r.af, r.ddf);
   EXPECT_LE(r.af, 2e-3);
   EXPECT_GE(r.ddf, 50.0 * r.af);
+}
+
+// One pass per control step (issue #12): a filter whose input the caller computed in its own pass —
+// momentumInput() (acceleration-free: Φ1, Φ2, Φ_G, Φ_fric of (q, q̇)) or transformsInput() (DDF: the joint
+// transforms of q) — prepares with prepareGiven() the same sample, bit for bit, as prepare() from (q, q̇); both
+// orders, irregular steps. And the given buffer is the one used: transforms of another q change Φ_f.
+TEST(FilteredRegressor, GivenInputsArePrepareBitForBit) {
+  const Model m = Model::panda();
+  const BaseParameters bp = computeBaseParameters(m);
+  const int n = m.dof();
+  RegressorData rd(m);
+  int compared = 0;
+  for (bool ddf : {false, true})
+    for (int order : {1, 2}) {
+      auto make = [&]() -> std::unique_ptr<FilteredRegressorBase> {
+        std::unique_ptr<FilteredRegressorBase> f;
+        if (ddf) f = std::make_unique<DdfFilteredRegressor>(m, bp, 5.0, 100.0, 1e-3);
+        else f = std::make_unique<AccelerationFreeFilteredRegressor>(m, bp, 5.0, 1e-3);
+        if (order == 2) f = std::make_unique<SecondOrderFilteredRegressor>(std::move(f), m, bp, 5.0, 1e-3);
+        return f;
+      };
+      auto own = make(), given = make(), wrong = make();
+      ASSERT_EQ(given->momentumInput() != nullptr, !ddf);
+      ASSERT_EQ(given->transformsInput() != nullptr, ddf);
+      VectorX q(n), qd(n), tau = VectorX::Zero(n);
+      double t = 0.0;
+      bool differs = false;
+      for (int k = 0; k < 400; ++k) {
+        const double step = 1e-3 * (1.0 + 0.3 * std::sin(0.37 * k));  // irregular, as in a log
+        t += step;
+        smoothState(m, t, q, qd);
+        own->prepare(q, qd, tau, step);
+        for (auto* f : {given.get(), wrong.get()}) {
+          const VectorX qf = f == given.get() ? q : VectorX(q.array() + 1e-3);
+          if (ddf) computeJointTransforms(m, qf, *f->transformsInput());
+          else baseMomentumRegressors(m, rd, bp, qf, qd, *f->momentumInput());
+          f->prepareGiven(q, qd, tau, step);
+        }
+        ASSERT_TRUE(own->candidatePhiF() == given->candidatePhiF()) << ddf << " " << order << " " << k;
+        ASSERT_TRUE(own->candidateTauF() == given->candidateTauF()) << ddf << " " << order << " " << k;
+        differs |= own->candidatePhiF() != wrong->candidatePhiF();
+        own->commit();
+        given->commit();
+        wrong->commit();
+        for (int j = 0; j < n; ++j) tau[j] = std::sin(0.01 * k + j);
+        ++compared;
+      }
+      EXPECT_TRUE(differs) << "ddf " << ddf << " order " << order;
+    }
+  EXPECT_EQ(compared, 1600);
 }
 
 }  // namespace

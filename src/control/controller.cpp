@@ -1,5 +1,6 @@
 #include "rclrc/control/controller.hpp"
 
+#include <algorithm>
 #include <limits>
 #include <stdexcept>
 #include <string>
@@ -245,16 +246,20 @@ Status AdaptiveController::step(const Measurement& meas, const Reference& ref, C
   // Control law (10) τ = K_c e_s + Y Ŵ with Y = [Φ(q, q̇, q̇_r, q̈_r) P_m, Φ_fric(q̇)], and the tracking term Yᵀe_s,
   // both without forming Y (O(n), issue #12); in the same pass the filter's Φ1, Φ2, Φ_G of this (q, q̇) when it
   // takes them (RCLRC's filters).
-  BaseMomentumRegressors* mom = cfg_.kind != ControllerKind::SlotineLi ? filt_->momentumInput() : nullptr;
+  // CLRC's filter takes this q's joint transforms instead (for its regressor with the DDF's q̈̂).
+  const bool filtered = cfg_.kind != ControllerKind::SlotineLi;
+  BaseMomentumRegressors* mom = filtered ? filt_->momentumInput() : nullptr;
+  std::vector<Transform>* xs = filtered && !mom ? filt_->transformsInput() : nullptr;
   tau_ = cfg_.K_c.cwiseProduct(es_next_);
   if (mom)
     controlProductsAndMomentumRegressors(model_, rd_, bp_, meas.q, meas.qd, qr_d_, qr_dd_, W_, es_next_, tau_,
                                          tmpN_, *mom);
   else
     controlProducts(model_, rd_, bp_, meas.q, meas.qd, qr_d_, qr_dd_, W_, es_next_, tau_, tmpN_);
+  if (xs) std::copy(rd_.X_up.begin(), rd_.X_up.end(), xs->begin());  // n transforms, no allocation
   // Learns from the torque applied over the last period (the limited command); nothing is committed unless
   // the torque and everything adapt() computes are finite.
-  if (!finite(tau_) || !finite(tmpN_) || !adapt(meas, tau_prev_, mom != nullptr)) {
+  if (!finite(tau_) || !finite(tmpN_) || !adapt(meas, tau_prev_, mom != nullptr || xs != nullptr)) {
     cmd.tau = tau_prev_;
     return Status::NonFiniteResult;
   }
@@ -292,12 +297,12 @@ Status AdaptiveController::learn(const Measurement& meas, const Eigen::Ref<const
 }
 
 bool AdaptiveController::adapt(const Measurement& meas, const Eigen::Ref<const VectorX>& tau_applied,
-                               bool momentum_given) noexcept {
+                               bool input_given) noexcept {
   // Filtered regressor of the period just measured, with the torque applied over it: prepared, checked, and
   // committed at the end with the new estimate.
   const bool filtered = cfg_.kind != ControllerKind::SlotineLi;
   if (filtered) {
-    if (momentum_given)
+    if (input_given)  // step() filled momentumInput() or transformsInput() for this (q, q̇)
       filt_->prepareGiven(meas.q, meas.qd, tau_applied, cfg_.dt);
     else
       filt_->prepare(meas.q, meas.qd, tau_applied, cfg_.dt);

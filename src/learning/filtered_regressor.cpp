@@ -99,6 +99,17 @@ DdfFilteredRegressor::DdfFilteredRegressor(const Model& model, const BaseParamet
 
 void DdfFilteredRegressor::prepare(const Eigen::Ref<const VectorX>& q, const Eigen::Ref<const VectorX>& qd,
                                    const Eigen::Ref<const VectorX>& tau_prev, double step) noexcept {
+  prepareWith(q, qd, tau_prev, step, false);
+}
+
+void DdfFilteredRegressor::prepareGiven(const Eigen::Ref<const VectorX>& q, const Eigen::Ref<const VectorX>& qd,
+                                        const Eigen::Ref<const VectorX>& tau_prev, double step) noexcept {
+  prepareWith(q, qd, tau_prev, step, true);
+}
+
+void DdfFilteredRegressor::prepareWith(const Eigen::Ref<const VectorX>& q, const Eigen::Ref<const VectorX>& qd,
+                                       const Eigen::Ref<const VectorX>& tau_prev, double step,
+                                       bool transforms_given) noexcept {
   ddf_next_ = ddf_;  // n doubles, equal sizes: no allocation
   if (!initialized_) {
     ddf_next_.reset(qd);
@@ -113,7 +124,10 @@ void DdfFilteredRegressor::prepare(const Eigen::Ref<const VectorX>& q, const Eig
   ddf_next_.estimate(qd, qdd_next_);
   qd_next_ = qd;
   // [Φ(q, q̇, q̇, q̈̂) P_m, Φ_fric(q̇)]: the regressor of M q̈ + C q̇ + G + F with the estimated acceleration.
-  controlRegressor(model_, rd_, bp_, q, qd, qd, qdd_next_, phi_prev_next_);
+  if (transforms_given)  // rd_.X_up: the caller's transforms of this q (transformsInput())
+    controlRegressorGivenTransforms(model_, rd_, bp_, qd, qd, qdd_next_, phi_prev_next_);
+  else
+    controlRegressor(model_, rd_, bp_, q, qd, qd, qdd_next_, phi_prev_next_);
 }
 
 void DdfFilteredRegressor::commit() noexcept {

@@ -333,11 +333,12 @@ void slotineLiProducts(const Model& model, RegressorData& rd, const BaseParamete
 // controlAndMomentumRegressors (Y and mom: the Slotine–Li rows and the momentum family), controlRegressor (Y
 // alone, mom null) and baseMomentumRegressors (mom alone, Y null): the selected base columns written in one pass
 // over the bodies, with the expressions of regressor() and momentumRegressors() (hence their rounding).
-void baseRowsOnePass(const Model& model, RegressorData& rd, const BaseParameters& bp, const VecIn& q,
+// q null: rd.X_up already holds the transforms.
+void baseRowsOnePass(const Model& model, RegressorData& rd, const BaseParameters& bp, const VecIn* q,
                      const VecIn& qd, const VecIn& zeta, const VecIn& zetad, MatrixX* Y,
                      BaseMomentumRegressors* mom) {
   const int n = rd.n, m = bp.m;
-  computeJointTransforms(model, q, rd.X_up);
+  if (q) computeJointTransforms(model, *q, rd.X_up);
   std::fill(rd.dst.begin(), rd.dst.end(), nullptr);  // no part is written unless its columns are set below
   const bool same = Y && ((zeta.data() == qd.data()) || zeta == qd);
   if (Y) {
@@ -395,7 +396,14 @@ void controlRegressor(const Model& model, RegressorData& rd, const BaseParameter
   assert(q.size() == rd.n && qd.size() == rd.n && zeta.size() == rd.n && zetad.size() == rd.n);
   assert(out.rows() == rd.n && out.cols() == bp.m + 3 * rd.n);
   // Only the selected columns (issue #12): bit for bit selectColumns(regressor()) and the friction regressor.
-  baseRowsOnePass(model, rd, bp, q, qd, zeta, zetad, &out, nullptr);
+  baseRowsOnePass(model, rd, bp, &q, qd, zeta, zetad, &out, nullptr);
+}
+
+void controlRegressorGivenTransforms(const Model& model, RegressorData& rd, const BaseParameters& bp,
+                                     const VecIn& qd, const VecIn& zeta, const VecIn& zetad, MatrixX& out) {
+  assert(qd.size() == rd.n && zeta.size() == rd.n && zetad.size() == rd.n);
+  assert(out.rows() == rd.n && out.cols() == bp.m + 3 * rd.n);
+  baseRowsOnePass(model, rd, bp, nullptr, qd, zeta, zetad, &out, nullptr);
 }
 
 void controlAndMomentumRegressors(const Model& model, RegressorData& rd, const BaseParameters& bp, const VecIn& q,
@@ -403,13 +411,13 @@ void controlAndMomentumRegressors(const Model& model, RegressorData& rd, const B
                                   BaseMomentumRegressors& mom) {
   assert(q.size() == rd.n && qd.size() == rd.n && zeta.size() == rd.n && zetad.size() == rd.n);
   assert(Y.rows() == rd.n && Y.cols() == bp.m + 3 * rd.n && mom.P1.rows() == rd.n && mom.P1.cols() == bp.m);
-  baseRowsOnePass(model, rd, bp, q, qd, zeta, zetad, &Y, &mom);
+  baseRowsOnePass(model, rd, bp, &q, qd, zeta, zetad, &Y, &mom);
 }
 
 void baseMomentumRegressors(const Model& model, RegressorData& rd, const BaseParameters& bp, const VecIn& q,
                             const VecIn& qd, BaseMomentumRegressors& out) {
   assert(q.size() == rd.n && qd.size() == rd.n && out.P1.rows() == rd.n && out.P1.cols() == bp.m);
-  baseRowsOnePass(model, rd, bp, q, qd, qd, qd, nullptr, &out);
+  baseRowsOnePass(model, rd, bp, &q, qd, qd, qd, nullptr, &out);
 }
 
 namespace {
@@ -444,7 +452,7 @@ void controlProductsAndMomentumRegressors(const Model& model, RegressorData& rd,
   assert(q.size() == rd.n && qd.size() == rd.n && zeta.size() == rd.n && zetad.size() == rd.n);
   assert(W.size() == bp.m + 3 * rd.n && y.size() == rd.n && tau.size() == rd.n && g.size() == W.size());
   assert(mom.P1.rows() == rd.n && mom.P1.cols() == bp.m);
-  baseRowsOnePass(model, rd, bp, q, qd, qd, qd, nullptr, &mom);  // its sweep gives v; Yfric is mom.Pfr's
+  baseRowsOnePass(model, rd, bp, &q, qd, qd, qd, nullptr, &mom);  // its sweep gives v; Yfric is mom.Pfr's
   slotineLiProducts(model, rd, bp, qd, zeta, zetad, W, y, tau, g, cpu::avx2());
 }
 

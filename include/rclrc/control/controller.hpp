@@ -156,8 +156,9 @@ class AdaptiveController final : public Controller {
   bool factorNow(bool inverse = false) noexcept;  // active_ ← Cholesky of A_, in full; false if it failed
   // Filters, memory and law for one sample; tmpN_ holds the tracking term T-less (Φᵀ e_s, or 0). Returns
   // false (nothing committed but what the header says) if a computed quantity is not finite.
-  // momentum_given: the filter's Φ1, Φ2, Φ_G, Φ_fric of meas are already in its momentumInput() (step()'s pass).
-  bool adapt(const Measurement& meas, const Eigen::Ref<const VectorX>& tau_applied, bool momentum_given) noexcept;
+  // input_given: the filter's input for meas is already in its momentumInput() (Φ1, Φ2, Φ_G, Φ_fric) or
+  // transformsInput() (the joint transforms), from step()'s pass.
+  bool adapt(const Measurement& meas, const Eigen::Ref<const VectorX>& tau_applied, bool input_given) noexcept;
   void project(VectorX& W, VectorX& gW) noexcept;  // onto the ball; gW = Γ⁻¹W kept consistent
   void applyGinv(const VectorX& W, VectorX& out) const noexcept {  // out = Γ⁻¹W
     if (ginv_diagonal_) out = ginv_diag_.cwiseProduct(W);

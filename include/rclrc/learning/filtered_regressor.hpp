@@ -53,6 +53,10 @@ class FilteredRegressorBase {
   /// control regressor); nullptr if the filter does not take them. prepareGiven() is then prepare() without the
   /// filter's own pass, bit for bit, on the buffer as the caller filled it for this (q, q̇).
   virtual BaseMomentumRegressors* momentumInput() noexcept { return nullptr; }
+  /// The same for a filter built on the control regressor of (q_k, q̇_k) (the DDF baseline): the buffer of its n
+  /// joint transforms, for a caller whose own pass over q_k computed them (controlProducts); nullptr if the filter
+  /// takes none. prepareGiven() then starts from the transforms as the caller copied them for this q.
+  virtual std::vector<Transform>* transformsInput() noexcept { return nullptr; }
   virtual void prepareGiven(const Eigen::Ref<const VectorX>& q, const Eigen::Ref<const VectorX>& qd,
                             const Eigen::Ref<const VectorX>& tau_prev, double step) noexcept {
     prepare(q, qd, tau_prev, step);
@@ -128,10 +132,15 @@ class DdfFilteredRegressor final : public FilteredRegressorBase {
   DdfFilteredRegressor(const Model& model, const BaseParameters& bp, double alpha, double lambda_d, double dt);
   void prepare(const Eigen::Ref<const VectorX>& q, const Eigen::Ref<const VectorX>& qd,
                const Eigen::Ref<const VectorX>& tau_prev, double step) noexcept override;
+  std::vector<Transform>* transformsInput() noexcept override { return &rd_.X_up; }
+  void prepareGiven(const Eigen::Ref<const VectorX>& q, const Eigen::Ref<const VectorX>& qd,
+                    const Eigen::Ref<const VectorX>& tau_prev, double step) noexcept override;
   void commit() noexcept override;
   const VectorX& accelerationEstimate() const noexcept { return qdd_hat_; }
 
  private:
+  void prepareWith(const Eigen::Ref<const VectorX>& q, const Eigen::Ref<const VectorX>& qd,
+                   const Eigen::Ref<const VectorX>& tau_prev, double step, bool transforms_given) noexcept;
   DirtyDerivativeFilter ddf_, ddf_next_;
   VectorX qdd_hat_, qdd_next_;
   VectorX qd_prev_, qd_next_;  // q̇_k-1: the DDF state advances over a step once its length is known
@@ -151,6 +160,7 @@ class SecondOrderFilteredRegressor final : public FilteredRegressorBase {
   void prepare(const Eigen::Ref<const VectorX>& q, const Eigen::Ref<const VectorX>& qd,
                const Eigen::Ref<const VectorX>& tau_prev, double step) noexcept override;
   BaseMomentumRegressors* momentumInput() noexcept override { return first_->momentumInput(); }
+  std::vector<Transform>* transformsInput() noexcept override { return first_->transformsInput(); }
   void prepareGiven(const Eigen::Ref<const VectorX>& q, const Eigen::Ref<const VectorX>& qd,
                     const Eigen::Ref<const VectorX>& tau_prev, double step) noexcept override;
   void commit() noexcept override;

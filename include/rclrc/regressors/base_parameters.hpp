@@ -56,6 +56,11 @@ struct RegressorData;
 /// regressor() then selectColumns(), and frictionRegressor()). Uses rd; no allocation.
 void controlRegressor(const Model& model, RegressorData& rd, const BaseParameters& bp, const VecIn& q,
                       const VecIn& qd, const VecIn& zeta, const VecIn& zetad, MatrixX& out);
+/// controlRegressor() of the q whose joint transforms rd.X_up already holds (computeJointTransforms(model, q,
+/// rd.X_up), e.g. copied from another pass over the same q: one set of transforms per step, issue #12). Bit for
+/// bit controlRegressor() of that q. Uses rd; no allocation.
+void controlRegressorGivenTransforms(const Model& model, RegressorData& rd, const BaseParameters& bp,
+                                     const VecIn& qd, const VecIn& zeta, const VecIn& zetad, MatrixX& out);
 
 /// Φ1 P_m, Φ2 P_m, Φ_G P_m (n × m) and Φ_fric (n × 3n) of one (q, q̇): the inputs of the acceleration-free filter.
 struct BaseMomentumRegressors {
