@@ -92,16 +92,18 @@ set(_rclrc_avx2_exact_src ${CMAKE_CURRENT_SOURCE_DIR}/src/learning/kernels_avx2_
 set(_rclrc_avx512_src ${CMAKE_CURRENT_SOURCE_DIR}/src/learning/kernels_avx512.cpp)  # rank update, filter passes
 set(_rclrc_aba_avx2_src ${CMAKE_CURRENT_SOURCE_DIR}/src/dynamics/aba_avx2.cpp)  # the plant's forward dynamics
 set(_rclrc_products_avx2_src ${CMAKE_CURRENT_SOURCE_DIR}/src/regressors/products_avx2.cpp)  # the step's Y W, Yᵀe_s
+set(_rclrc_sweep_avx2_src ${CMAKE_CURRENT_SOURCE_DIR}/src/regressors/sweep_avx2.cpp)  # the momentum sweep, unfused
 if(RCLRC_SIMD_DISPATCH AND CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")
   set_source_files_properties(${_rclrc_avx2_src} ${_rclrc_aba_avx2_src} ${_rclrc_products_avx2_src}
     PROPERTIES COMPILE_OPTIONS "-mavx2;-mfma")
   # -ffp-contract=off: the unfused kernels (filters' passes, mat-vec) must round as their generic loops do.
-  set_source_files_properties(${_rclrc_avx2_exact_src} PROPERTIES COMPILE_OPTIONS "-mavx2;-ffp-contract=off")
+  set_source_files_properties(${_rclrc_avx2_exact_src} ${_rclrc_sweep_avx2_src}
+    PROPERTIES COMPILE_OPTIONS "-mavx2;-ffp-contract=off")
   set_source_files_properties(${_rclrc_avx512_src} PROPERTIES COMPILE_OPTIONS "-mavx512f;-mavx2;-mfma;-ffp-contract=off")
   set(_rclrc_avx2 ON)
 else()
   list(REMOVE_ITEM RCLRC_SOURCES ${_rclrc_avx2_src} ${_rclrc_avx2_exact_src} ${_rclrc_avx512_src}
-       ${_rclrc_aba_avx2_src} ${_rclrc_products_avx2_src})
+       ${_rclrc_aba_avx2_src} ${_rclrc_products_avx2_src} ${_rclrc_sweep_avx2_src})
   set(_rclrc_avx2 OFF)
 endif()
 # The regressors zero a few rows below each joint per column: GCC turns those short loops into memset calls

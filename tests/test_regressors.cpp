@@ -1,9 +1,13 @@
 // Regressor identities on the Panda and random chains (fixed seeds).
 #include <gtest/gtest.h>
 
+#include <random>
+
 #include "rclrc/dynamics/dynamics.hpp"
 #include "rclrc/regressors/base_parameters.hpp"
 #include "rclrc/regressors/regressors.hpp"
+#include "../src/regressors/products_kernel.hpp"
+#include "../src/spatial/cpu.hpp"
 #include "test_helpers.hpp"
 
 using namespace rclrc;
@@ -127,6 +131,50 @@ TEST(Regressors, OnePassEqualsSeparateCallsBitForBit) {
       }
     }
   }
+}
+
+TEST(Regressors, SweepAvx2IsTheEigenSweepBitForBit) {
+  // The momentum family's forward sweep in AVX2 registers (sweep_avx2.cpp) against Transform::apply's Eigen
+  // expressions, v_i = X_i v_{i−1} + q̇_i s_i and a^g_i = X_i a^g_{i−1}: bit for bit in the portable build, whose
+  // Eigen code is unfused as the kernel is; within rounding in a build that lets the compiler fuse (the native
+  // one, __FMA__). Every model of the suite, a tilted gravity, 20 states each, with and without a^g.
+  if (!cpu::avx2()) GTEST_SKIP() << "no AVX2 pass here (" << cpu::variant() << ")";
+  std::vector<Model> ms = models();
+  Model tilted = randomChain(5, 141, true);
+  tilted.gravity = Vec3(1.5, -2.5, -9.2);
+  ms.push_back(tilted);
+  std::mt19937 rng(2612);
+  int compared = 0;
+  for (const Model& m : ms) {
+    const int n = m.dof();
+    RegressorData rd(m);
+    std::vector<Vec6> v(n), ag(n), v_ref(n), ag_ref(n);
+    Vec6 ag0 = Vec6::Zero();
+    ag0.tail<3>() = -m.gravity;
+    for (int trial = 0; trial < 20; ++trial) {
+      const VectorX q = randomVector(n, rng, 3.0), qd = randomVector(n, rng, trial < 10 ? 2.0 : 50.0);
+      computeJointTransforms(m, q, rd.X_up);
+      for (int i = 0; i < n; ++i) {
+        v_ref[i] = (i == 0 ? Vec6::Zero() : rd.X_up[i].apply(v_ref[i - 1])) + qd[i] * rd.S[i];
+        ag_ref[i] = rd.X_up[i].apply(i == 0 ? ag0 : ag_ref[i - 1]);
+      }
+      for (const bool gravity : {true, false}) {
+        sl::momentumSweepAvx2(n, rd.X_up[0].E.data(), rd.S[0].data(), qd.data(), ag0.data(), v[0].data(),
+                              gravity ? ag[0].data() : nullptr);
+        for (int i = 0; i < n; ++i) {
+#ifndef __FMA__
+          ASSERT_TRUE(v[i] == v_ref[i]) << m.name << " body " << i << " trial " << trial;
+          if (gravity) ASSERT_TRUE(ag[i] == ag_ref[i]) << m.name << " body " << i << " trial " << trial;
+#else
+          ASSERT_LE((v[i] - v_ref[i]).norm(), 1e-13 * (1.0 + v_ref[i].norm())) << m.name << " body " << i;
+          if (gravity) ASSERT_LE((ag[i] - ag_ref[i]).norm(), 1e-13 * (1.0 + ag_ref[i].norm())) << m.name;
+#endif
+        }
+        ++compared;
+      }
+    }
+  }
+  EXPECT_EQ(compared, 40 * static_cast<int>(ms.size()));
 }
 
 TEST(Regressors, ProductsEqualTheFormedRegressors) {

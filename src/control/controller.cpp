@@ -245,8 +245,8 @@ Status AdaptiveController::step(const Measurement& meas, const Reference& ref, C
   qr_dd_ = ref.qdd_d + L.cwiseProduct(ed_);
   // Control law (10) τ = K_c e_s + Y Ŵ with Y = [Φ(q, q̇, q̇_r, q̈_r) P_m, Φ_fric(q̇)], and the tracking term Yᵀe_s,
   // both without forming Y (O(n), issue #12); in the same pass the filter's Φ1, Φ2, Φ_G of this (q, q̇) when it
-  // takes them (RCLRC's filters).
-  // CLRC's filter takes this q's joint transforms instead (for its regressor with the DDF's q̈̂).
+  // takes them (RCLRC's filters), else the joint transforms of this q when it takes those (CLRC's DDF filter, for
+  // its regressor with q̈̂).
   const bool filtered = cfg_.kind != ControllerKind::SlotineLi;
   BaseMomentumRegressors* mom = filtered ? filt_->momentumInput() : nullptr;
   std::vector<Transform>* xs = filtered && !mom ? filt_->transformsInput() : nullptr;

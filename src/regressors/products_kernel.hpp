@@ -33,4 +33,10 @@ struct Inputs {
 /// last bits differ. Only call when cpu::avx2() is true.
 void productsAvx2(const Inputs& in, double* scratch, double* tau_body, double* rows) noexcept;
 
+/// regressors.cpp's momentumSweep with AVX2 registers, unfused (sweep_avx2.cpp): v + 6 i = X_i v_{i−1} + q̇_i s_i
+/// (v_{−1} = 0) and, when ag is not null, ag + 6 i = X_i a^g_{i−1} (a^g_{−1} = ag0, 6 doubles): bit for bit the
+/// Eigen sweep of the portable build. X, S as in Inputs. Only call when cpu::avx2() is true.
+void momentumSweepAvx2(int n, const double* X, const double* S, const double* qd, const double* ag0, double* v,
+                       double* ag) noexcept;
+
 }  // namespace rclrc::sl

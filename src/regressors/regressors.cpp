@@ -17,6 +17,8 @@ namespace rclrc {
 
 #if !defined(RCLRC_AVX2_KERNELS)
 void sl::productsAvx2(const Inputs&, double*, double*, double*) noexcept {}  // never called: cpu::avx2() is false
+void sl::momentumSweepAvx2(int, const double*, const double*, const double*, const double*, double*,
+                           double*) noexcept {}
 #endif
 
 // productsAvx2 reads the workspace's transforms, axes and velocities as plain arrays.
@@ -114,6 +116,11 @@ void slotineLiSweep(const Model& model, RegressorData& rd, const VecIn& qd, cons
 void momentumSweep(const Model& model, RegressorData& rd, const VecIn& qd, bool gravity = true) {
   Vec6 ag0 = Vec6::Zero();
   ag0.tail<3>() = -model.gravity;
+  if (cpu::avx2() && rd.n > 0 && qd.innerStride() == 1) {  // the same bits in AVX2 registers (sweep_avx2.cpp)
+    sl::momentumSweepAvx2(rd.n, rd.X_up[0].E.data(), rd.S[0].data(), qd.data(), ag0.data(), rd.v[0].data(),
+                          gravity ? rd.ag[0].data() : nullptr);
+    return;
+  }
   for (int i = 0; i < rd.n; ++i) {
     const Transform& X = rd.X_up[i];
     rd.v[i] = (i == 0 ? Vec6::Zero() : X.apply(rd.v[i - 1])) + qd[i] * rd.S[i];
