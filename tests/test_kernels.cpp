@@ -109,6 +109,32 @@ TEST(Kernels, SyrkLowerIsTheFusedChainBitForBit) {
   EXPECT_GT(zeros, 1000);
 }
 
+// The AVX-512 rank update's product c += αΦᵀτ (the memory's N sum, from the kernel's own transposed Φ) against
+// Eigen's `c.noalias() += α * (Φ.transpose() * τ)` bit for bit, through rankUpdateLowerAndProduct (every path:
+// the fused one where it applies, else Eigen's), for row counts of every parity up to 32 and column counts with
+// every tail; C as rankUpdateLower leaves it.
+TEST(Kernels, RankUpdateAndProductEqualsEigenBitForBit) {
+  std::mt19937 rng(909);
+  int cases = 0;
+  for (int N : {1, 2, 3, 8, 9, 17, 43, 64, 65, 70, 120})
+    for (int n = 1; n <= 32; n += (n < 8 ? 1 : 5)) {
+      if (n * N > kernels::kSyrkMaxScratch) continue;
+      const MatrixX Pbig = randomMatrix(n + 1, N, rng);
+      const Eigen::Ref<const MatrixX> P = Pbig.topRows(n);  // leading dimension n + 1, as a block
+      const VectorX tau = randomMatrix(n, 1, rng), c0 = randomMatrix(N, 1, rng);
+      const MatrixX C0 = randomMatrix(N, N, rng);
+      MatrixX C = C0, C_ref = C0;
+      VectorX c = c0, c_ref = c0;
+      kernels::rankUpdateLowerAndProduct(C, P, 1e-3, tau, c);
+      kernels::rankUpdateLower(C_ref, P, 1e-3);
+      c_ref.noalias() += 1e-3 * (P.transpose() * tau);
+      ASSERT_TRUE(c == c_ref) << N << "x" << n << " (" << kernels::variant() << ")";
+      ASSERT_TRUE(C == C_ref) << N << "x" << n;
+      ++cases;
+    }
+  EXPECT_GT(cases, 80);
+}
+
 TEST(Kernels, CholSolveMatchesEigen) {
   if (!kernels::avx2()) GTEST_SKIP() << "no AVX2 variant here (" << kernels::variant() << ")";
   std::mt19937 rng(7);

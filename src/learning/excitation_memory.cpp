@@ -333,7 +333,7 @@ bool ExcitationMemory::push(const Eigen::Ref<const MatrixX>& Phi_f, const Eigen:
   }
   // Current block: C += T Φ_fᵀ Φ_f (lower triangle), c += T Φ_fᵀ τ_f (eq. (7), rectangle rule); the step's
   // largest kernel (issue #12). With a bias correction, C −= T ZᵀZ.
-  kernels::rankUpdateLower(C_, Phi_f, opt_.dt);
+  kernels::rankUpdateLowerAndProduct(C_, Phi_f, opt_.dt, tau_f, c_);  // both from one transpose of Φ_f
   if (Z) {
     assert(Z->cols() == N_ && Z->rows() <= kernels::kMaxRows);
     kernels::rankUpdateLower(C_, *Z, -opt_.dt);
@@ -352,7 +352,6 @@ bool ExcitationMemory::push(const Eigen::Ref<const MatrixX>& Phi_f, const Eigen:
   } else {
     q_c_ok_ = false;
   }
-  c_.noalias() += opt_.dt * (Phi_f.transpose() * tau_f);
   ++fill_;
   ++pushes_;
   nvec_ = se_ + c_;  // = (s + e) + c

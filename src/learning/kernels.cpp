@@ -87,7 +87,7 @@ void symvLowerAvx2(int, const double*, int, const double*, double*) noexcept {}
 #endif
 #if !defined(RCLRC_AVX512_KERNELS)
 // Never called: avx512() is false.
-void syrkLowerAvx512(int, int, double, const double*, int, double*, int) noexcept {}
+void syrkLowerAvx512(int, int, double, const double*, int, double*, int, const double*, double*) noexcept {}
 void blendAvx512(long, const double*, const double*, double, double*) noexcept {}
 long countBeyondAvx512(long, const double*, double) noexcept { return 0; }
 void gemvColMajorAvx512(int, int, const double*, int, const double*, double*, bool) noexcept {}

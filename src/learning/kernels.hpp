@@ -32,7 +32,12 @@ inline bool syrkLowerApplies(int n, int N) noexcept {
 void syrkLowerAvx2(int N, int n, double alpha, const double* Phi, int ldp, double* C, int ldc) noexcept;
 /// syrkLowerAvx2 with 8-double vectors and write masks, the columns in groups of 2, 4 or 8 so that 8 to 16
 /// element chains run at once: the same contract and the same bits. Only call when avx512() is true.
-void syrkLowerAvx512(int N, int n, double alpha, const double* Phi, int ldp, double* C, int ldc) noexcept;
+/// With tau and c given, also c(i) += alpha (Φᵀτ)(i), i < N, in the order and rounding of Eigen's row-major
+/// mat-vec `c.noalias() += alpha * (Φ.transpose() * τ)` in the SSE2 build (two partial sums over the rows r in
+/// pairs, even and odd, added, then the last row of an odd n, then scaled and added; unfused): bit for bit that
+/// expression (rank_update.hpp's rankUpdateLowerAndProduct), from the same transposed Φ.
+void syrkLowerAvx512(int N, int n, double alpha, const double* Phi, int ldp, double* C, int ldc,
+                     const double* tau = nullptr, double* c = nullptr) noexcept;
 
 /// b ← (L Lᵀ)⁻¹ b for a lower-triangular L (N × N column-major, leading dimension ldl, nonzero diagonal; the
 /// strict upper triangle is not read) and inv_diag[j] = 1 / L(j, j) (kept by the factor: 2N divisions fewer per

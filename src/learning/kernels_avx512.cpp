@@ -68,7 +68,8 @@ inline void groupUpTo(int V, int N, int n, int j, int i0, const double* PT, int 
 }
 }  // namespace
 
-void syrkLowerAvx512(int N, int n, double alpha, const double* Phi, int ldp, double* C, int ldc) noexcept {
+void syrkLowerAvx512(int N, int n, double alpha, const double* Phi, int ldp, double* C, int ldc, const double* tau,
+                     double* c) noexcept {
   // The columns of C go in groups that share every load of Φᵀ: pairs while the columns are long (in chunks of
   // up to 8 vectors), 4 and 8 columns in the last blocks, so that a group has 8 to 16 independent accumulators.
   // Each element is the same fused chain as in syrkLowerAvx2 (the same bits).
@@ -85,6 +86,26 @@ void syrkLowerAvx512(int N, int n, double alpha, const double* Phi, int ldp, dou
       const __m512d p = _mm512_mask_i32gather_pd(_mm512_setzero_pd(), m, idx, base + r, 8);
       _mm512_store_pd(PT + r * ldt + i, p);
       _mm512_store_pd(SA + r * ldt + i, _mm512_mul_pd(va, p));  // α Φ(r, i), rounded as the scalar product
+    }
+  }
+  if (tau && n > 0) {  // c += α Φᵀτ from the rows of Φᵀ, 8 outputs at a time, in Eigen's order (kernels.hpp)
+    const int ne = n & ~1;
+    auto term = [&](int r, int i) { return _mm512_mul_pd(_mm512_load_pd(PT + r * ldt + i), _mm512_set1_pd(tau[r])); };
+    for (int i = 0; i < N; i += 8) {
+      __m512d sum;
+      if (ne >= 2) {
+        __m512d even = term(0, i), odd = term(1, i);
+        for (int r = 2; r < ne; r += 2) {
+          even = _mm512_add_pd(even, term(r, i));
+          odd = _mm512_add_pd(odd, term(r + 1, i));
+        }
+        sum = _mm512_add_pd(even, odd);
+        if (ne < n) sum = _mm512_add_pd(sum, term(ne, i));
+      } else {
+        sum = term(0, i);
+      }
+      const __mmask8 m = lanes8(i, 0, N);
+      _mm512_mask_storeu_pd(c + i, m, _mm512_add_pd(_mm512_maskz_loadu_pd(m, c + i), _mm512_mul_pd(va, sum)));
     }
   }
   for (int j = 0; j < N;) {

@@ -23,6 +23,22 @@ inline void rankUpdateLower(MatrixX& C, const Eigen::Ref<const MatrixX>& P, doub
   }
 }
 
+/// rankUpdateLower(C, P, alpha), and c += alpha Pᵀτ with the bits of Eigen's `c.noalias() += alpha * (P.transpose()
+/// * tau)`: by the AVX-512 rank update from its own transposed P where it applies (the excitation memory's push,
+/// issue #12), else by the two.
+inline void rankUpdateLowerAndProduct(MatrixX& C, const Eigen::Ref<const MatrixX>& P, double alpha,
+                                      const Eigen::Ref<const VectorX>& tau, VectorX& c) noexcept {
+  const int n = static_cast<int>(P.rows()), N = static_cast<int>(P.cols());
+  // (For N = 1 Eigen computes the product as a dot product, in another order.)
+  if (syrkLowerApplies(n, N) && avx512() && N > 1 && tau.size() == n && c.size() == N) {
+    syrkLowerAvx512(N, n, alpha, P.data(), static_cast<int>(P.outerStride()), C.data(),
+                    static_cast<int>(C.outerStride()), tau.data(), c.data());
+  } else {
+    rankUpdateLower(C, P, alpha);
+    c.noalias() += alpha * (P.transpose() * tau);
+  }
+}
+
 /// y ← y + A x (accumulate) or y ← A x, with the bits of Eigen's `y.noalias() (+)= A * x`: by
 /// kernels::gemvColMajor (Eigen's order, several doubles per vector), or by Eigen itself for one row, which
 /// Eigen computes as a dot product in another order. y: A.rows() contiguous doubles.
