@@ -31,8 +31,9 @@ Status validateInput(int n, const Measurement& meas, const Reference& ref, const
   for (const VecIn* v : {&meas.q, &meas.qd, &ref.q_d, &ref.qd_d, &ref.qdd_d})
     if (v->size() != n) return Status::BadSize;
   if (cmd.tau.size() != n) return Status::BadSize;
+  // The dispatched count of non-finite entries (Eigen's allFinite() is a scalar loop with an early exit, issue #12).
   for (const VecIn* v : {&meas.q, &meas.qd, &ref.q_d, &ref.qd_d, &ref.qdd_d})
-    if (!v->allFinite()) return Status::NonFinite;
+    if (kernels::countBeyond(n, v->data(), std::numeric_limits<double>::max()) != 0) return Status::NonFinite;
   return Status::Ok;
 }
 
