@@ -90,7 +90,9 @@ void syrkLowerAvx512(int N, int n, double alpha, const double* Phi, int ldp, dou
   }
   if (tau && n > 0) {  // c += α Φᵀτ from the rows of Φᵀ, 8 outputs at a time, in Eigen's order (kernels.hpp)
     const int ne = n & ~1;
-    auto term = [&](int r, int i) { return _mm512_mul_pd(_mm512_load_pd(PT + r * ldt + i), _mm512_set1_pd(tau[r])); };
+    auto term = [&](int r, int i) {
+      return _mm512_mul_pd(_mm512_load_pd(PT + r * ldt + i), _mm512_set1_pd(tau[r]));
+    };
     for (int i = 0; i < N; i += 8) {
       __m512d sum;
       if (ne >= 2) {

@@ -29,8 +29,10 @@ inline void rankUpdateLower(MatrixX& C, const Eigen::Ref<const MatrixX>& P, doub
 inline void rankUpdateLowerAndProduct(MatrixX& C, const Eigen::Ref<const MatrixX>& P, double alpha,
                                       const Eigen::Ref<const VectorX>& tau, VectorX& c) noexcept {
   const int n = static_cast<int>(P.rows()), N = static_cast<int>(P.cols());
-  // (For N = 1 Eigen computes the product as a dot product, in another order.)
-  if (syrkLowerApplies(n, N) && avx512() && N > 1 && tau.size() == n && c.size() == N) {
+  // The kernel's order is that of Eigen's 2-double packets (SSE2, the portable build); a build whose Eigen uses
+  // wider packets (the native one) keeps Eigen's product. For N = 1 Eigen computes a dot product, in another order.
+  constexpr bool sse2_packets = Eigen::internal::packet_traits<double>::size == 2;
+  if (sse2_packets && syrkLowerApplies(n, N) && avx512() && N > 1 && tau.size() == n && c.size() == N) {
     syrkLowerAvx512(N, n, alpha, P.data(), static_cast<int>(P.outerStride()), C.data(),
                     static_cast<int>(C.outerStride()), tau.data(), c.data());
   } else {
