@@ -116,11 +116,16 @@ void slotineLiSweep(const Model& model, RegressorData& rd, const VecIn& qd, cons
 void momentumSweep(const Model& model, RegressorData& rd, const VecIn& qd, bool gravity = true) {
   Vec6 ag0 = Vec6::Zero();
   ag0.tail<3>() = -model.gravity;
-  if (cpu::avx2() && rd.n > 0 && qd.innerStride() == 1) {  // the same bits in AVX2 registers (sweep_avx2.cpp)
+#if !defined(__FMA__)
+  // The same bits in AVX2 registers (sweep_avx2.cpp). Only where this file's Eigen code is unfused as the kernel
+  // is: in a build that lets the compiler fuse it (the native one), the other sweeps (slotineLiSweep) would
+  // round differently from the kernel, and the one-pass regressors would no longer equal the separate calls.
+  if (cpu::avx2() && rd.n > 0 && qd.innerStride() == 1) {
     sl::momentumSweepAvx2(rd.n, rd.X_up[0].E.data(), rd.S[0].data(), qd.data(), ag0.data(), rd.v[0].data(),
                           gravity ? rd.ag[0].data() : nullptr);
     return;
   }
+#endif
   for (int i = 0; i < rd.n; ++i) {
     const Transform& X = rd.X_up[i];
     rd.v[i] = (i == 0 ? Vec6::Zero() : X.apply(rd.v[i - 1])) + qd[i] * rd.S[i];
