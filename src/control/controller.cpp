@@ -27,13 +27,21 @@ const char* toString(Status s) {
   return "?";
 }
 
+namespace {
+// x.allFinite() and the sample's bound by the dispatched count (kernels.hpp: Eigen's allFinite and .all() over a
+// comparison are scalar loops with an early exit, and GCC does not vectorize a count of comparisons at SSE2).
+template <class Vec>
+bool finite(const Vec& x) noexcept {
+  return kernels::countBeyond(x.size(), x.data(), std::numeric_limits<double>::max()) == 0;
+}
+}  // namespace
+
 Status validateInput(int n, const Measurement& meas, const Reference& ref, const Command& cmd) noexcept {
   for (const VecIn* v : {&meas.q, &meas.qd, &ref.q_d, &ref.qd_d, &ref.qdd_d})
     if (v->size() != n) return Status::BadSize;
   if (cmd.tau.size() != n) return Status::BadSize;
-  // The dispatched count of non-finite entries (Eigen's allFinite() is a scalar loop with an early exit, issue #12).
   for (const VecIn* v : {&meas.q, &meas.qd, &ref.q_d, &ref.qd_d, &ref.qdd_d})
-    if (kernels::countBeyond(n, v->data(), std::numeric_limits<double>::max()) != 0) return Status::NonFinite;
+    if (!finite(*v)) return Status::NonFinite;
   return Status::Ok;
 }
 
@@ -74,13 +82,7 @@ bool withinBound(const VecIn& qd, const VectorX& bound) noexcept {
   return true;
 }
 
-// x.allFinite() and the sample's bound by the dispatched count (kernels.hpp: Eigen's allFinite and .all() over a
-// comparison are scalar loops with an early exit, and GCC does not vectorize a count of comparisons at SSE2).
-bool finite(const VectorX& x) noexcept {
-  return kernels::countBeyond(x.size(), x.data(), std::numeric_limits<double>::max()) == 0;
-}
-
-// Finite and at most kMaxFilteredMagnitude (a NaN fails the comparison).
+// Finite and at most kMaxFilteredMagnitude (a NaN fails the comparison), by the same count as finite() above.
 bool boundedSample(const MatrixX& phi, const VectorX& tau) noexcept {
   return kernels::countBeyond(phi.size(), phi.data(), kMaxFilteredMagnitude) +
              kernels::countBeyond(tau.size(), tau.data(), kMaxFilteredMagnitude) ==

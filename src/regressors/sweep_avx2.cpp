@@ -3,22 +3,20 @@
 // lane takes the multiplies and adds of Transform::apply's Eigen expressions in the portable build, in their
 // order, so the bits are the same (tests/test_regressors.cpp, Regressors.SweepAvx2IsTheEigenSweepBitForBit).
 // Eigen-free, as products_avx2.cpp; chosen by cpu::avx2().
-#include <immintrin.h>
-
+#include "../spatial/avx2_spatial.hpp"
 #include "products_kernel.hpp"
 
 namespace rclrc::sl {
 namespace {
-using V = __m256d;
-inline __m256i first3() { return _mm256_setr_epi64x(-1, -1, -1, 0); }
-inline V load3(const double* p) { return _mm256_maskload_pd(p, first3()); }
-inline void store3(double* p, V x) { _mm256_maskstore_pd(p, first3(), x); }
-inline V yzx(V a) { return _mm256_permute4x64_pd(a, 0xC9); }  // (a1, a2, a0, a3)
-template <int j>
-inline V lane(V x) { return _mm256_permute4x64_pd(x, j * 0x55); }
+using avx2::V;
+using avx2::lane;
+using avx2::load3;
+using avx2::yzx;
+inline void store3(double* p, V x) { _mm256_maskstore_pd(p, avx2::firstLanes(3), x); }
 
-// r × w as Eigen writes it: (r1 w2 − r2 w1, r2 w0 − r0 w2, r0 w1 − r1 w0), each a product, a product, a difference.
-inline V cross(V r, V w) { return yzx(_mm256_sub_pd(_mm256_mul_pd(r, yzx(w)), _mm256_mul_pd(yzx(r), w))); }
+// r × w as Eigen writes it: (r1 w2 − r2 w1, r2 w0 − r0 w2, r0 w1 − r1 w0), each a product, a product, a difference
+// (avx2::cross fuses them).
+inline V crossUnfused(V r, V w) { return yzx(_mm256_sub_pd(_mm256_mul_pd(r, yzx(w)), _mm256_mul_pd(yzx(r), w))); }
 
 // E w for E column-major at e (a Transform's), as Eigen's fixed 3 × 3 product rounds it in the SSE2 build: rows 0
 // and 1 (one packet) ((E_0 w_0 + E_1 w_1) + E_2 w_2), row 2 (a scalar reduction) E_0 w_0 + (E_1 w_1 + E_2 w_2).
@@ -32,7 +30,7 @@ inline V rotate(const double* e, V w) {
 // (oa, ol) = X (ma, ml): Transform::apply, E w ⊕ E(l − r × w).
 inline void apply(const double* X, V ma, V ml, V& oa, V& ol) {
   oa = rotate(X, ma);
-  ol = rotate(X, _mm256_sub_pd(ml, cross(load3(X + 9), ma)));
+  ol = rotate(X, _mm256_sub_pd(ml, crossUnfused(load3(X + 9), ma)));
 }
 }  // namespace
 

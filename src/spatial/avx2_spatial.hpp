@@ -1,7 +1,9 @@
 #pragma once
 // Spatial algebra in AVX2 + FMA registers, for the Eigen-free kernels compiled with -mavx2 -mfma (the plant's
 // articulated-body pass, dynamics/aba_avx2.cpp; the control step's regressor products,
-// regressors/products_avx2.cpp). Include only from such translation units. Internal header (not installed).
+// regressors/products_avx2.cpp). Include only from such translation units, or from one compiled with -mavx2 alone that
+// calls none of the fused helpers (the momentum sweep, regressors/sweep_avx2.cpp, which must round as Eigen does).
+// Internal header (not installed).
 // A 3-vector sits in lanes 0–2 of a 4-double register, lane 3 kept 0; a spatial 6-vector is two of them
 // ([angular; linear] or [moment; force]), stored as 8 doubles. A joint transform X = [E 0; −E r× E] (Transform's
 // E column-major, then r: 12 doubles) is used through four padded 3 × 3 blocks of 12 doubles each:
