@@ -164,10 +164,14 @@ TEST(Regressors, SweepAvx2IsTheEigenSweepBitForBit) {
         for (int i = 0; i < n; ++i) {
 #ifndef __FMA__
           ASSERT_TRUE(v[i] == v_ref[i]) << m.name << " body " << i << " trial " << trial;
-          if (gravity) ASSERT_TRUE(ag[i] == ag_ref[i]) << m.name << " body " << i << " trial " << trial;
+          if (gravity) {
+            ASSERT_TRUE(ag[i] == ag_ref[i]) << m.name << " body " << i << " trial " << trial;
+          }
 #else
           ASSERT_LE((v[i] - v_ref[i]).norm(), 1e-13 * (1.0 + v_ref[i].norm())) << m.name << " body " << i;
-          if (gravity) ASSERT_LE((ag[i] - ag_ref[i]).norm(), 1e-13 * (1.0 + ag_ref[i].norm())) << m.name;
+          if (gravity) {
+            ASSERT_LE((ag[i] - ag_ref[i]).norm(), 1e-13 * (1.0 + ag_ref[i].norm())) << m.name;
+          }
 #endif
         }
         ++compared;

@@ -181,9 +181,10 @@ double AdaptiveController::projectionDistance() const noexcept {
 
 void AdaptiveController::project(VectorX& W, VectorX& gW) noexcept {
   if (R2_ <= 0.0) return;
-  dW_ = W - W_nom_;
-  const double d2 = dW_.dot(gW - g_nom_);  // ‖W − W_nom‖²_Γ⁻¹ from the Γ⁻¹W the law needs anyway
+  // ‖W − W_nom‖²_Γ⁻¹ from the Γ⁻¹W the law needs anyway (one pass: W − W_nom is stored only for a projection).
+  const double d2 = (W - W_nom_).dot(gW - g_nom_);
   if (!(d2 > R2_)) return;
+  dW_ = W - W_nom_;
   // The Γ⁻¹-metric projection onto a ball centred at W_nom is the radial one.
   W = W_nom_;
   W.noalias() += std::sqrt(R2_ / d2) * dW_;
@@ -315,8 +316,7 @@ bool AdaptiveController::adapt(const Measurement& meas, const Eigen::Ref<const V
   const VectorX& tauF = filt_->candidateTauF();
   const double T = cfg_.dt, kappa = cfg_.kappa;
   if (!cfg_.explicit_update) {  // the part of the law's right-hand side known before the memory takes the sample
-    rhs_ = gW_;  // Γ⁻¹ Ŵ_k, computed when Ŵ_k was
-    rhs_ += T * tmpN_;
+    rhs_ = gW_ + T * tmpN_;  // Γ⁻¹ Ŵ_k (computed when Ŵ_k was) + T(…): one pass, the bits of = and +=
     if (!finite(rhs_)) return false;
   }
   const bool accept = meas.qd.norm() >= cfg_.accept_min_speed;
@@ -421,8 +421,8 @@ bool AdaptiveController::adapt(const Measurement& meas, const Eigen::Ref<const V
     }
     if (refactor) plain_factored_ = guarded;
     else if (usesMemory() && !guarded) plain_factored_ = false;  // a staged factor may have been adopted
-    W_next_ = rhs_;
-    if (b) W_next_ += (T * kappa) * *b;
+    if (b) W_next_ = rhs_ + (T * kappa) * *b;  // one pass, the bits of = and +=
+    else W_next_ = rhs_;
     active_.solveInPlace(W_next_);
   }
   if (!finite(W_next_)) return false;
