@@ -343,7 +343,9 @@ TEST(Kernels, FilterPassesVariantsAgreeBitForBit) {
 
 TEST(Kernels, CountBeyondVariantsAgree) {
   // The step's checks: entries beyond a bound, ±Inf and NaN counted alike by every variant, wherever they sit
-  // (the full vectors and the tails), and nothing else counted (±bound itself, −0, the largest finite double).
+  // (the full vectors and the tails), and nothing else counted (±bound itself, −0, the largest finite double);
+  // bounds 0 (a subnormal beyond it, −0 not), +Inf (only NaN beyond) and negative (everything beyond) too, and the
+  // double just above the bound (the AVX-512 variant compares magnitudes as integers).
   std::mt19937 rng(13);
   const double inf = std::numeric_limits<double>::infinity(), nan = std::numeric_limits<double>::quiet_NaN();
   const double big = std::numeric_limits<double>::max();
@@ -351,13 +353,13 @@ TEST(Kernels, CountBeyondVariantsAgree) {
   for (int len : {0, 1, 2, 3, 4, 5, 7, 8, 9, 15, 16, 17, 64, 448})
     for (int trial = 0; trial < 20; ++trial) {
       VectorX x = randomMatrix(len, 1, rng);
-      std::uniform_int_distribution<int> pos(0, len > 0 ? len - 1 : 0), kind(0, 7);
+      std::uniform_int_distribution<int> pos(0, len > 0 ? len - 1 : 0), kind(0, 8);
       const int marks = len == 0 ? 0 : trial % 4;
       for (int i = 0; i < marks; ++i) {
-        const double special[] = {inf, -inf, nan, 3.5, -3.5, 3.0, -0.0, big};  // bound 3: the first five are beyond
-        x[pos(rng)] = special[kind(rng)];
+        const double special[] = {inf, -inf, nan, std::nextafter(3.0, 4.0), -3.5, 3.0, -0.0, big, 4.9e-324};
+        x[pos(rng)] = special[kind(rng)];  // bound 3: the first five are beyond
       }
-      for (const double bound : {3.0, big}) {
+      for (const double bound : {3.0, big, 0.0, inf, -1.0}) {
         long ref = 0;
         for (int k = 0; k < len; ++k) ref += !(std::abs(x[k]) <= bound);
         EXPECT_EQ(kernels::countBeyondGeneric(len, x.data(), bound), ref) << len;
@@ -372,7 +374,7 @@ TEST(Kernels, CountBeyondVariantsAgree) {
         ++checked;
       }
     }
-  EXPECT_EQ(checked, 14 * 20 * 2);
+  EXPECT_EQ(checked, 14 * 20 * 5);
   EXPECT_GT(counted, 150);  // most marked vectors have entries beyond the bound
 }
 

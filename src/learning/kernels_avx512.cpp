@@ -6,6 +6,8 @@
 // bits as its other variants.
 #include <immintrin.h>
 
+#include <cstring>
+
 #include "kernels.hpp"
 
 namespace rclrc::kernels {
@@ -185,18 +187,28 @@ void driveAndBlendAvx512(long len, double ad, double g, bool restate, double c, 
 }
 
 long countBeyondAvx512(long len, const double* x, double bound) noexcept {
-  // Whether any lane fails, in one mask (the check passes nearly always); only then the count, by the generic loop.
-  const __m512d vb = _mm512_set1_pd(bound);
-  unsigned fail = 0;
+  // Whether any entry fails, by the largest |x| as an integer (the check passes nearly always); only then the
+  // count, by the generic loop. For a bound ≥ 0 (+Inf included) the bits of non-negative doubles order as their
+  // values, and a NaN's lie above +Inf's, so |x| ≤ bound ⟺ bits(|x|) ≤ bits(bound), a NaN failing as in the
+  // generic loop. Four running maxima, no mask moved to a general register per vector (twice as fast as that).
+  if (!(bound >= 0.0)) return countBeyondGeneric(len, x, bound);
+  const __m512i magnitude = _mm512_set1_epi64(0x7FFFFFFFFFFFFFFF);
+  auto bits = [&](const __m512i v) { return _mm512_and_si512(v, magnitude); };
+  // The masked form: the plain _mm512_max_epu64 passes GCC 12's own uninitialized value through (bug 105593).
+  auto maxu = [](const __m512i a, const __m512i v) { return _mm512_mask_max_epu64(a, 0xFF, a, v); };
+  __m512i m0 = _mm512_setzero_si512(), m1 = m0, m2 = m0, m3 = m0;
   long k = 0;
-  for (; k + 8 <= len; k += 8)  // ordered ≤: a NaN compares false, as in the generic loop
-    fail |= 0xFFu & ~static_cast<unsigned>(_mm512_cmp_pd_mask(_mm512_abs_pd(_mm512_loadu_pd(x + k)), vb, _CMP_LE_OQ));
-  if (k < len) {
-    const __mmask8 m = tail8(k, len);
-    const __m512d a = _mm512_abs_pd(_mm512_maskz_loadu_pd(m, x + k));
-    fail |= static_cast<unsigned>(m) & ~static_cast<unsigned>(_mm512_mask_cmp_pd_mask(m, a, vb, _CMP_LE_OQ));
+  for (; k + 32 <= len; k += 32) {
+    m0 = maxu(m0, bits(_mm512_loadu_si512(x + k)));
+    m1 = maxu(m1, bits(_mm512_loadu_si512(x + k + 8)));
+    m2 = maxu(m2, bits(_mm512_loadu_si512(x + k + 16)));
+    m3 = maxu(m3, bits(_mm512_loadu_si512(x + k + 24)));
   }
-  return fail == 0 ? 0 : countBeyondGeneric(len, x, bound);
+  for (; k < len; k += 8) m0 = maxu(m0, bits(_mm512_maskz_loadu_epi64(tail8(k, len), x + k)));
+  const __m512i m = maxu(maxu(m0, m1), maxu(m2, m3));
+  long long b;
+  std::memcpy(&b, &bound, sizeof b);
+  return _mm512_cmpgt_epu64_mask(m, _mm512_set1_epi64(b)) == 0 ? 0 : countBeyondGeneric(len, x, bound);
 }
 
 void gemvColMajorAvx512(int rows, int cols, const double* A, int lda, const double* x, double* y,
