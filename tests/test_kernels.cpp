@@ -195,6 +195,40 @@ TEST(Kernels, LowerInverseMatchesEigen) {
 }
 
 
+TEST(Kernels, LowerInverseSolveIsItsChainsBitForBit) {
+  // The solve through Z = L⁻¹ as the chains it is defined by, written out: y_i = fma(Z(i, k), b_k, ·) over k = 0…i
+  // from +0, then for each column k of Z (in blocks of four from k0 = 4⌊k/4⌋) four lane sums over the rows i ≥ k0
+  // in steps of four, added as (a0 + a1) + (a2 + a3), then the last rows' fma. Bit for bit, for sizes with every
+  // tail, leading dimension > N; the exact zeros above the diagonal are terms the kernel may skip or not.
+  if (!kernels::avx2()) GTEST_SKIP() << "no AVX2 variant here (" << kernels::variant() << ")";
+  std::mt19937 rng(29);
+  for (int N : {1, 2, 3, 4, 5, 7, 8, 9, 17, 31, 32, 33, 36, 63, 64, 65, 70, 130}) {
+    MatrixX Z = randomMatrix(N + 1, N, rng);
+    for (int j = 0; j < N; ++j)
+      for (int i = 0; i < j; ++i) Z(i, j) = 0.0;  // lower triangular, as lowerInverseColumnsAvx2 writes it
+    const VectorX b = randomMatrix(N, 1, rng);
+    VectorX y(N), ref(N);
+    for (int i = 0; i < N; ++i) {
+      double a = 0.0;
+      for (int k = 0; k <= i; ++k) a = std::fma(Z(i, k), b[k], a);
+      y[i] = a;
+    }
+    for (int k = 0; k < N; ++k) {
+      const int k0 = k / 4 * 4;
+      double a[4] = {0.0, 0.0, 0.0, 0.0};
+      int i = k0;
+      for (; i + 4 <= N; i += 4)
+        for (int l = 0; l < 4; ++l) a[l] = std::fma(Z(i + l, k), y[i + l], a[l]);
+      double d = (a[0] + a[1]) + (a[2] + a[3]);
+      for (; i < N; ++i) d = std::fma(Z(i, k), y[i], d);
+      ref[k] = d;
+    }
+    VectorX x = b;
+    kernels::lowerInverseSolveAvx2(N, Z.data(), N + 1, x.data());
+    for (int k = 0; k < N; ++k) ASSERT_EQ(x[k], ref[k]) << "N " << N << " row " << k;
+  }
+}
+
 TEST(Kernels, CholPanelKernelsMatchEigen) {
   // The panel update and the solve below a diagonal block, against Eigen's block product and triangular solve,
   // for panels at every position (first, middle, last and short), widths 1…kMaxPanel, leading dimension > N.

@@ -222,40 +222,53 @@ void lowerInverseColumnsAvx2(int N, const double* L, int ldl, const double* inv_
 }
 
 namespace {
-// y(i0 … i0 + 4NV − 1) = Σ_{k < kend} Z(i0…, k) b_k: NV accumulators, a compile-time count (with a run-time one,
+// y(i0 … i0 + 4NV − 1) = Σ_{k ≤ i} Z(i, k) b_k: NV accumulators, a compile-time count (with a run-time one,
 // the solve for N = 64 took about 40 ns more in a throwaway loop; 0.51 µs before this and dots4 inlined, 0.38–0.43
-// after).
+// after). The columns k < i0 in full; in the chunk's own triangle, the four columns i0 + 4g … i0 + 4g + 3 skip
+// vectors v < g, whose rows lie above the diagonal: those were exact zeros, fma(0, b_k, a) = a (a is never −0,
+// starting from +0), so each row's chain is the same, a third fewer multiply-adds for N = 64.
 template <int NV>
-inline void lowerInverseRows(int kend, int i0, const double* Z, int ldz, const double* b, double* y) noexcept {
+inline void lowerInverseRows(int i0, const double* Z, int ldz, const double* b, double* y) noexcept {
   __m256d acc[NV];
   for (int v = 0; v < NV; ++v) acc[v] = _mm256_setzero_pd();
-  for (int k = 0; k < kend; ++k) {
+  for (int k = 0; k < i0; ++k) {
     const __m256d bk = _mm256_set1_pd(b[k]);
     const double* zk = Z + static_cast<long>(k) * ldz + i0;
     for (int v = 0; v < NV; ++v) acc[v] = _mm256_fmadd_pd(_mm256_loadu_pd(zk + 4 * v), bk, acc[v]);
+  }
+#pragma GCC unroll 8
+  for (int g = 0; g < NV; ++g) {
+#pragma GCC unroll 4
+    for (int t = 0; t < 4; ++t) {
+      const int k = i0 + 4 * g + t;
+      const __m256d bk = _mm256_set1_pd(b[k]);
+      const double* zk = Z + static_cast<long>(k) * ldz + i0;
+#pragma GCC unroll 8
+      for (int v = g; v < NV; ++v) acc[v] = _mm256_fmadd_pd(_mm256_loadu_pd(zk + 4 * v), bk, acc[v]);
+    }
   }
   for (int v = 0; v < NV; ++v) _mm256_storeu_pd(y + i0 + 4 * v, acc[v]);
 }
 }  // namespace
 
 void lowerInverseSolveAvx2(int N, const double* Z, int ldz, double* b) noexcept {
-  // y = Z b, the rows in chunks of 32 (8 accumulators, the columns k ≤ the chunk's last row; Z's zeros above
-  // the diagonal add exact zeros), then x = Zᵀ y, four columns at a time sharing their loads of y (four partial
-  // sums each, added in a fixed order). No element waits for another: two mat-vecs instead of two substitutions.
+  // y = Z b, the rows in chunks of 32 (8 accumulators, the columns k ≤ each vector's last row), then x = Zᵀ y,
+  // four columns at a time sharing their loads of y (four partial sums each, added in a fixed order). No element
+  // waits for another: two mat-vecs instead of two substitutions.
   double y[kMaxInverseN];
   int i0 = 0;
   for (; i0 + 4 <= N; i0 += 32) {
     const int nv = (N - i0) / 4 < 8 ? (N - i0) / 4 : 8;  // whole vectors in this chunk
     const int kend = i0 + 4 * nv;
     switch (nv) {
-      case 8: lowerInverseRows<8>(kend, i0, Z, ldz, b, y); break;
-      case 7: lowerInverseRows<7>(kend, i0, Z, ldz, b, y); break;
-      case 6: lowerInverseRows<6>(kend, i0, Z, ldz, b, y); break;
-      case 5: lowerInverseRows<5>(kend, i0, Z, ldz, b, y); break;
-      case 4: lowerInverseRows<4>(kend, i0, Z, ldz, b, y); break;
-      case 3: lowerInverseRows<3>(kend, i0, Z, ldz, b, y); break;
-      case 2: lowerInverseRows<2>(kend, i0, Z, ldz, b, y); break;
-      default: lowerInverseRows<1>(kend, i0, Z, ldz, b, y); break;
+      case 8: lowerInverseRows<8>(i0, Z, ldz, b, y); break;
+      case 7: lowerInverseRows<7>(i0, Z, ldz, b, y); break;
+      case 6: lowerInverseRows<6>(i0, Z, ldz, b, y); break;
+      case 5: lowerInverseRows<5>(i0, Z, ldz, b, y); break;
+      case 4: lowerInverseRows<4>(i0, Z, ldz, b, y); break;
+      case 3: lowerInverseRows<3>(i0, Z, ldz, b, y); break;
+      case 2: lowerInverseRows<2>(i0, Z, ldz, b, y); break;
+      default: lowerInverseRows<1>(i0, Z, ldz, b, y); break;
     }
     if (nv < 8) {
       i0 = kend;
