@@ -6,8 +6,6 @@
 // bits as its other variants.
 #include <immintrin.h>
 
-#include <cstring>
-
 #include "kernels.hpp"
 
 namespace rclrc::kernels {
@@ -206,9 +204,8 @@ long countBeyondAvx512(long len, const double* x, double bound) noexcept {
   }
   for (; k < len; k += 8) m0 = maxu(m0, bits(_mm512_maskz_loadu_epi64(tail8(k, len), x + k)));
   const __m512i m = maxu(maxu(m0, m1), maxu(m2, m3));
-  long long b;
-  std::memcpy(&b, &bound, sizeof b);
-  return _mm512_cmpgt_epu64_mask(m, _mm512_set1_epi64(b)) == 0 ? 0 : countBeyondGeneric(len, x, bound);
+  return _mm512_cmpgt_epu64_mask(m, _mm512_castpd_si512(_mm512_set1_pd(bound))) == 0 ? 0
+                                                                                  : countBeyondGeneric(len, x, bound);
 }
 
 void gemvColMajorAvx512(int rows, int cols, const double* A, int lda, const double* x, double* y,
