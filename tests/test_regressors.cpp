@@ -7,6 +7,7 @@
 #include "rclrc/regressors/base_parameters.hpp"
 #include "rclrc/regressors/regressors.hpp"
 #include "../src/regressors/products_kernel.hpp"
+#include "../src/regressors/zeros_kept.hpp"
 #include "../src/spatial/cpu.hpp"
 #include "test_helpers.hpp"
 
@@ -227,6 +228,67 @@ TEST(Regressors, ProductsEqualTheFormedRegressors) {
         EXPECT_TRUE(tau2 == tau && g2 == g) << m.name << " same=" << same;
         EXPECT_TRUE(mom.P1 == ref.P1 && mom.P2 == ref.P2 && mom.PG == ref.PG && mom.Pfr == ref.Pfr) << m.name;
       }
+    }
+  }
+}
+
+TEST(Regressors, ZerosKeptPassesAreThePublicOnesBitForBit) {
+  // The learning step's passes that leave the zeros below each joint in place (zeros_kept.hpp) give the public
+  // passes' bits on outputs zero-initialized once and rewritten state after state, as the filters' buffers are,
+  // also with a matrix of Φ2's structure subtracted between calls (the q̇-noise mean); an entry where the
+  // precondition is broken is left as it was, which the public passes overwrite.
+  std::vector<Model> ms = models();
+  Model tilted = randomChain(5, 141, true);
+  tilted.gravity = Vec3(1.5, -2.5, -9.2);
+  ms.push_back(tilted);
+  std::mt19937 rng(79);
+  for (const Model& m : ms) {
+    const int n = m.dof();
+    const BaseParameters bp = computeBaseParameters(m);
+    const int N = bp.m + 3 * n;
+    RegressorData rd1(m), rd2(m);
+    BaseMomentumRegressors pub(n, bp.m), kept(n, bp.m), pub2(n, bp.m), kept2(n, bp.m), mean(n, bp.m);
+    MatrixX Ypub = MatrixX::Zero(n, N), Ykept = MatrixX::Zero(n, N), Gpub = MatrixX::Zero(n, N),
+            Gkept = MatrixX::Zero(n, N);
+    for (int trial = 0; trial < 6; ++trial) {
+      const VectorX q = randomVector(n, rng, 3.0), qd = randomVector(n, rng, 2.0), z = randomVector(n, rng, 2.0),
+                    zd = randomVector(n, rng, 4.0), y = randomVector(n, rng, 1.0), W = randomVector(N, rng, 2.0),
+                    tau0 = randomVector(n, rng, 5.0);
+      baseMomentumRegressors(m, rd1, bp, q, qd, pub);
+      zeros_kept::baseMomentumRegressors(m, rd2, bp, q, qd, kept);
+      EXPECT_TRUE(test::bitEqual(pub.P1, kept.P1) && test::bitEqual(pub.P2, kept.P2) &&
+                  test::bitEqual(pub.PG, kept.PG) && test::bitEqual(pub.Pfr, kept.Pfr))
+          << m.name << " trial " << trial;
+      for (const bool same : {false, true}) {
+        const VectorX& zeta = same ? qd : z;
+        controlRegressor(m, rd1, bp, q, qd, zeta, zd, Ypub);
+        zeros_kept::controlRegressor(m, rd2, bp, q, qd, zeta, zd, Ykept);
+        EXPECT_TRUE(test::bitEqual(Ypub, Ykept)) << m.name << " same=" << same;
+        controlRegressorGivenTransforms(m, rd1, bp, qd, zeta, zd, Gpub);  // rd's transforms of q, from above
+        zeros_kept::controlRegressorGivenTransforms(m, rd2, bp, qd, zeta, zd, Gkept);
+        EXPECT_TRUE(test::bitEqual(Gpub, Gkept)) << m.name << " same=" << same;
+        VectorX tau1 = tau0, tau2 = tau0, g1 = VectorX::Constant(N, 1e300), g2 = VectorX::Constant(N, -1e300);
+        controlProductsAndMomentumRegressors(m, rd1, bp, q, qd, zeta, zd, W, y, tau1, g1, pub2);
+        zeros_kept::controlProductsAndMomentumRegressors(m, rd2, bp, q, qd, zeta, zd, W, y, tau2, g2, kept2);
+        EXPECT_TRUE(test::bitEqual(tau1, tau2) && test::bitEqual(g1, g2)) << m.name << " same=" << same;
+        EXPECT_TRUE(test::bitEqual(pub2.P1, kept2.P1) && test::bitEqual(pub2.P2, kept2.P2) &&
+                    test::bitEqual(pub2.PG, kept2.PG) && test::bitEqual(pub2.Pfr, kept2.Pfr))
+            << m.name << " same=" << same;
+      }
+      // Φ2's structure subtracted, as the q̇-noise mean is: the zeros stay +0 for the next pass.
+      baseMomentumRegressors(m, rd1, bp, randomVector(n, rng, 3.0), randomVector(n, rng, 2.0), mean);
+      kept.P2 -= 0.01 * mean.P2;
+      kept2.P2 -= 0.01 * mean.P2;
+    }
+    // A broken precondition: the entry is not written by the zeros-kept pass, and is by the public one.
+    if (n >= 2 && bp.selected[0] < 10) {  // a column of body 0, with rows 1 … n − 1 below its joint
+      kept.P1(n - 1, 0) = 42.0;
+      pub.P1(n - 1, 0) = 42.0;
+      const VectorX q = randomVector(n, rng, 3.0), qd = randomVector(n, rng, 2.0);
+      zeros_kept::baseMomentumRegressors(m, rd2, bp, q, qd, kept);
+      baseMomentumRegressors(m, rd1, bp, q, qd, pub);
+      EXPECT_EQ(kept.P1(n - 1, 0), 42.0) << m.name;
+      EXPECT_EQ(pub.P1(n - 1, 0), 0.0) << m.name;
     }
   }
 }

@@ -7,6 +7,7 @@
 
 #include "rclrc/dynamics/dynamics.hpp"
 #include "../learning/rank_update.hpp"
+#include "../regressors/zeros_kept.hpp"
 
 namespace rclrc {
 
@@ -255,9 +256,9 @@ Status AdaptiveController::step(const Measurement& meas, const Reference& ref, C
   BaseMomentumRegressors* mom = filtered ? filt_->momentumInput() : nullptr;
   std::vector<Transform>* xs = filtered && !mom ? filt_->transformsInput() : nullptr;
   tau_ = cfg_.K_c.cwiseProduct(es_next_);
-  if (mom)
-    controlProductsAndMomentumRegressors(model_, rd_, bp_, meas.q, meas.qd, qr_d_, qr_dd_, W_, es_next_, tau_,
-                                         tmpN_, *mom);
+  if (mom)  // the acceleration-free filter's own buffer, whose zeros below each joint stay in place (zeros_kept.hpp)
+    zeros_kept::controlProductsAndMomentumRegressors(model_, rd_, bp_, meas.q, meas.qd, qr_d_, qr_dd_, W_,
+                                                     es_next_, tau_, tmpN_, *mom);
   else
     controlProducts(model_, rd_, bp_, meas.q, meas.qd, qr_d_, qr_dd_, W_, es_next_, tau_, tmpN_);
   if (xs) std::copy(rd_.X_up.begin(), rd_.X_up.end(), xs->begin());  // n transforms, no allocation

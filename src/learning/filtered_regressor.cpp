@@ -1,6 +1,7 @@
 #include "rclrc/learning/filtered_regressor.hpp"
 
 #include "kernels.hpp"
+#include "../regressors/zeros_kept.hpp"
 
 namespace rclrc {
 
@@ -34,8 +35,10 @@ void AccelerationFreeFilteredRegressor::prepare(const Eigen::Ref<const VectorX>&
                                                 const Eigen::Ref<const VectorX>& qd,
                                                 const Eigen::Ref<const VectorX>& tau_prev,
                                                 double step) noexcept {
-  // Φ1, Φ2, Φ_G of the new sample, projected to base parameters (column selection by P_m).
-  baseMomentumRegressors(model_, rd_, bp_, q, qd, cur_);
+  // Φ1, Φ2, Φ_G of the new sample, projected to base parameters (column selection by P_m). cur_ and prev_ are
+  // zero-initialized and written only by these passes (and by the Φ2 noise mean's subtraction, of the same
+  // structure): their zeros below each joint stay in place (zeros_kept.hpp).
+  zeros_kept::baseMomentumRegressors(model_, rd_, bp_, q, qd, cur_);
   prepareGiven(q, qd, tau_prev, step);
 }
 
@@ -123,11 +126,12 @@ void DdfFilteredRegressor::prepareWith(const Eigen::Ref<const VectorX>& q, const
   }
   ddf_next_.estimate(qd, qdd_next_);
   qd_next_ = qd;
-  // [Φ(q, q̇, q̇, q̈̂) P_m, Φ_fric(q̇)]: the regressor of M q̈ + C q̇ + G + F with the estimated acceleration.
+  // [Φ(q, q̇, q̇, q̈̂) P_m, Φ_fric(q̇)]: the regressor of M q̈ + C q̇ + G + F with the estimated acceleration, into
+  // a buffer zero-initialized and written only by these passes (zeros_kept.hpp).
   if (transforms_given)  // rd_.X_up: the caller's transforms of this q (transformsInput())
-    controlRegressorGivenTransforms(model_, rd_, bp_, qd, qd, qdd_next_, phi_prev_next_);
+    zeros_kept::controlRegressorGivenTransforms(model_, rd_, bp_, qd, qd, qdd_next_, phi_prev_next_);
   else
-    controlRegressor(model_, rd_, bp_, q, qd, qd, qdd_next_, phi_prev_next_);
+    zeros_kept::controlRegressor(model_, rd_, bp_, q, qd, qd, qdd_next_, phi_prev_next_);
 }
 
 void DdfFilteredRegressor::commit() noexcept {

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cassert>
+#include <cmath>
 #include <cstddef>
 #include <cstdint>
 #include <cstring>
@@ -12,6 +13,7 @@
 #include "rclrc/regressors/base_parameters.hpp"
 #include "../spatial/cpu.hpp"
 #include "products_kernel.hpp"
+#include "zeros_kept.hpp"
 
 namespace rclrc {
 
@@ -345,10 +347,11 @@ void slotineLiProducts(const Model& model, RegressorData& rd, const BaseParamete
 // controlAndMomentumRegressors (Y and mom: the Slotine–Li rows and the momentum family), controlRegressor (Y
 // alone, mom null) and baseMomentumRegressors (mom alone, Y null): the selected base columns written in one pass
 // over the bodies, with the expressions of regressor() and momentumRegressors() (hence their rounding).
-// q null: rd.X_up already holds the transforms.
+// q null: rd.X_up already holds the transforms. zeros_kept: the rows below each body's joint already hold +0 and
+// are not written (zeros_kept.hpp).
 void baseRowsOnePass(const Model& model, RegressorData& rd, const BaseParameters& bp, const VecIn* q,
                      const VecIn& qd, const VecIn& zeta, const VecIn& zetad, MatrixX* Y,
-                     BaseMomentumRegressors* mom) {
+                     BaseMomentumRegressors* mom, bool zeros_kept) {
   const int n = rd.n, m = bp.m;
   if (q) computeJointTransforms(model, *q, rd.X_up);
   std::fill(rd.dst.begin(), rd.dst.end(), nullptr);  // no part is written unless its columns are set below
@@ -371,7 +374,11 @@ void baseRowsOnePass(const Model& model, RegressorData& rd, const BaseParameters
       for (int h = h0; h < h1; ++h) {
         rd.dst[10 * h + l] = out[h];
         // Rows below the body's joint (a few: this file is built without GCC's loop-to-memset, CMakeLists.txt).
-        for (int k = i + 1; k < n; ++k) out[h][k] = 0.0;
+        if (zeros_kept) {
+          for (int k = i + 1; k < n; ++k) assert(out[h][k] == 0.0 && !std::signbit(out[h][k]));
+        } else {
+          for (int k = i + 1; k < n; ++k) out[h][k] = 0.0;
+        }
       }
     }
     double* const* dst = p > p0 ? rd.dst.data() : nullptr;
@@ -408,14 +415,14 @@ void controlRegressor(const Model& model, RegressorData& rd, const BaseParameter
   assert(q.size() == rd.n && qd.size() == rd.n && zeta.size() == rd.n && zetad.size() == rd.n);
   assert(out.rows() == rd.n && out.cols() == bp.m + 3 * rd.n);
   // Only the selected columns (issue #12): bit for bit selectColumns(regressor()) and the friction regressor.
-  baseRowsOnePass(model, rd, bp, &q, qd, zeta, zetad, &out, nullptr);
+  baseRowsOnePass(model, rd, bp, &q, qd, zeta, zetad, &out, nullptr, false);
 }
 
 void controlRegressorGivenTransforms(const Model& model, RegressorData& rd, const BaseParameters& bp,
                                      const VecIn& qd, const VecIn& zeta, const VecIn& zetad, MatrixX& out) {
   assert(qd.size() == rd.n && zeta.size() == rd.n && zetad.size() == rd.n);
   assert(out.rows() == rd.n && out.cols() == bp.m + 3 * rd.n);
-  baseRowsOnePass(model, rd, bp, nullptr, qd, zeta, zetad, &out, nullptr);
+  baseRowsOnePass(model, rd, bp, nullptr, qd, zeta, zetad, &out, nullptr, false);
 }
 
 void controlAndMomentumRegressors(const Model& model, RegressorData& rd, const BaseParameters& bp, const VecIn& q,
@@ -423,13 +430,13 @@ void controlAndMomentumRegressors(const Model& model, RegressorData& rd, const B
                                   BaseMomentumRegressors& mom) {
   assert(q.size() == rd.n && qd.size() == rd.n && zeta.size() == rd.n && zetad.size() == rd.n);
   assert(Y.rows() == rd.n && Y.cols() == bp.m + 3 * rd.n && mom.P1.rows() == rd.n && mom.P1.cols() == bp.m);
-  baseRowsOnePass(model, rd, bp, &q, qd, zeta, zetad, &Y, &mom);
+  baseRowsOnePass(model, rd, bp, &q, qd, zeta, zetad, &Y, &mom, false);
 }
 
 void baseMomentumRegressors(const Model& model, RegressorData& rd, const BaseParameters& bp, const VecIn& q,
                             const VecIn& qd, BaseMomentumRegressors& out) {
   assert(q.size() == rd.n && qd.size() == rd.n && out.P1.rows() == rd.n && out.P1.cols() == bp.m);
-  baseRowsOnePass(model, rd, bp, &q, qd, qd, qd, nullptr, &out);
+  baseRowsOnePass(model, rd, bp, &q, qd, qd, qd, nullptr, &out, false);
 }
 
 namespace {
@@ -457,15 +464,52 @@ void controlProductsGeneric(const Model& model, RegressorData& rd, const BasePar
   productsPass(model, rd, bp, q, qd, zeta, zetad, W, y, tau, g, false);
 }
 
+namespace {
+void productsAndMomentum(const Model& model, RegressorData& rd, const BaseParameters& bp, const VecIn& q,
+                         const VecIn& qd, const VecIn& zeta, const VecIn& zetad, const VecIn& W, const VecIn& y,
+                         VectorX& tau, VectorX& g, BaseMomentumRegressors& mom, bool zeros_kept) {
+  assert(q.size() == rd.n && qd.size() == rd.n && zeta.size() == rd.n && zetad.size() == rd.n);
+  assert(W.size() == bp.m + 3 * rd.n && y.size() == rd.n && tau.size() == rd.n && g.size() == W.size());
+  assert(mom.P1.rows() == rd.n && mom.P1.cols() == bp.m);
+  baseRowsOnePass(model, rd, bp, &q, qd, qd, qd, nullptr, &mom, zeros_kept);  // its sweep gives v; Yfric: mom.Pfr's
+  slotineLiProducts(model, rd, bp, qd, zeta, zetad, W, y, tau, g, cpu::avx2());
+}
+}  // namespace
+
 void controlProductsAndMomentumRegressors(const Model& model, RegressorData& rd, const BaseParameters& bp,
                                           const VecIn& q, const VecIn& qd, const VecIn& zeta, const VecIn& zetad,
                                           const VecIn& W, const VecIn& y, VectorX& tau, VectorX& g,
                                           BaseMomentumRegressors& mom) {
-  assert(q.size() == rd.n && qd.size() == rd.n && zeta.size() == rd.n && zetad.size() == rd.n);
-  assert(W.size() == bp.m + 3 * rd.n && y.size() == rd.n && tau.size() == rd.n && g.size() == W.size());
-  assert(mom.P1.rows() == rd.n && mom.P1.cols() == bp.m);
-  baseRowsOnePass(model, rd, bp, &q, qd, qd, qd, nullptr, &mom);  // its sweep gives v; Yfric is mom.Pfr's
-  slotineLiProducts(model, rd, bp, qd, zeta, zetad, W, y, tau, g, cpu::avx2());
+  productsAndMomentum(model, rd, bp, q, qd, zeta, zetad, W, y, tau, g, mom, false);
 }
+
+namespace zeros_kept {
+void baseMomentumRegressors(const Model& model, RegressorData& rd, const BaseParameters& bp, const VecIn& q,
+                            const VecIn& qd, BaseMomentumRegressors& out) {
+  assert(q.size() == rd.n && qd.size() == rd.n && out.P1.rows() == rd.n && out.P1.cols() == bp.m);
+  baseRowsOnePass(model, rd, bp, &q, qd, qd, qd, nullptr, &out, true);
+}
+
+void controlRegressor(const Model& model, RegressorData& rd, const BaseParameters& bp, const VecIn& q,
+                      const VecIn& qd, const VecIn& zeta, const VecIn& zetad, MatrixX& out) {
+  assert(q.size() == rd.n && qd.size() == rd.n && zeta.size() == rd.n && zetad.size() == rd.n);
+  assert(out.rows() == rd.n && out.cols() == bp.m + 3 * rd.n);
+  baseRowsOnePass(model, rd, bp, &q, qd, zeta, zetad, &out, nullptr, true);
+}
+
+void controlRegressorGivenTransforms(const Model& model, RegressorData& rd, const BaseParameters& bp,
+                                     const VecIn& qd, const VecIn& zeta, const VecIn& zetad, MatrixX& out) {
+  assert(qd.size() == rd.n && zeta.size() == rd.n && zetad.size() == rd.n);
+  assert(out.rows() == rd.n && out.cols() == bp.m + 3 * rd.n);
+  baseRowsOnePass(model, rd, bp, nullptr, qd, zeta, zetad, &out, nullptr, true);
+}
+
+void controlProductsAndMomentumRegressors(const Model& model, RegressorData& rd, const BaseParameters& bp,
+                                          const VecIn& q, const VecIn& qd, const VecIn& zeta, const VecIn& zetad,
+                                          const VecIn& W, const VecIn& y, VectorX& tau, VectorX& g,
+                                          BaseMomentumRegressors& mom) {
+  productsAndMomentum(model, rd, bp, q, qd, zeta, zetad, W, y, tau, g, mom, true);
+}
+}  // namespace zeros_kept
 
 }  // namespace rclrc
