@@ -43,7 +43,6 @@ RegressorData::RegressorData(const Model& model)
       ud(n),
       ag(n),
       axes(MatrixX::Zero((n + 3) / 4 * 4, 12)),
-      dst(40, nullptr),
       pi(VectorX::Zero(10 * n)),
       pi_arm(VectorX::Zero(n_a)),
       sl_scratch(VectorX::Zero(sl::kScratchPerBody * n + 4)),  // + 4: room to align it to 32 bytes
@@ -138,23 +137,33 @@ void momentumSweep(const Model& model, RegressorData& rd, const VecIn& qd, bool 
 // What bodyRows computes: Φ (Slotine–Li), Φ1 and Φ2 (momentum), Φ_G (gravity).
 enum Parts : unsigned { kPhi = 1, kMomentum = 2, kGravity = 4 };
 
-// Lanes r[0..9] of rows k0, k0 + 1 into the columns dst[l] (rows k0… of a column-major matrix; none when null),
+// Where body i's rows go: family h's matrix (0 Φ, 1 Φ1, 2 Φ2, 3 Φ_G; column-major with n rows; null: not
+// written) at its column col[l] for parameter l of the body (−1: not written). Set per body by the caller: ten
+// indices, not a pointer per column and family.
+struct RowsOut {
+  double* base[4];
+  int col[10];
+  long ld;
+};
+
+// Lanes r[0..9] of rows k0, k0 + 1 into the columns col[l] of the column-major matrix at base (none when −1),
 // rows ≤ i only.
-inline void storeRows(const Lane* r, double* const* dst, int k0, int i) {
+inline void storeRows(const Lane* r, double* base, const int* col, long ld, int k0, int i) {
   for (int l = 0; l < 10; ++l) {
-    if (!dst[l]) continue;
-    if (k0 + 1 <= i) store(dst[l] + k0, r[l]);
-    else dst[l][k0] = r[l][0];
+    if (col[l] < 0) continue;
+    double* d = base + col[l] * ld;
+    if (k0 + 1 <= i) store(d + k0, r[l]);
+    else d[k0] = r[l][0];
   }
 }
 
 // Carries the axes up to body i (s_k ← X_up[i] s_k, and v_k × s_k likewise when kMomentum, for k < i), sets
-// joint i's own, and writes body i's rows for k ≤ i to dst: 40 column pointers, Φ's parameters l = 0…9 at dst[l],
-// Φ1's at dst[10 + l], Φ2's at dst[20 + l], Φ_G's at dst[30 + l] (rows 0…i of each; null: not wanted). Φ[k, (i, ·)]
+// joint i's own, and writes body i's rows for k ≤ i to out (rows 0…i of each family P asks for and out has a
+// matrix for; null: none). Φ[k, (i, ·)]
 // = Row(z̃, u̇ − ½ v × u) − ½ [Row(v × z̃, u) + Row(u × z̃, v)] (the comment in regressor()); when `same` (u = v)
 // the cross terms are equal: Row(z̃, u̇) − Row(v × z̃, v). Φ1 = Row(z̃, v), Φ2 = Row(t̃, v), Φ_G = Row(z̃, a^g).
 template <unsigned P>
-void bodyRows(RegressorData& rd, int i, bool same, double* const* dst) {
+void bodyRows(RegressorData& rd, int i, bool same, const RowsOut* dst) {
   const int ld = static_cast<int>(rd.axes.rows());
   double* ax = rd.axes.data();
   const Transform& X = rd.X_up[i];
@@ -198,19 +207,23 @@ void bodyRows(RegressorData& rd, int i, bool same, double* const* dst) {
         row(uz1, uz2, v, r);
         for (int l = 0; l < 10; ++l) r[l] = ra[l] - 0.5 * (rb[l] + r[l]);
       }
-      storeRows(r, dst, k0, i);
+      if (dst->base[0]) storeRows(r, dst->base[0], dst->col, dst->ld, k0, i);
     }
     if (P & kMomentum) {
       const double* t = ax + 6 * ld + k0;
       const Lane3 t1{load(t), load(t + ld), load(t + 2 * ld)}, t2{load(t + 3 * ld), load(t + 4 * ld), load(t + 5 * ld)};
-      row(z1, z2, v, r);
-      storeRows(r, dst + 10, k0, i);
-      row(t1, t2, v, r);
-      storeRows(r, dst + 20, k0, i);
+      if (dst->base[1]) {
+        row(z1, z2, v, r);
+        storeRows(r, dst->base[1], dst->col, dst->ld, k0, i);
+      }
+      if (dst->base[2]) {
+        row(t1, t2, v, r);
+        storeRows(r, dst->base[2], dst->col, dst->ld, k0, i);
+      }
     }
-    if (P & (kMomentum | kGravity)) {
+    if ((P & (kMomentum | kGravity)) && dst->base[3]) {
       row(z1, z2, rd.ag[i], r);
-      storeRows(r, dst + 30, k0, i);
+      storeRows(r, dst->base[3], dst->col, dst->ld, k0, i);
     }
   }
 }
@@ -221,7 +234,6 @@ const MatrixX& regressor(const Model& model, RegressorData& rd, const VecIn& q, 
   const int n = rd.n;
   assert(q.size() == n && qd.size() == n && zeta.size() == n && zetad.size() == n);
   computeJointTransforms(model, q, rd.X_up);
-  std::fill(rd.dst.begin(), rd.dst.end(), nullptr);  // no part is written unless its columns are set below
   const bool same = (zeta.data() == qd.data()) || zeta == qd;
   slotineLiSweep(model, rd, qd, zeta, zetad, same, false);
   // Φ[k, (i, l)] = s_kᵀ X*_{i→k} F_i(:, l) with the body block
@@ -229,9 +241,10 @@ const MatrixX& regressor(const Model& model, RegressorData& rd, const VecIn& q, 
   // z̃ = X_{k→i} s_k (each axis carried up to body i):
   // Φ[k, (i, ·)] = Row(z̃, u̇ − ½ v × u) − ½ [Row(v × z̃, u) + Row(u × z̃, v)],  Row(z, x) = zᵀ K(x).
   rd.Y.setZero();
+  RowsOut out{{rd.Y.data(), nullptr, nullptr, nullptr}, {}, n};
   for (int i = 0; i < n; ++i) {
-    for (int l = 0; l < 10; ++l) rd.dst[l] = &rd.Y(0, 10 * i + l);
-    bodyRows<kPhi>(rd, i, same, rd.dst.data());
+    for (int l = 0; l < 10; ++l) out.col[l] = 10 * i + l;
+    bodyRows<kPhi>(rd, i, same, &out);
   }
   for (int j = 0; j < rd.n_a; ++j) rd.Y(j, 10 * n + j) = zetad[j];  // rotor: I_a,j ζ̇_j
   return rd.Y;
@@ -241,18 +254,14 @@ void momentumRegressors(const Model& model, RegressorData& rd, const VecIn& q, c
   const int n = rd.n;
   assert(q.size() == n && qd.size() == n);
   computeJointTransforms(model, q, rd.X_up);
-  std::fill(rd.dst.begin(), rd.dst.end(), nullptr);  // no part is written unless its columns are set below
   momentumSweep(model, rd, qd);
   // Φ1[k,(i,l)] = s_kᵀ X* K(v_i), Φ2[k,(i,l)] = (v_k × s_k)ᵀ X* K(v_i), Φ_G[k,(i,l)] = s_kᵀ X* K(a^g_i)
   // (NOTES §3, E3): carry s_k and v_k × s_k up to body i. Blocks k > i are zero from construction and never
   // written.
+  RowsOut out{{nullptr, rd.Y1.data(), rd.Y2.data(), rd.YG.data()}, {}, n};
   for (int i = 0; i < n; ++i) {
-    for (int l = 0; l < 10; ++l) {
-      rd.dst[10 + l] = &rd.Y1(0, 10 * i + l);
-      rd.dst[20 + l] = &rd.Y2(0, 10 * i + l);
-      rd.dst[30 + l] = &rd.YG(0, 10 * i + l);
-    }
-    bodyRows<kMomentum>(rd, i, false, rd.dst.data());
+    for (int l = 0; l < 10; ++l) out.col[l] = 10 * i + l;
+    bodyRows<kMomentum>(rd, i, false, &out);
   }
   for (int j = 0; j < rd.n_a; ++j) rd.Y1(j, 10 * n + j) = qd[j];  // rotor momentum I_a,j q̇_j; Φ2, Φ_G: 0
 }
@@ -261,14 +270,14 @@ const MatrixX& gravityRegressor(const Model& model, RegressorData& rd, const Vec
   const int n = rd.n;
   assert(q.size() == n);
   computeJointTransforms(model, q, rd.X_up);
-  std::fill(rd.dst.begin(), rd.dst.end(), nullptr);  // no part is written unless its columns are set below
   Vec6 ag0 = Vec6::Zero();
   ag0.tail<3>() = -model.gravity;
   rd.YG.setZero();
+  RowsOut out{{nullptr, nullptr, nullptr, rd.YG.data()}, {}, n};
   for (int i = 0; i < n; ++i) {
     rd.ag[i] = rd.X_up[i].apply(i == 0 ? ag0 : rd.ag[i - 1]);
-    for (int l = 0; l < 10; ++l) rd.dst[30 + l] = &rd.YG(0, 10 * i + l);
-    bodyRows<kGravity>(rd, i, false, rd.dst.data());
+    for (int l = 0; l < 10; ++l) out.col[l] = 10 * i + l;
+    bodyRows<kGravity>(rd, i, false, &out);
   }
   return rd.YG;
 }
@@ -354,42 +363,42 @@ void baseRowsOnePass(const Model& model, RegressorData& rd, const BaseParameters
                      BaseMomentumRegressors* mom, bool zeros_kept) {
   const int n = rd.n, m = bp.m;
   if (q) computeJointTransforms(model, *q, rd.X_up);
-  std::fill(rd.dst.begin(), rd.dst.end(), nullptr);  // no part is written unless its columns are set below
   const bool same = Y && ((zeta.data() == qd.data()) || zeta == qd);
   if (Y) {
     slotineLiSweep(model, rd, qd, zeta, zetad, same, mom != nullptr);
   } else {
     momentumSweep(model, rd, qd);
   }
-  const int h0 = Y ? 0 : 1, h1 = mom ? 4 : 1;  // dst blocks [h0, h1): 0 Φ (with Y), 1–3 Φ1, Φ2, Φ_G (with mom)
+  const int h0 = Y ? 0 : 1, h1 = mom ? 4 : 1;  // families [h0, h1): 0 Φ (with Y), 1–3 Φ1, Φ2, Φ_G (with mom)
+  RowsOut out{{Y ? Y->data() : nullptr, mom ? mom->P1.data() : nullptr, mom ? mom->P2.data() : nullptr,
+               mom ? mom->PG.data() : nullptr},
+              {},
+              n};
   int p = 0;  // bp.selected is ascending: body i's selected columns are the run [p0, p)
   for (int i = 0; i < n; ++i) {
     // Every body carries the axes; only one with a selected column writes its rows.
     const int p0 = p;
     while (p < m && bp.selected[static_cast<std::size_t>(p)] < 10 * (i + 1)) ++p;
+    std::fill(out.col, out.col + 10, -1);
     for (int c = p0; c < p; ++c) {
-      const int l = bp.selected[static_cast<std::size_t>(c)] - 10 * i;
-      double* out[4] = {Y ? &(*Y)(0, c) : nullptr, mom ? &mom->P1(0, c) : nullptr, mom ? &mom->P2(0, c) : nullptr,
-                        mom ? &mom->PG(0, c) : nullptr};
-      for (int h = h0; h < h1; ++h) {
-        rd.dst[10 * h + l] = out[h];
+      out.col[bp.selected[static_cast<std::size_t>(c)] - 10 * i] = c;
+      if (zeros_kept) {
+        for (int h = h0; h < h1; ++h)
+          for (int k = i + 1; k < n; ++k)
+            assert(out.base[h][c * n + k] == 0.0 && !std::signbit(out.base[h][c * n + k]));
+      } else {
         // Rows below the body's joint (a few: this file is built without GCC's loop-to-memset, CMakeLists.txt).
-        if (zeros_kept) {
-          for (int k = i + 1; k < n; ++k) assert(out[h][k] == 0.0 && !std::signbit(out[h][k]));
-        } else {
-          for (int k = i + 1; k < n; ++k) out[h][k] = 0.0;
-        }
+        for (int h = h0; h < h1; ++h)
+          for (int k = i + 1; k < n; ++k) out.base[h][static_cast<long>(c) * n + k] = 0.0;
       }
     }
-    double* const* dst = p > p0 ? rd.dst.data() : nullptr;
+    const RowsOut* dst = p > p0 ? &out : nullptr;
     if (Y && mom)
       bodyRows<kPhi | kMomentum>(rd, i, same, dst);
     else if (Y)
       bodyRows<kPhi>(rd, i, same, dst);
     else
       bodyRows<kMomentum>(rd, i, false, dst);
-    for (int c = p0; c < p; ++c)  // back to none for the next body (the blocks set above)
-      for (int h = h0; h < h1; ++h) rd.dst[10 * h + bp.selected[static_cast<std::size_t>(c)] - 10 * i] = nullptr;
   }
   for (; p < m; ++p) {  // armature columns 10n + j: ζ̇_j in Φ, q̇_j in Φ1, both in row j
     const int j = bp.selected[static_cast<std::size_t>(p)] - 10 * n;

@@ -25,8 +25,6 @@ struct RegressorData {
   /// The carried axes, one row per joint k (rows padded to a multiple of 4: whole vectors of lanes): columns
   /// 0–5 hold s_k carried up to the current body i, 6–11 hold v_k × s_k likewise.
   MatrixX axes;
-  /// Where body i's rows go: Φ's 10 columns, then Φ1's, Φ2's, Φ_G's (null: not written).
-  std::vector<double*> dst;
   /// controlProducts(): π = P_m W in standard columns (10n) and the rotors' (n_a), the AVX2 pass's scratch, the
   /// bodies' row sums (products_kernel.hpp's layout) and s_iᵀ of the subtree forces; the portable pass's carried
   /// sums z_i and body forces.
