@@ -7,6 +7,7 @@
 #include <Eigen/Cholesky>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <limits>
 #include <random>
 #include <vector>
@@ -373,6 +374,53 @@ TEST(Kernels, FilterPassesVariantsAgreeBitForBit) {
     }
   EXPECT_EQ(variants, static_cast<int>(2 * lens.size()) * (1 + kernels::avx2() + kernels::avx512()));
   if (!kernels::avx512()) std::printf("no AVX-512F variant here (%s): not all variants checked\n", kernels::variant());
+}
+
+TEST(Kernels, FrictionDiagonalBlendsAreTheDensePassesOnTheDiagonals) {
+  // blendFrictionDiagonals and blendMeanFrictionDiagonals on an n × 3n block: on the entries (j, b n + j) the bits
+  // of the dense passes (dispatched) over the whole block; every other entry of out and copy left as it was. On
+  // blocks of Φ_fric's structure (zeros off the diagonals, in the inputs and in out) the two give the same block.
+  std::mt19937 rng(12);
+  constexpr double kSentinel = 12345.0;
+  for (int n = 1; n <= 9; ++n) {
+    const long len = 3L * n * n;
+    auto diag = [n](long k) { return (k / n) % n == k % n; };  // (j, b n + j): column b n + j, row j
+    const MatrixX r = randomMatrix(static_cast<int>(len), 4, rng);
+    const VectorX s = r.col(0), u = r.col(1), a = r.col(2), b = r.col(3);
+    const double g = 0.00995;
+    VectorX dense(len), dense_mean(len), dense_copy(len);
+    kernels::blend(len, s.data(), u.data(), g, dense.data());
+    kernels::blendMean(len, s.data(), a.data(), b.data(), g, dense_mean.data(), dense_copy.data());
+    VectorX out = VectorX::Constant(len, kSentinel), mean = out, copy = out;
+    kernels::blendFrictionDiagonals(n, s.data(), u.data(), g, out.data());
+    kernels::blendMeanFrictionDiagonals(n, s.data(), a.data(), b.data(), g, mean.data(), copy.data());
+    int on = 0;
+    for (long k = 0; k < len; ++k) {
+      if (diag(k)) {
+        ++on;
+        EXPECT_EQ(std::memcmp(&out[k], &dense[k], sizeof(double)), 0) << n << " entry " << k;
+        EXPECT_EQ(std::memcmp(&mean[k], &dense_mean[k], sizeof(double)), 0) << n << " entry " << k;
+        EXPECT_EQ(std::memcmp(&copy[k], &dense_mean[k], sizeof(double)), 0) << n << " entry " << k;
+      } else {
+        EXPECT_TRUE(out[k] == kSentinel && mean[k] == kSentinel && copy[k] == kSentinel) << n << " entry " << k;
+      }
+    }
+    EXPECT_EQ(on, 3 * n);
+    // Φ_fric's structure: +0 off the diagonals everywhere; then the two blocks are the same bits throughout.
+    VectorX sz = s, uz = u, az = a, bz = b;
+    for (long k = 0; k < len; ++k)
+      if (!diag(k)) sz[k] = uz[k] = az[k] = bz[k] = 0.0;
+    kernels::blend(len, sz.data(), uz.data(), g, dense.data());
+    kernels::blendMean(len, sz.data(), az.data(), bz.data(), g, dense_mean.data(), dense_copy.data());
+    out.setZero();
+    mean.setZero();
+    copy.setZero();
+    kernels::blendFrictionDiagonals(n, sz.data(), uz.data(), g, out.data());
+    kernels::blendMeanFrictionDiagonals(n, sz.data(), az.data(), bz.data(), g, mean.data(), copy.data());
+    EXPECT_EQ(std::memcmp(out.data(), dense.data(), sizeof(double) * len), 0) << n;
+    EXPECT_EQ(std::memcmp(mean.data(), dense_mean.data(), sizeof(double) * len), 0) << n;
+    EXPECT_EQ(std::memcmp(copy.data(), dense_copy.data(), sizeof(double) * len), 0) << n;
+  }
 }
 
 TEST(Kernels, CountBeyondVariantsAgree) {

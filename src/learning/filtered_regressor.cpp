@@ -5,6 +5,17 @@
 
 namespace rclrc {
 
+namespace {
+// out = s + g (u − s) over Φ_f (n × N, N = m + 3n): its n × m link part in one pass, and of its friction columns
+// the diagonals alone, their other entries being +0 in s, u and out (the buffers are zero-initialized and no pass
+// writes there; kernels::blendFrictionDiagonals).
+void blendPhi(int n, int m, const MatrixX& s, const MatrixX& u, double g, MatrixX& out) noexcept {
+  const long link = static_cast<long>(n) * m;
+  kernels::blend(link, s.data(), u.data(), g, out.data());
+  kernels::blendFrictionDiagonals(n, s.data() + link, u.data() + link, g, out.data() + link);
+}
+}  // namespace
+
 
 FilteredRegressorBase::FilteredRegressorBase(const Model& model, const BaseParameters& bp, double alpha,
                                              double dt)
@@ -25,9 +36,9 @@ AccelerationFreeFilteredRegressor::AccelerationFreeFilteredRegressor(const Model
                                                                      double dt)
     : FilteredRegressorBase(model, bp, alpha, dt),
       X_(n_, m_),
-      Xfr_(n_, 3 * n_),
+      Xfr_(MatrixX::Zero(n_, 3 * n_)),  // zeros off the diagonals, which the friction pass never writes
       X_next_(n_, m_),
-      Xfr_next_(n_, 3 * n_),
+      Xfr_next_(MatrixX::Zero(n_, 3 * n_)),
       cur_(n_, m_),
       prev_(n_, m_) {}
 
@@ -62,13 +73,13 @@ void AccelerationFreeFilteredRegressor::prepareGiven(const Eigen::Ref<const Vect
     // Drive over the period just measured, blended into X, and the new Φ_f columns in one pass over the n × m
     // elements (−α_d Φ1_{k-1} − ½(Φ2_{k-1}+Φ2_k) + ½(Φ_G,k-1 + Φ_G,k), then α_d Φ1_k + X); a new step length
     // re-expresses y = a Φ1 P_m + X with the new α_d (header). Then the friction columns' trapezoid, written
-    // into the last 3n columns of Φ_f too.
+    // into the last 3n columns of Φ_f too: on their diagonals, the only nonzeros (the rest stays +0).
     const bool restate = a_rep_ != ad;
     kernels::driveAndBlend(static_cast<long>(n_) * m_, ad, g, restate, (1.0 - g) * (a_rep_ - ad), prev_.P1.data(),
                            prev_.P2.data(), cur_.P2.data(), prev_.PG.data(), cur_.PG.data(), cur_.P1.data(),
                            X_.data(), X_next_.data(), phi_next_.data());
-    kernels::blendMean(static_cast<long>(n_) * 3 * n_, Xfr_.data(), prev_.Pfr.data(), cur_.Pfr.data(), g,
-                       Xfr_next_.data(), phi_next_.data() + static_cast<long>(n_) * m_);
+    kernels::blendMeanFrictionDiagonals(n_, Xfr_.data(), prev_.Pfr.data(), cur_.Pfr.data(), g, Xfr_next_.data(),
+                                        phi_next_.data() + static_cast<long>(n_) * m_);
     blendInto(tau_next_, tau_f_, tau_prev, g);
   }
   a_next_ = ad;
@@ -120,7 +131,7 @@ void DdfFilteredRegressor::prepareWith(const Eigen::Ref<const VectorX>& q, const
     tau_next_.setZero();
   } else {
     const double g = lpf_.gainFor(step);
-    kernels::blend(phi_next_.size(), phi_f_.data(), phi_prev_.data(), g, phi_next_.data());
+    blendPhi(n_, m_, phi_f_, phi_prev_, g, phi_next_);
     blendInto(tau_next_, tau_f_, tau_prev, g);
     ddf_next_.update(qd_prev_, step);  // z_k = e^{-λ_d Δt} z_k-1 + (1 - e^{-λ_d Δt}) q̇_k-1, once Δt is known
   }
@@ -167,7 +178,7 @@ void SecondOrderFilteredRegressor::blendFirst(double step) noexcept {
     return;
   }
   const double g = lpf_.gainFor(step);
-  kernels::blend(phi_next_.size(), phi_f_.data(), first_->candidatePhiF().data(), g, phi_next_.data());
+  blendPhi(n_, m_, phi_f_, first_->candidatePhiF(), g, phi_next_);
   blendInto(tau_next_, tau_f_, first_->candidateTauF(), g);
 }
 

@@ -26,6 +26,27 @@ void blendGeneric(long len, const double* __restrict s, const double* __restrict
   for (long k = 0; k < len; ++k) out[k] = s[k] + g * (u[k] - s[k]);
 }
 
+void blendFrictionDiagonals(int n, const double* __restrict s, const double* __restrict u, double g,
+                            double* __restrict out) noexcept {
+  for (long b = 0; b < 3; ++b)
+    for (long j = 0; j < n; ++j) {
+      const long k = (b * n + j) * n + j;
+      out[k] = s[k] + g * (u[k] - s[k]);
+    }
+}
+
+void blendMeanFrictionDiagonals(int n, const double* __restrict s, const double* __restrict a,
+                                const double* __restrict b, double g, double* __restrict out,
+                                double* __restrict copy) noexcept {
+  for (long c = 0; c < 3; ++c)
+    for (long j = 0; j < n; ++j) {
+      const long k = (c * n + j) * n + j;
+      const double v = s[k] + g * (0.5 * (a[k] + b[k]) - s[k]);
+      out[k] = v;
+      copy[k] = v;
+    }
+}
+
 void blendMeanGeneric(long len, const double* __restrict s, const double* __restrict a, const double* __restrict b,
                       double g, double* __restrict out, double* __restrict copy) noexcept {
   for (long k = 0; k < len; ++k) {

@@ -112,6 +112,14 @@ void driveAndBlendAvx2(long len, double ad, double g, bool restate, double c, co
 void driveAndBlendAvx512(long len, double ad, double g, bool restate, double c, const double* p1,
                          const double* p2, const double* q2, const double* pg, const double* qg, const double* q1,
                          const double* x, double* xn, double* phi) noexcept;
+/// blend and blendMean on the friction columns' only nonzeros: the 3n entries (j, b n + j), b = 0, 1, 2, of an
+/// n × 3n column-major block (Φ_fric = [diag(q̇), diag(s(q̇)), I], and every filtered Φ_f's last 3n columns
+/// alike); the other entries of out (and copy) are not touched: the filters keep them at +0, which the dense
+/// passes would write again (+0 + g (+0 − +0) = +0). Element by element blendGeneric's and blendMeanGeneric's
+/// operations (kernels.cpp), so the same bits as the dense passes on those entries.
+void blendFrictionDiagonals(int n, const double* s, const double* u, double g, double* out) noexcept;
+void blendMeanFrictionDiagonals(int n, const double* s, const double* a, const double* b, double g, double* out,
+                                double* copy) noexcept;
 inline void blend(long len, const double* s, const double* u, double g, double* out) noexcept {
   if (avx512()) blendAvx512(len, s, u, g, out);
   else if (avx2()) blendAvx2(len, s, u, g, out);

@@ -356,8 +356,8 @@ void slotineLiProducts(const Model& model, RegressorData& rd, const BaseParamete
 // controlAndMomentumRegressors (Y and mom: the Slotine–Li rows and the momentum family), controlRegressor (Y
 // alone, mom null) and baseMomentumRegressors (mom alone, Y null): the selected base columns written in one pass
 // over the bodies, with the expressions of regressor() and momentumRegressors() (hence their rounding).
-// q null: rd.X_up already holds the transforms. zeros_kept: the rows below each body's joint already hold +0 and
-// are not written (zeros_kept.hpp).
+// q null: rd.X_up already holds the transforms. zeros_kept: the rows below each body's joint and the friction
+// columns' entries off their diagonals already hold +0 and are not written (zeros_kept.hpp).
 void baseRowsOnePass(const Model& model, RegressorData& rd, const BaseParameters& bp, const VecIn* q,
                      const VecIn& qd, const VecIn& zeta, const VecIn& zetad, MatrixX* Y,
                      BaseMomentumRegressors* mom, bool zeros_kept) {
@@ -414,8 +414,16 @@ void baseRowsOnePass(const Model& model, RegressorData& rd, const BaseParameters
     }
   }
   const MatrixX& F = frictionRegressor(model, rd, qd);
-  if (Y) Y->rightCols(3 * n) = F;
-  if (mom) mom->Pfr = F;
+  if (zeros_kept) {  // the friction columns' zeros are in place too: their 3n diagonal entries alone
+    for (int b = 0; b < 3; ++b)
+      for (int j = 0; j < n; ++j) {
+        if (Y) (*Y)(j, m + b * n + j) = F(j, b * n + j);
+        if (mom) mom->Pfr(j, b * n + j) = F(j, b * n + j);
+      }
+  } else {
+    if (Y) Y->rightCols(3 * n) = F;
+    if (mom) mom->Pfr = F;
+  }
 }
 }  // namespace
 

@@ -2,8 +2,8 @@
 // Internal (not installed): the learning step's one-pass regressors into outputs whose structural zeros are
 // already in place, so that they are not written again every period (issue #12: about 3 % of RCLRC's step).
 //
-// Precondition on each output (Y; mom's P1, P2, P_G): every entry in the rows k > i of a selected column of body
-// i holds +0. It holds for a matrix zero-initialized at its size and since written only by these functions or by
+// Precondition on each output (Y; mom's P1, P2, P_G, Pfr): every entry in the rows k > i of a selected column of
+// body i holds +0, and in the friction columns every entry off their diagonals (j, b n + j). It holds for a matrix zero-initialized at its size and since written only by these functions or by
 // the public ones of base_parameters.hpp (which write those zeros), or changed by subtracting a matrix of the
 // same structure (the q̇-noise mean of Φ2, whose entries there are +0: x − (+0) = x). The filters' own buffers
 // are such matrices. Then each result is bit for bit the public function's (tests/test_regressors.cpp); an
