@@ -184,6 +184,13 @@ void bodyRows(RegressorData& rd, int i, bool same, const RowsOut* dst) {
     for (int a = 0; a < 6; ++a) ax[(6 + a) * ld + i] = t[a];
   }
   if (!dst) return;
+  // Every family P asks for has its matrix (the callers'); no test per chunk, so that each instantiation's
+  // arithmetic is the same code as the others' (in a build that fuses, a difference in the code around a row's
+  // sums can change which products the compiler fuses, and the one-pass results would differ from the separate
+  // calls').
+  assert(!(P & kPhi) || dst->base[0]);
+  assert(!(P & kMomentum) || (dst->base[1] && dst->base[2] && dst->base[3]));
+  assert(!(P & kGravity) || dst->base[3]);
   const Vec6& u = rd.u[i];
   const Vec6& ud = rd.ud[i];
   const Vec6 acc = ud - 0.5 * crossMotion(v, u);
@@ -207,21 +214,17 @@ void bodyRows(RegressorData& rd, int i, bool same, const RowsOut* dst) {
         row(uz1, uz2, v, r);
         for (int l = 0; l < 10; ++l) r[l] = ra[l] - 0.5 * (rb[l] + r[l]);
       }
-      if (dst->base[0]) storeRows(r, dst->base[0], dst->col, dst->ld, k0, i);
+      storeRows(r, dst->base[0], dst->col, dst->ld, k0, i);
     }
     if (P & kMomentum) {
       const double* t = ax + 6 * ld + k0;
       const Lane3 t1{load(t), load(t + ld), load(t + 2 * ld)}, t2{load(t + 3 * ld), load(t + 4 * ld), load(t + 5 * ld)};
-      if (dst->base[1]) {
-        row(z1, z2, v, r);
-        storeRows(r, dst->base[1], dst->col, dst->ld, k0, i);
-      }
-      if (dst->base[2]) {
-        row(t1, t2, v, r);
-        storeRows(r, dst->base[2], dst->col, dst->ld, k0, i);
-      }
+      row(z1, z2, v, r);
+      storeRows(r, dst->base[1], dst->col, dst->ld, k0, i);
+      row(t1, t2, v, r);
+      storeRows(r, dst->base[2], dst->col, dst->ld, k0, i);
     }
-    if ((P & (kMomentum | kGravity)) && dst->base[3]) {
+    if (P & (kMomentum | kGravity)) {
       row(z1, z2, rd.ag[i], r);
       storeRows(r, dst->base[3], dst->col, dst->ld, k0, i);
     }
