@@ -137,9 +137,9 @@ void momentumSweep(const Model& model, RegressorData& rd, const VecIn& qd, bool 
 // What bodyRows computes: Φ (Slotine–Li), Φ1 and Φ2 (momentum), Φ_G (gravity).
 enum Parts : unsigned { kPhi = 1, kMomentum = 2, kGravity = 4 };
 
-// Where body i's rows go: family h's matrix (0 Φ, 1 Φ1, 2 Φ2, 3 Φ_G; column-major with n rows; null: not
-// written) at its column col[l] for parameter l of the body (−1: not written). Set per body by the caller: ten
-// indices, not a pointer per column and family.
+// Where body i's rows go: family h's matrix (0 Φ, 1 Φ1, 2 Φ2, 3 Φ_G; column-major with n rows; null for a
+// family the call does not compute) at its column col[l] for parameter l of the body (−1: not written). Set per
+// body by the caller: ten indices, not a pointer per column and family.
 struct RowsOut {
   double* base[4];
   int col[10];
@@ -158,8 +158,8 @@ inline void storeRows(const Lane* r, double* base, const int* col, long ld, int 
 }
 
 // Carries the axes up to body i (s_k ← X_up[i] s_k, and v_k × s_k likewise when kMomentum, for k < i), sets
-// joint i's own, and writes body i's rows for k ≤ i to out (rows 0…i of each family P asks for and out has a
-// matrix for; null: none). Φ[k, (i, ·)]
+// joint i's own, and writes body i's rows for k ≤ i to dst (rows 0…i of each family P asks for, each of which
+// must have its matrix there; dst null: no rows). Φ[k, (i, ·)]
 // = Row(z̃, u̇ − ½ v × u) − ½ [Row(v × z̃, u) + Row(u × z̃, v)] (the comment in regressor()); when `same` (u = v)
 // the cross terms are equal: Row(z̃, u̇) − Row(v × z̃, v). Φ1 = Row(z̃, v), Φ2 = Row(t̃, v), Φ_G = Row(z̃, a^g).
 template <unsigned P>
