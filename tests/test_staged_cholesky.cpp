@@ -117,6 +117,101 @@ TEST(StagedCholesky, InverseStagesFormLInverse) {
   }
 }
 
+TEST(StagedCholesky, DeferredInverseStagesAreTheStagesBitForBit) {
+  // advanceInverse(true) counts a stage that does not complete L⁻¹ without forming its columns (they are left as
+  // they were); the next call that is not deferred, or that completes L⁻¹, forms them. For every pattern of
+  // deferred stages: inverseStagesDone() and hasInverse() after each call, and Z and the solve once complete,
+  // are those of the stages run one by one, bit for bit; a restart or a swap drops the deferred work.
+  for (const int N : {1, 5, 8, 9, 17, 64, 65}) {
+    const MatrixX A = randomSpd(N, 30 + N);
+    const VectorX b = VectorX::LinSpaced(N, -1.0, 2.0);
+    for (const int stages : {1, 2, 4, 100}) {
+      StagedCholesky ref(N, stages, 8, true);
+      const int inv = ref.inverseStages();
+      if (inv == 0) continue;  // no AVX2 kernels: no inverse to defer
+      ref.start(A, 0.0, true);
+      ASSERT_EQ(ref.finish(), State::Ready);
+      while (ref.inversePending()) ref.advanceInverse();
+      VectorX xref = b;
+      ref.solveInPlace(xref);
+      for (unsigned pattern = 0; pattern < (1u << inv); ++pattern) {
+        StagedCholesky c(N, stages, 8, true);
+        c.start(A, 0.0, true);
+        ASSERT_EQ(c.finish(), State::Ready);
+        bool owed = false;
+        for (int s = 0; s < inv; ++s) {
+          const bool defer = (pattern >> s) & 1u;
+          const MatrixX before = c.inverseL();
+          c.advanceInverse(defer);
+          ASSERT_EQ(c.inverseStagesDone(), s + 1) << N << " " << pattern;
+          EXPECT_EQ(c.hasInverse(), s + 1 == inv) << N << " " << pattern;
+          if (defer && s + 1 < inv) {
+            EXPECT_TRUE(c.inverseL() == before) << N << " " << pattern << " " << s;  // nothing formed
+            owed = true;
+          } else {
+            owed = false;
+          }
+        }
+        EXPECT_FALSE(owed);
+        ASSERT_TRUE(c.hasInverse());
+        EXPECT_TRUE(c.inverseL() == ref.inverseL()) << N << " " << stages << " " << pattern;
+        VectorX x = b;
+        c.solveInPlace(x);
+        EXPECT_TRUE(x == xref) << N << " " << stages << " " << pattern;
+      }
+      // Deferred stages, then a restart: the new factor's inverse as if none had been deferred.
+      StagedCholesky c(N, stages, 8, true), other(N, stages, 8, true);
+      c.start(2.0 * A, 0.0, true);
+      ASSERT_EQ(c.finish(), State::Ready);
+      for (int s = 0; s + 1 < inv; ++s) c.advanceInverse(true);
+      std::swap(c, other);  // the deferred one moves to `other`; `c` is the empty one
+      other.start(A, 0.0, true);
+      ASSERT_EQ(other.finish(), State::Ready);
+      EXPECT_FALSE(other.hasInverse());
+      while (other.inversePending()) other.advanceInverse();
+      EXPECT_TRUE(other.inverseL() == ref.inverseL()) << N << " " << stages;
+    }
+  }
+}
+
+TEST(StagedCholesky, InversePlanIsBalancedByColumns) {
+  // min(stages(), ⌈N/8⌉) inverse stages (the count decides when L⁻¹ is complete), covering the columns once, each
+  // within one column's work of its share (column c ≈ (N − c)² / 2 multiply-adds); and any split forms the same
+  // Z bit for bit, since each column is formed from L alone: Z of a 1-stage factor equals Z of a many-stage one.
+  for (const int N : {1, 5, 8, 9, 17, 64, 65, 200, 512})
+    for (const int stages : {1, 2, 3, 4, 6, 100}) {
+      const StagedCholesky c(N, stages, 8, true);
+      if (c.inverseStages() == 0) continue;  // no AVX2 kernels
+      ASSERT_EQ(c.inverseStages(), std::min(c.stages(), (N + 7) / 8)) << N << " " << stages;
+      const auto& ends = c.inverseStageEnds();
+      EXPECT_EQ(ends.back(), N);
+      double total = 0.0;
+      for (int k = 0; k < N; ++k) total += double(N - k) * (N - k);
+      const double share = total / c.inverseStages();
+      for (std::size_t s = 0; s < ends.size(); ++s) {
+        const int begin = s ? ends[s - 1] : 0;
+        ASSERT_GT(ends[s], begin) << N << " " << stages;
+        double w = 0.0;
+        for (int k = begin; k < ends[s]; ++k) w += double(N - k) * (N - k);
+        EXPECT_LE(w, share + double(N) * N) << N << " " << stages << " stage " << s;
+      }
+    }
+  for (const int N : {9, 17, 64, 65}) {
+    const MatrixX A = randomSpd(N, 50 + N);
+    StagedCholesky one(N, 1, 8, true), many(N, 100, 8, true);
+    if (one.inverseStages() == 0) continue;
+    for (StagedCholesky* c : {&one, &many}) {
+      c->start(A, 0.0, true);
+      ASSERT_EQ(c->finish(), State::Ready);
+      while (c->inversePending()) c->advanceInverse();
+      ASSERT_TRUE(c->hasInverse());
+    }
+    ASSERT_TRUE(one.matrixL().triangularView<Eigen::Lower>().toDenseMatrix() ==
+                many.matrixL().triangularView<Eigen::Lower>().toDenseMatrix());
+    EXPECT_TRUE(one.inverseL() == many.inverseL()) << N;
+  }
+}
+
 TEST(StagedCholesky, StagePlanCoversEveryPanelOnce) {
   for (const int N : {1, 7, 64, 100})
     for (const int stages : {1, 2, 4, 6, 50})

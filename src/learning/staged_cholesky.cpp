@@ -57,20 +57,21 @@ StagedCholesky::StagedCholesky(int N, int stages, int panel, bool inverse_capabl
     stage_end_[static_cast<std::size_t>(st) - 1] = p == P ? N : starts[static_cast<std::size_t>(p)];
     p = from[static_cast<std::size_t>(st)][static_cast<std::size_t>(p)];
   }
-  // The inverse's plan: as many stages, blocks of 8 columns of about (N − c)² 8 / 2 multiply-adds each, every
-  // stage ending at the block boundary where the running work first reaches its share.
+  // The inverse's plan: as many stages (the count fixes when L⁻¹ is complete), column c costing about (N − c)²/2
+  // multiply-adds, every stage ending at the column where the running work first reaches its share. Each column
+  // of Z is formed from L alone, whatever block of 8 it is formed in (the rows above its diagonal add exact
+  // zeros), so the split changes no bits; at column granularity the heaviest stage of N = 64 does 27 % of the
+  // work, where blocks of 8 gave the first 33 %.
   if (inverse_capable && kernels::avx2() && N <= kernels::kMaxInverseN) {
     Z_ = MatrixX::Zero(N, N);
     const int S2 = std::min(S, (N + 7) / 8);
     double inv_total = 0.0;
-    for (int c = 0; c < N; c += 8) inv_total += double(N - c) * (N - c);
+    for (int c = 0; c < N; ++c) inv_total += double(N - c) * (N - c);
     double acc = 0.0;
-    for (int c = 0; c < N; c += 8) {
+    for (int c = 0; c < N; ++c) {
       acc += double(N - c) * (N - c);
-      const int next = std::min(c + 8, N);
       const int done = static_cast<int>(inv_stage_end_.size());
-      const bool last = next == N;
-      if (last || (done < S2 - 1 && acc >= inv_total * (done + 1) / S2)) inv_stage_end_.push_back(next);
+      if (c + 1 == N || (done < S2 - 1 && acc >= inv_total * (done + 1) / S2)) inv_stage_end_.push_back(c + 1);
     }
   }
 }
@@ -80,7 +81,7 @@ void StagedCholesky::start(const Eigen::Ref<const MatrixX>& A, double shift, boo
   const Eigen::Index N = L_.rows();
   for (Eigen::Index j = 0; j < N; ++j) L_.col(j).tail(N - j) = A.col(j).tail(N - j);
   L_.diagonal().array() -= shift;
-  stage_ = inv_stage_ = 0;
+  stage_ = inv_stage_ = inv_formed_ = 0;
   want_inverse_ = inverse && !inv_stage_end_.empty();
   state_ = State::Factoring;
 }
@@ -148,13 +149,17 @@ StagedCholesky::State StagedCholesky::advance() noexcept {
   return state_;
 }
 
-void StagedCholesky::advanceInverse() noexcept {
+void StagedCholesky::advanceInverse(bool defer) noexcept {
   if (!inversePending()) return;
-  const int c0 = inv_stage_ == 0 ? 0 : inv_stage_end_[static_cast<std::size_t>(inv_stage_ - 1)];
-  const int c1 = inv_stage_end_[static_cast<std::size_t>(inv_stage_)];
+  ++inv_stage_;
+  if (defer && inv_stage_ < inverseStages()) return;  // counted; formed with a later stage (or dropped)
+  // The columns of the stages counted since the last formed ones, in one call: each column is formed from L
+  // alone, whatever block of 8 the call puts it in, so this is the stages' own calls bit for bit.
+  const int c0 = inv_formed_ == 0 ? 0 : inv_stage_end_[static_cast<std::size_t>(inv_formed_ - 1)];
+  const int c1 = inv_stage_end_[static_cast<std::size_t>(inv_stage_ - 1)];
   kernels::lowerInverseColumnsAvx2(static_cast<int>(L_.rows()), L_.data(), static_cast<int>(L_.outerStride()),
                                    inv_diag_.data(), c0, c1, Z_.data(), static_cast<int>(Z_.outerStride()));
-  ++inv_stage_;
+  inv_formed_ = inv_stage_;
 }
 
 StagedCholesky::State StagedCholesky::finish() noexcept {

@@ -22,10 +22,11 @@ namespace rclrc {
 ///
 /// Constructed with `inverse_capable` (where the AVX2 kernels are present and N ≤ kernels::kMaxInverseN; the
 /// N × N buffer of L⁻¹ exists only then) and started with `inverse`, a ready factor can go on to form Z = L⁻¹,
-/// block of 8 columns by block (N³/6 multiply-adds, in up to stages() stages of about equal work,
-/// advanceInverse()). Once Z is complete, solveInPlace() is b ← Zᵀ(Z b): two mat-vecs whose elements do not wait
-/// on each other, where the two substitutions are chains of N dependent steps (issue #12: the law's solve was an
-/// eighth of the control step). Until then it solves by substitution; the two differ by rounding.
+/// block of 8 columns by block (N³/6 multiply-adds, in min(stages(), ⌈N/8⌉) stages of about equal work, split at
+/// column granularity: each column is formed from L alone, so the split changes no bits; advanceInverse()). Once
+/// Z is complete, solveInPlace() is b ← Zᵀ(Z b): two mat-vecs whose elements do not wait on each other, where
+/// the two substitutions are chains of N dependent steps (issue #12: the law's solve was an eighth of the control
+/// step). Until then it solves by substitution; the two differ by rounding.
 ///
 /// No method allocates after construction; copies between objects of equal N do not allocate.
 class StagedCholesky {
@@ -57,13 +58,18 @@ class StagedCholesky {
   /// Stages of L⁻¹ after start(A, s, true): 0 unless inverse-capable where the kernels can form it (then
   /// `inverse` is ignored).
   int inverseStages() const noexcept { return static_cast<int>(inv_stage_end_.size()); }
+  /// Column of Z after the last one of each inverse stage (increasing, the last is N).
+  const std::vector<int>& inverseStageEnds() const noexcept { return inv_stage_end_; }
   int inverseStagesDone() const noexcept { return inv_stage_; }
   /// True when the factor is ready, was started with `inverse`, and L⁻¹ is not complete yet.
   bool inversePending() const noexcept {
     return state_ == State::Ready && want_inverse_ && inv_stage_ < inverseStages();
   }
-  /// Form the next stage of L⁻¹; a no-op unless inversePending().
-  void advanceInverse() noexcept;
+  /// Form the next stage of L⁻¹; a no-op unless inversePending(). With `defer` (a factor about to be replaced),
+  /// a stage that does not complete L⁻¹ is only counted, and its columns are formed by the next call that is
+  /// not deferred or completes L⁻¹: hasInverse(), and Z once complete, are the same after every call as
+  /// without it (each column is formed from L alone), and the work is saved when start() or a swap comes first.
+  void advanceInverse(bool defer = false) noexcept;
   /// True when L⁻¹ is complete: solveInPlace() then goes through it.
   bool hasInverse() const noexcept {
     return state_ == State::Ready && want_inverse_ && inv_stage_ == inverseStages();
@@ -88,6 +94,7 @@ class StagedCholesky {
   std::vector<int> stage_end_;      // first panel column after each stage
   std::vector<int> inv_stage_end_;  // first column of Z after each inverse stage
   int stage_ = 0, inv_stage_ = 0;
+  int inv_formed_ = 0;  // inverse stages whose columns are formed (≤ inv_stage_: the rest deferred)
   bool want_inverse_ = false;
   State state_ = State::Empty;
 };
