@@ -302,12 +302,16 @@ TEST(ExcitationMemory, SelectionIsArgmaxOfExactLambdaMin) {
 // (which move x) and a bias correction Z; every check it rejects is one whose certificate fails; and the
 // selections are those of the exact λ_min (the test above).
 TEST(ExcitationMemory, KeptRayleighQuotientEqualsDirect) {
+  // With check_every > 1 the pushes between checks form xᵀ(S + E)x ahead of the next check (once x or S + E
+  // moved): it must be the one of the current x and S + E, block closes and refined checks in between.
+  for (const int every : {1, 5})
   for (const bool with_z : {false, true}) {
     const int n = 4, N = 16;
     Opt o;
     o.dt = 1e-2;
     o.window = 0.6;
     o.block_steps = 7;  // K = 8
+    o.check_every = every;
     ExcitationMemory mem(n, N, o);
     std::mt19937 rng(31);
     const VectorX colscale = VectorX::LinSpaced(N, 0.0, -1.5).array().exp();
@@ -337,11 +341,11 @@ TEST(ExcitationMemory, KeptRayleighQuotientEqualsDirect) {
       worst = std::max(worst, std::abs(kept - direct) / mem.theta().diagonal().sum());
       ++compared;
     }
-    EXPECT_GT(mem.selectionVersion(), 10) << with_z;
-    EXPECT_GT(moved, 10) << with_z;
-    EXPECT_GT(compared, 2500) << with_z;  // kept after every check but those that refined a candidate
-    EXPECT_LE(worst, 1e-14) << with_z;
-    EXPECT_GT(mem.quickRejections(), 1000) << with_z;
+    EXPECT_GT(mem.selectionVersion(), 10) << with_z << " " << every;
+    EXPECT_GT(moved, 10) << with_z << " " << every;
+    EXPECT_GT(compared, 2500) << with_z << " " << every;  // kept after every check but those that refined
+    EXPECT_LE(worst, 1e-14) << with_z << " " << every;
+    EXPECT_GT(mem.quickRejections(), 1000 / every) << with_z << " " << every;
   }
 }
 

@@ -304,12 +304,16 @@ double ExcitationMemory::rayleighMargin() const noexcept {
   return static_cast<double>(N_) * N_ * std::numeric_limits<double>::epsilon() * tr;
 }
 
-double ExcitationMemory::rayleighQuotient() noexcept {
+void ExcitationMemory::keepWindowQuotient() noexcept {
   syncRayleigh();
   if (!q_se_ok_) {
     q_se_ = tracker_.quadraticForm(SE_);
     q_se_ok_ = true;
   }
+}
+
+double ExcitationMemory::rayleighQuotient() noexcept {
+  keepWindowQuotient();
   if (!q_c_ok_) {
     q_c_ = tracker_.quadraticForm(C_);
     q_c_ok_ = true;
@@ -321,13 +325,15 @@ bool ExcitationMemory::push(const Eigen::Ref<const MatrixX>& Phi_f, const Eigen:
                             bool accept, const MatrixX* Z) noexcept {
   assert(Phi_f.rows() == n_ && Phi_f.cols() == N_ && tau_f.size() == n_);
   if (fill_ == opt_.block_steps) closeBlock();
-  if (ring_count_ == K_ - 1 && K_ > 1) {
-    // The slot that leaves the window at the next block's close has not been touched for τ_d (the ring is
-    // larger than the caches): bring it in over this block's pushes, a few cache lines each, so that the close
-    // does not wait on memory (issue #12, the step's p99).
+  if (K_ > 1) {
+    // The slot the next block's close reads and writes has not been touched for τ_d (the ring is larger than
+    // the caches), or, while the window fills, not since reset(): bring it in over this block's pushes, a few
+    // cache lines each, so that the close does not wait on memory (issue #12, the step's p99; while the window
+    // filled, a close in the period of a check's Cholesky stage took 3 µs more than the stage alone).
+    const int slot = ring_count_ == K_ - 1 ? ring_oldest_ : ring_count_;
     const Eigen::Index lines = (static_cast<Eigen::Index>(packed_size_) * 8 + 63) / 64;
     const Eigen::Index per = (lines + opt_.block_steps - 1) / opt_.block_steps;
-    const char* base = reinterpret_cast<const char*>(ring_.data() + static_cast<Eigen::Index>(ring_oldest_) * packed_size_);
+    const char* base = reinterpret_cast<const char*>(ring_.data() + static_cast<Eigen::Index>(slot) * packed_size_);
     for (Eigen::Index l = fill_ * per; l < std::min<Eigen::Index>(lines, (fill_ + 1) * per); ++l)
       __builtin_prefetch(base + 64 * l, 1, 3);
   }
@@ -363,6 +369,13 @@ bool ExcitationMemory::push(const Eigen::Ref<const MatrixX>& Phi_f, const Eigen:
       restart();
       return false;
     }
+  }
+  if (eval_ == Eval::Idle && version_ > 0 && fill_ >= 2 && pushes_ % opt_.check_every != 0) {
+    // xᵀ(S + E)x for the next check's quotient, in a push that neither checks nor closes a block: the same
+    // product of the same S + E and x that the check would form (both change only at a close or a refined
+    // check, which mark it stale), so the same bits, out of the check's period (with the Cholesky's copy and
+    // first stage, the heaviest of a check; README Speed).
+    keepWindowQuotient();
   }
   if (eval_ != Eval::Idle) {  // a spread check is running: advance it; a check due now is skipped
     if (accept && pushes_ % opt_.check_every == 0) ++skipped_;

@@ -265,6 +265,7 @@ class ExcitationMemory {
   // full mat-vec was O(N²) (issue #12). Either part is recomputed from its matrix when the tracker's x
   // changed (q_x_) or it is marked invalid.
   double rayleighQuotient() noexcept;
+  void keepWindowQuotient() noexcept;       // q_se_ = xᵀ(S + E)x unless kept for the current x and S + E
   double rayleighMargin() const noexcept;  // a rejection needs xᵀΘ_k x ≤ bar − this
   void syncRayleigh() noexcept;
   double q_se_ = 0.0, q_c_ = 0.0;
