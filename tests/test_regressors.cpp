@@ -25,6 +25,14 @@ std::vector<Model> models() {
   ms.push_back(rotor);
   return ms;
 }
+// models() and a chain whose gravity is not along an axis (every component of a^g nonzero).
+std::vector<Model> modelsAndTiltedGravity() {
+  std::vector<Model> ms = models();
+  Model tilted = randomChain(5, 141, true);
+  tilted.gravity = Vec3(1.5, -2.5, -9.2);
+  ms.push_back(tilted);
+  return ms;
+}
 }  // namespace
 
 TEST(Regressors, SlotineLiMomentumCoriolisGravityFriction) {
@@ -140,10 +148,7 @@ TEST(Regressors, SweepAvx2IsTheEigenSweepBitForBit) {
   // Eigen code is unfused as the kernel is; within rounding in a build that lets the compiler fuse (the native
   // one, __FMA__). Every model of the suite, a tilted gravity, 20 states each, with and without a^g.
   if (!cpu::avx2()) GTEST_SKIP() << "no AVX2 pass here (" << cpu::variant() << ")";
-  std::vector<Model> ms = models();
-  Model tilted = randomChain(5, 141, true);
-  tilted.gravity = Vec3(1.5, -2.5, -9.2);
-  ms.push_back(tilted);
+  const std::vector<Model> ms = modelsAndTiltedGravity();
   std::mt19937 rng(2612);
   int compared = 0;
   for (const Model& m : ms) {
@@ -188,10 +193,7 @@ TEST(Regressors, ProductsEqualTheFormedRegressors) {
   // chain and a tilted gravity; ζ ≠ q̇ and ζ = q̇. τ is accumulated into (it starts nonzero), g starts as
   // garbage (every entry must be written). controlProductsAndMomentumRegressors gives the same bits as
   // controlProducts and as baseMomentumRegressors.
-  std::vector<Model> ms = models();
-  Model tilted = randomChain(5, 141, true);
-  tilted.gravity = Vec3(1.5, -2.5, -9.2);
-  ms.push_back(tilted);
+  const std::vector<Model> ms = modelsAndTiltedGravity();
   std::mt19937 rng(78);
   for (const Model& m : ms) {
     const int n = m.dof();
@@ -237,10 +239,7 @@ TEST(Regressors, ZerosKeptPassesAreThePublicOnesBitForBit) {
   // passes' bits on outputs zero-initialized once and rewritten state after state, as the filters' buffers are,
   // also with a matrix of Φ2's structure subtracted between calls (the q̇-noise mean); an entry where the
   // precondition is broken is left as it was, which the public passes overwrite.
-  std::vector<Model> ms = models();
-  Model tilted = randomChain(5, 141, true);
-  tilted.gravity = Vec3(1.5, -2.5, -9.2);
-  ms.push_back(tilted);
+  const std::vector<Model> ms = modelsAndTiltedGravity();
   std::mt19937 rng(79);
   for (const Model& m : ms) {
     const int n = m.dof();
