@@ -8,10 +8,11 @@
 // (one command line)
 //   perf report -i step.perf --no-children --sort symbol
 // Without --perf-ctl it only reports the steady steps' mean time. --tails times every step after the warm-up
-// alone and sorts the steps by what the memory did in them (a selection, a spread check running, a block close,
-// a check, none of these), with each class's quantiles and its share of the steps above the overall p99: where
-// the p99 comes from (README Speed). --warm S0 replays S0 s before the timed steps instead of 31 (2: the window
-// filling, as BM_ControlStep's _filling variants).
+// alone and sorts the steps by what the memory and the controller did in them (Class below: a selection, a
+// check's periods by their place and with a block close in them, a close alone, the controller's staged
+// factor of a newer Θ_e, its L⁻¹, none of these), with each class's quantiles and its share of the steps above
+// the overall p99: where the p99 comes from (README Speed). --warm S0 replays S0 s before the timed steps
+// instead of 31 (2: the window filling, as BM_ControlStep's _filling variants).
 #include <algorithm>
 #include <cerrno>
 #include <chrono>
@@ -32,10 +33,32 @@ void perfControl(std::FILE* ctl, const char* cmd) {
   std::fflush(ctl);
 }
 
-// What the memory did in one step, by priority; a step counts in the first class that applies.
-enum Class { kSelection, kSpreadCheck, kBlockClose, kCheck, kPlain, kClasses };
-const char* const kClassName[kClasses] = {"new selection", "spread check running", "block close",
-                                          "check (ended at once)", "none of these"};
+// What the memory and the controller did in one step, by priority; a step counts in the first class that
+// applies. A block closes at the start of the push after the one that completed it (pushes ≡ 1 mod
+// block_steps, from the second block on); a check starts at a push that is a multiple of check_every and, when
+// the Rayleigh test does not reject it at once, is spread over the following pushes (its Cholesky stages, then
+// its inverse iterations), the last of which makes the selection when it succeeds; the controller then stages
+// the new Θ_e's factor over the next periods and adopts it, then forms its L⁻¹ a stage a period in the periods
+// with neither a newer factor nor a check. Before the first excited Θ_e (IE) the law uses none.
+enum Class {
+  kSelection,
+  kCheckClose,
+  kCheckFirst,
+  kCheckLater,
+  kCheckAtOnce,
+  kBlockClose,
+  kNoThetaE,
+  kFactorFirst,
+  kFactorStage,
+  kAdoption,
+  kInverseStage,
+  kPlain,
+  kClasses
+};
+const char* const kClassName[kClasses] = {"new selection",        "check + block close", "check, 1st period",
+                                          "check, later period",  "check ended at once", "block close",
+                                          "no Theta_e in use yet", "newer factor, 1st", "newer factor, later", "adoption", "L^-1 stage",
+                                          "none of these"};
 
 double quantile(const std::vector<double>& sorted, double p) {
   return sorted[static_cast<std::size_t>(p * static_cast<double>(sorted.size() - 1))];
@@ -53,18 +76,30 @@ int tailReport(rclrc::AdaptiveController& ctrl, const rclrc::bench::Record& r, i
   t.reserve(static_cast<std::size_t>(steps - warm));
   cls.reserve(t.capacity());
   int bad = 0;
+  bool selected_before = false;  // the step before made a selection
   for (int k = warm; k < steps; ++k) {
-    const std::int64_t version = mem.selectionVersion(), checks = mem.checks();
-    const bool evaluating = mem.evaluating();
+    const std::int64_t version = mem.selectionVersion(), checks = mem.checks(), adopted = ctrl.adoptedSelection();
+    const bool evaluating = mem.evaluating(), by_inverse = ctrl.solvesByInverse();
     const auto t0 = Clock::now();
     bad += ctrl.step(Measurement{r.q[k], r.qd[k]}, Reference{r.q_d[k], r.qd_d[k], r.qdd_d[k]}, cmd) != Status::Ok;
     const auto t1 = Clock::now();
     t.push_back(std::chrono::duration<double, std::micro>(t1 - t0).count());
+    const bool check = evaluating || mem.evaluating() || mem.checks() != checks;
+    const bool close = mem.pushes() > block && (mem.pushes() - 1) % block == 0;
+    // A newer Θ_e's factor staged (it is adopted in the step that completes it).
+    const bool newer = adopted >= 0 && (adopted < version || ctrl.adoptedSelection() != adopted);
     cls.push_back(mem.selectionVersion() != version ? kSelection
-                  : evaluating || mem.evaluating()  ? kSpreadCheck
-                  : mem.pushes() % block == 0       ? kBlockClose
-                  : mem.checks() != checks          ? kCheck
-                                                    : kPlain);
+                  : check && close                  ? kCheckClose
+                  : check && evaluating             ? kCheckLater
+                  : check && mem.evaluating()       ? kCheckFirst
+                  : check                           ? kCheckAtOnce
+                  : close                           ? kBlockClose
+                  : adopted < 0                     ? kNoThetaE
+                  : !newer                          ? (!by_inverse ? kInverseStage : kPlain)
+                  : ctrl.adoptedSelection() != adopted ? kAdoption
+                  : selected_before                 ? kFactorFirst
+                                                    : kFactorStage);
+    selected_before = mem.selectionVersion() != version;
   }
   std::vector<double> all = t;
   std::sort(all.begin(), all.end());
