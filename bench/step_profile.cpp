@@ -55,10 +55,10 @@ enum Class {
   kPlain,
   kClasses
 };
-const char* const kClassName[kClasses] = {"new selection",        "check + block close", "check, 1st period",
-                                          "check, later period",  "check ended at once", "block close",
-                                          "no Theta_e in use yet", "newer factor, 1st", "newer factor, later", "adoption", "L^-1 stage",
-                                          "none of these"};
+const char* const kClassName[kClasses] = {
+    "new selection",         "check + block close", "check, 1st period",   "check, later period",
+    "check ended at once",   "block close",         "no Theta_e in use yet", "newer factor, 1st",
+    "newer factor, later",   "adoption",            "L^-1 stage",          "none of these"};
 
 double quantile(const std::vector<double>& sorted, double p) {
   return sorted[static_cast<std::size_t>(p * static_cast<double>(sorted.size() - 1))];
