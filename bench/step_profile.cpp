@@ -84,22 +84,22 @@ int tailReport(rclrc::AdaptiveController& ctrl, const rclrc::bench::Record& r, i
     bad += ctrl.step(Measurement{r.q[k], r.qd[k]}, Reference{r.q_d[k], r.qd_d[k], r.qdd_d[k]}, cmd) != Status::Ok;
     const auto t1 = Clock::now();
     t.push_back(std::chrono::duration<double, std::micro>(t1 - t0).count());
+    const bool selected = mem.selectionVersion() != version;
     const bool check = evaluating || mem.evaluating() || mem.checks() != checks;
     const bool close = mem.pushes() > block && (mem.pushes() - 1) % block == 0;
-    // A newer Θ_e's factor staged (it is adopted in the step that completes it).
-    const bool newer = adopted >= 0 && (adopted < version || ctrl.adoptedSelection() != adopted);
-    cls.push_back(mem.selectionVersion() != version ? kSelection
-                  : check && close                  ? kCheckClose
-                  : check && evaluating             ? kCheckLater
-                  : check && mem.evaluating()       ? kCheckFirst
-                  : check                           ? kCheckAtOnce
-                  : close                           ? kBlockClose
-                  : adopted < 0                     ? kNoThetaE
-                  : !newer                          ? (!by_inverse ? kInverseStage : kPlain)
-                  : ctrl.adoptedSelection() != adopted ? kAdoption
-                  : selected_before                 ? kFactorFirst
-                                                    : kFactorStage);
-    selected_before = mem.selectionVersion() != version;
+    const bool adopting = ctrl.adoptedSelection() != adopted;
+    const auto classify = [&]() {
+      if (selected) return kSelection;
+      if (check && close) return kCheckClose;
+      if (check) return evaluating ? kCheckLater : mem.evaluating() ? kCheckFirst : kCheckAtOnce;
+      if (close) return kBlockClose;
+      if (adopted < 0) return kNoThetaE;
+      if (adopting) return kAdoption;
+      if (adopted < version) return selected_before ? kFactorFirst : kFactorStage;  // a newer Θ_e being factored
+      return by_inverse ? kPlain : kInverseStage;
+    };
+    cls.push_back(classify());
+    selected_before = selected;
   }
   std::vector<double> all = t;
   std::sort(all.begin(), all.end());
