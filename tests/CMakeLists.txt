@@ -45,6 +45,8 @@ set_tests_properties(reproduce_payload PROPERTIES TIMEOUT 600)
 
 # `rclrc sweep` on a tiny grid: job list, table schema and values, a failing run as a row, grid errors, figure.
 add_test(NAME sweep_tiny COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/sweep_test.py $<TARGET_FILE:rclrc_cli>)
+add_test(NAME estimate_bias COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/estimate_bias_test.py
+  $<TARGET_FILE:rclrc_cli> ${PROJECT_SOURCE_DIR}/scripts)
 set_tests_properties(sweep_tiny PROPERTIES TIMEOUT 300)
 
 if(RCLRC_BUILD_PYTHON)  # both also check through the Python module

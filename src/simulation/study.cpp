@@ -205,7 +205,10 @@ void runOne(const Model& plant, const Model& plant_after, const Model& ctrl_mode
     ctrl.memory().leastSquaresEstimate(ls, 1e-12);
     const VectorX& W = *Wp;
     res.ls_link_error_rel = (ls.head(m) - W.head(m)).norm() / W.head(m).norm();
+    res.W_e = ls;
   }
+  res.W = *Wp;
+  res.W_hat = ctrl.estimate();
   std::vector<float>& sorted = step_us;
   std::sort(sorted.begin(), sorted.end());
   if (!sorted.empty()) {
@@ -223,6 +226,19 @@ std::string num(double x, bool fixed3 = false) {
   if (fixed3) std::snprintf(buf, sizeof buf, "%.3f", x);
   else std::snprintf(buf, sizeof buf, "%.6g", x);
   return buf;
+}
+
+/// A JSON array of 17-significant-digit numbers (round-trips a double), null entries where not finite.
+std::string numArray(const VectorX& v) {
+  std::string out = "[";
+  char buf[32];
+  for (Eigen::Index i = 0; i < v.size(); ++i) {
+    if (std::isfinite(v[i])) std::snprintf(buf, sizeof buf, "%.17g", v[i]);
+    else std::snprintf(buf, sizeof buf, "null");
+    if (i) out += ", ";
+    out += buf;
+  }
+  return out + "]";
 }
 
 void writeSummary(const StudyResult& r, const std::string& path) {
@@ -259,6 +275,9 @@ void writeSummary(const StudyResult& r, const std::string& path) {
                    num(c.payload_link_error_rel[0]).c_str(), num(c.payload_link_error_rel[1]).c_str(),
                    num(c.payload_link_error_rel[2]).c_str());
     }
+    std::fprintf(f, ",\n   \"parameters\": {\"W\": %s,\n    \"W_hat\": %s,\n    \"W_e\": %s}",
+                 numArray(c.W).c_str(), numArray(c.W_hat).c_str(),
+                 c.W_e.size() ? numArray(c.W_e).c_str() : "null");
     if (c.expiry_on)  // only with expiry_rate or restart_threshold set: the default schema is unchanged
       std::fprintf(f, ",\n   \"expiry\": {\"restarts\": %ld, \"residual_statistic_max\": %s}", c.restarts,
                    num(c.residual_statistic_max).c_str());

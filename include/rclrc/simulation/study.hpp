@@ -54,6 +54,10 @@ struct ControllerResult {
   double identity_residual_max = 0;  ///< max_t ‖Φ_f W − τ_f‖∞ with the plant's W
   double sigma_e = 0;
   double ls_link_error_rel = NAN;    ///< ‖P(Θ_e⁻¹N_e) − W‖/‖W‖, link part (the data floor, NOTES §10)
+  /// At the run's end (docs/notation.md): the plant's W (after a payload change, the new one), the estimate Ŵ,
+  /// and the stored data's fit W_e = Θ_e⁻¹N_e (empty before the first selection); N entries each, so that the
+  /// error's direction, not only its norm, can be averaged over runs (scripts/estimate_bias.py).
+  VectorX W, W_hat, W_e;
   double step_us_median = NAN, step_us_p99 = NAN;
   double wall_s = 0;
   long saturated_steps = 0;          ///< control steps in which the command was clamped to ±tau_max
