@@ -88,12 +88,14 @@ def test_safeguards(robot):
     assert off.projection_radius == 0.0
     rclrc.Controller(robot, qd_bound=3.0)
     rclrc.Controller(robot, qd_noise=[0.01] * robot.dof)  # the q-dot noise compensation (README Robustness)
+    rclrc.Controller(robot, tracking_qd_noise=0.0)  # off; this Panda's exact-sign Coulomb term refuses > 0
     w = rclrc.Controller(robot, reversal_weight_speed=0.03, reversal_weight_power=2.0, tau_d=2.0)  # row weights
     assert np.all(np.isfinite(run(w, robot, 300)))
     for kwargs in ({"projection_scale": -1.0}, {"qd_bound": -1.0}, {"Lambda": 1e9}, {"kappa": 1e300},
                    {"Gamma": 1e300}, {"qd_noise": -0.01}, {"qd_noise": [0.01, 0.01]},
                    {"reversal_weight_speed": -0.1}, {"reversal_weight_power": 0.0},
-                   {"reversal_weight_speed": 0.03, "qd_noise": 0.01}):
+                   {"reversal_weight_speed": 0.03, "qd_noise": 0.01}, {"tracking_qd_noise": -0.01},
+                   {"tracking_qd_noise": [0.01, 0.01]}, {"tracking_qd_noise": 0.003}):
         with pytest.raises(ValueError):
             rclrc.Controller(robot, **kwargs)
 

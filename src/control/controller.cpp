@@ -140,6 +140,11 @@ AdaptiveController::AdaptiveController(const Model& model, const ControllerConfi
                                                                        : NoiseFilterKind::AccelerationFree,
                                      cfg_.filter_order, cfg_.alpha, cfg_.lambda_d, cfg_.dt);
   noise_in_filter_ = filt_->setNoiseCompensation(noise_.get());
+  for (Eigen::Index j = 0; j < cfg_.tracking_qd_noise.size(); ++j)
+    if (cfg_.tracking_qd_noise[j] > 0.0 && !(model_.friction.smoothing[j] > 0.0))
+      throw std::invalid_argument("tracking_qd_noise[" + std::to_string(j) + "]: joint " + std::to_string(j + 1) +
+                                  " has an exact-sign Coulomb term, whose noise mean has no bounded correction; "
+                                  "give the model a coulomb_smoothing > 0 or set this entry to 0");
   if (usesMemory() && cfg_.reversal_weight_speed > 0.0) {
     rev_ = std::make_unique<ReversalWeights>(cfg_.alpha, cfg_.dt, cfg_.filter_order, cfg_.reversal_weight_speed,
                                              cfg_.reversal_weight_power, n_);
@@ -262,6 +267,8 @@ Status AdaptiveController::step(const Measurement& meas, const Reference& ref, C
   else
     controlProducts(model_, rd_, bp_, meas.q, meas.qd, qr_d_, qr_dd_, W_, es_next_, tau_, tmpN_);
   if (xs) std::copy(rd_.X_up.begin(), rd_.X_up.end(), xs->begin());  // n transforms, no allocation
+  if (cfg_.tracking_qd_noise.size())  // the noise mean of Yᵀe_s (all-zero σ adds exact zeros)
+    addTrackingNoiseMean(model_, cfg_.tracking_qd_noise, m_, meas.qd, tmpN_);
   // Learns from the torque applied over the last period (the limited command); nothing is committed unless
   // the torque and everything adapt() computes are finite.
   if (!finite(tau_) || !finite(tmpN_) || !adapt(meas, tau_prev_, mom != nullptr || xs != nullptr)) {

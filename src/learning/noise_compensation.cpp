@@ -58,13 +58,24 @@ NoiseChannelGains noiseChannelGains(NoiseFilterKind kind, int order, double alph
   return out;
 }
 
-void checkQdNoise(const VectorX& sigma, int n) {
+void checkQdNoise(const VectorX& sigma, int n, const char* name) {
   if (n >= 0 && sigma.size() != n)
-    throw std::invalid_argument("qd_noise: expected " + std::to_string(n) + " entries, got " +
+    throw std::invalid_argument(std::string(name) + ": expected " + std::to_string(n) + " entries, got " +
                                 std::to_string(sigma.size()));
   for (Eigen::Index j = 0; j < sigma.size(); ++j)
     if (!std::isfinite(sigma[j]) || sigma[j] < 0.0 || sigma[j] > 1e3)
-      throw std::invalid_argument("qd_noise[" + std::to_string(j) + "]: must be a finite number in [0, 1e3]");
+      throw std::invalid_argument(std::string(name) + "[" + std::to_string(j) +
+                                  "]: must be a finite number in [0, 1e3]");
+}
+
+void addTrackingNoiseMean(const Model& model, const VectorX& sigma, int m, const Eigen::Ref<const VectorX>& qd,
+                          VectorX& tracking) noexcept {
+  const int n = model.dof();
+  for (int j = 0; j < n; ++j) {
+    const double s2 = sigma[j] * sigma[j];
+    tracking[m + j] += s2;                                      // viscous column q̇_j
+    tracking[m + n + j] += s2 * model.coulombSlope(j, qd[j]);   // Coulomb column s(q̇_j), Stein
+  }
 }
 
 std::unique_ptr<QdNoiseCompensation> makeQdNoiseCompensation(const Model& model, const BaseParameters& bp,

@@ -70,6 +70,13 @@ struct ControllerConfig {
   /// only a certified positive-definite Θ_e enters the law). Estimate σ at rest or from the second difference of
   /// q̇ (README).
   VectorX qd_noise;
+  /// q̇ measurement noise σ_j [rad/s or m/s] (n) that the law's tracking term Yᵀe_s is corrected for
+  /// (addTrackingNoiseMean; README Robustness, "The law's bias"): Y and e_s share the measured q̇, so Yᵀe_s has
+  /// a noise mean that drifts Ŵ; its friction entries are added back each step. Empty or all zero: off (the
+  /// default). Needs a smooth Coulomb shape (coulomb_smoothing > 0) on every joint with σ_j > 0. Every adaptive
+  /// controller; combines with qd_noise and reversal_weight_speed. The correction is a bounded term in Ŵ̇, so
+  /// the law's errors stay uniformly ultimately bounded (docs/safeguards.md).
+  VectorX tracking_qd_noise;
   /// Row weights near velocity reversals (ReversalWeights; README Robustness): the memory takes row j of
   /// (Φ_f, τ_f) with weight (1 − z_j)^p, z_j = L^r[exp(−(q̇_j/v_0)²)] the filtered share of samples near a reversal
   /// of joint j, so that Θ = Σ T Φ_fᵀ D Φ_f (weighted least squares; the identity, hence the law's stability

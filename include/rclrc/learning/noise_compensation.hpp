@@ -85,8 +85,19 @@ class QdNoiseCompensation {
 };
 
 /// Checks q̇-noise standard deviations: n entries (n ≥ 0; n < 0 skips the count), each finite in [0, 1e3] rad/s
-/// (beyond, the noise is not a measurement of q̇). Throws std::invalid_argument "qd_noise...: reason".
-void checkQdNoise(const VectorX& sigma, int n = -1);
+/// (beyond, the noise is not a measurement of q̇). Throws std::invalid_argument "NAME...: reason".
+void checkQdNoise(const VectorX& sigma, int n = -1, const char* name = "qd_noise");
+
+/// The noise mean of the law's tracking term, removed. The control regressor Y = [Φ(q, q̇, q̇_r, q̈_r) P_m,
+/// Φ_fric(q̇)] and e_s = (q̇_d − q̇) + Λe both take the measured q̇ = q̇° + ν, so with white ν of variance σ_j²
+/// E[Yᵀe_s] = Y°ᵀe_s° − Σ_j σ_j² E[∂Y_j/∂q̇_j]ᵀ: a drift of Ŵ by Γ times it, which the data term can only
+/// balance at an offset of order σ²/(κλ(Θ_e)) (README Robustness, "The law's bias"). Its friction entries,
+/// σ_j² for f_v,j (the column q̇_j) and σ_j² E[s'(q̇_j)] for f_c,j (Stein's lemma, E[s(q̇°+ν)ν] = σ² E[s'(q̇°+ν)],
+/// exact for Gaussian ν, so s'(q̇) of the measurement is an unbiased estimate), are added to tracking (N): sigma
+/// = σ per joint (n), m the link parameters' count. The link entries (Coriolis and Λ q̈_r terms) are not
+/// corrected: measured negligible. O(n), noexcept, no allocation.
+void addTrackingNoiseMean(const Model& model, const VectorX& sigma, int m, const Eigen::Ref<const VectorX>& qd,
+                          VectorX& tracking) noexcept;
 
 /// The compensation for a filter (kind, order, α, λ_d, T), or nullptr when sigma is empty or all zero (off).
 /// Checks sigma (checkQdNoise with the model's joint count).

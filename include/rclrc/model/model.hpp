@@ -89,6 +89,13 @@ class Model {
     const double eps = friction.smoothing[j];
     return eps > 0.0 ? std::tanh(qd / eps) : (qd > 0.0 ? 1.0 : (qd < 0.0 ? -1.0 : 0.0));
   }
+  /// ds/dq̇ of joint j: sech²(q̇/eps)/eps for tanh; 0 for sign (its derivative is a Dirac delta at 0).
+  double coulombSlope(int j, double qd) const {
+    const double eps = friction.smoothing[j];
+    if (!(eps > 0.0)) return 0.0;
+    const double t = std::tanh(qd / eps);
+    return (1.0 - t * t) / eps;
+  }
   /// Friction torque of joint j: f_v q̇ + (f_c [+ Δ_s e^{−(q̇/v_s)²}]) s(q̇) + f_o.
   double jointFriction(int j, double qd) const { return jointFriction(j, qd, coulombShape(j, qd)); }
   /// The same with the Coulomb shape s(q̇) given (the AVX2 plant computes the tanh four joints at a time).
