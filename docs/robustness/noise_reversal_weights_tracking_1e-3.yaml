@@ -1,0 +1,5 @@
+# Row weights near reversals + the tracking term's q-dot noise correction at the noise it is configured for,
+# five seeds (README Robustness, "The law's bias"). rclrc sweep docs/robustness/noise_reversal_weights_tracking_1e-3.yaml
+# --out OUT (run from the repository root).
+args: ["--duration", "150", "--controllers", "rclrc,clrc", "--noise-qd", "0.001", "--config", "docs/robustness/reversal_weights_tracking_1e-3.yaml"]
+vary: {"--seed": [1, 2, 3, 4, 5]}
