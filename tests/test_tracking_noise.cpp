@@ -164,3 +164,93 @@ TEST(TrackingNoise, ConfigErrorsNameTheField) {
 
 }  // namespace
 }  // namespace rclrc
+
+namespace rclrc {
+namespace {
+
+// White noise of a different σ per joint on a smooth multi-sine q̇ at 1 kHz: σ̂ within 3 % after 60 s, and the
+// smooth q̇ alone gives σ̂ below 1e-5 (its second difference is T² q⃛).
+TEST(QdNoiseEstimator, RecoversWhiteNoiseAndIgnoresASmoothSignal) {
+  const Model model = smoothPanda();
+  const int n = model.dof();
+  const VectorX sigma = VectorX::LinSpaced(n, 0.001, 0.02);
+  QdNoiseEstimator noisy(n, 1e-3), clean(n, 1e-3);
+  std::mt19937 rng(5);
+  std::normal_distribution<double> gauss(0.0, 1.0);
+  VectorX q(n), qd(n), qdd(n), qdm(n);
+  EXPECT_EQ(noisy.sigma().cwiseAbs().maxCoeff(), 0.0);
+  for (int k = 0; k < 60000; ++k) {
+    test::reference(model, 1e-3 * k, q, qd, qdd);
+    for (int j = 0; j < n; ++j) qdm[j] = qd[j] + sigma[j] * gauss(rng);
+    noisy.prepare(qdm);
+    noisy.commit();
+    clean.prepare(qd);
+    clean.commit();
+    if (k < 2) EXPECT_EQ(noisy.sigma().cwiseAbs().maxCoeff(), 0.0) << "no second difference yet";
+  }
+  for (int j = 0; j < n; ++j) EXPECT_NEAR(noisy.sigma()[j], sigma[j], 0.03 * sigma[j]) << j;
+  EXPECT_LT(clean.sigma().maxCoeff(), 1e-5);
+  EXPECT_GT(clean.sigma().minCoeff(), 0.0);
+  // prepare alone changes nothing; reset forgets.
+  const VectorX before = noisy.sigma();
+  qdm.setConstant(100.0);
+  noisy.prepare(qdm);
+  EXPECT_EQ(noisy.sigma(), before);
+  EXPECT_GT(noisy.candidateSigma().maxCoeff(), before.maxCoeff());
+  noisy.reset();
+  EXPECT_EQ(noisy.sigma().cwiseAbs().maxCoeff(), 0.0);
+  EXPECT_THROW(QdNoiseEstimator(0, 1e-3), std::invalid_argument);
+  EXPECT_THROW(QdNoiseEstimator(n, 0.0), std::invalid_argument);
+  EXPECT_THROW(QdNoiseEstimator(n, 1e-3, 1e-4), std::invalid_argument);
+}
+
+// `tracking_qd_noise: auto` in the controller: its σ̂ follows the measured noise, the step stays allocation-free,
+// and a rejected input leaves σ̂ (and the estimate) unchanged; the config's rules.
+TEST(QdNoiseEstimator, AutoInTheController) {
+  const Model model = smoothPanda();
+  const int n = model.dof(), N = computeBaseParameters(model).m + 3 * n;
+  ControllerConfig c = parseControllerConfig("tracking_qd_noise: auto\ntau_d: 2", model, N, "c.yaml");
+  EXPECT_TRUE(c.tracking_qd_noise_auto);
+  EXPECT_EQ(c.tracking_qd_noise.size(), 0);
+  AdaptiveController ctrl(model, c);
+  ASSERT_NE(ctrl.qdNoiseEstimator(), nullptr);
+  EXPECT_EQ(AdaptiveController(model, ControllerConfig::paperDefaults(model, N)).qdNoiseEstimator(), nullptr);
+  test::Replay in(model);
+  std::mt19937 rng(3);
+  std::normal_distribution<double> gauss(0.0, 0.004);
+  Command cmd(n);
+  auto step = [&](int k) {
+    in.at(k);
+    for (int j = 0; j < n; ++j) in.qd[j] += gauss(rng);
+    return ctrl.step(Measurement{in.q, in.qd}, Reference{in.q_d, in.qd_d, in.qdd_d}, cmd);
+  };
+  ASSERT_EQ(step(0), Status::Ok);
+  bool ok = true;
+  long allocations = 0;
+  {
+    test::AllocGuard guard;
+    for (int k = 1; k < 20000; ++k) ok = ok && step(k) == Status::Ok;
+    allocations = guard.count();
+  }
+  EXPECT_TRUE(ok);
+  EXPECT_EQ(allocations, 0);
+  for (int j = 0; j < n; ++j) EXPECT_NEAR(ctrl.qdNoiseEstimator()->sigma()[j], 0.004, 0.1 * 0.004) << j;
+  const VectorX s = ctrl.qdNoiseEstimator()->sigma(), W = ctrl.estimate();
+  in.at(20000);
+  in.qd[1] = std::nan("");
+  EXPECT_EQ(ctrl.step(Measurement{in.q, in.qd}, Reference{in.q_d, in.qd_d, in.qdd_d}, cmd), Status::NonFinite);
+  EXPECT_EQ(ctrl.qdNoiseEstimator()->sigma(), s);
+  EXPECT_EQ(ctrl.estimate(), W);
+  ctrl.reset();
+  EXPECT_EQ(ctrl.qdNoiseEstimator()->sigma().cwiseAbs().maxCoeff(), 0.0);
+  // auto needs a smooth Coulomb shape on every joint, and excludes given deviations.
+  EXPECT_THROW(AdaptiveController(Model::panda(), parseControllerConfig("tracking_qd_noise: auto", Model::panda(), N,
+                                                                        "c.yaml")),
+               std::invalid_argument);
+  ControllerConfig both = c;
+  both.tracking_qd_noise = VectorX::Constant(n, 0.001);
+  EXPECT_THROW(both.validate(n, N), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace rclrc

@@ -89,6 +89,8 @@ def test_safeguards(robot):
     rclrc.Controller(robot, qd_bound=3.0)
     rclrc.Controller(robot, qd_noise=[0.01] * robot.dof)  # the q-dot noise compensation (README Robustness)
     rclrc.Controller(robot, tracking_qd_noise=0.0)  # off; this Panda's exact-sign Coulomb term refuses > 0
+    with pytest.raises(ValueError, match="exact-sign"):  # 'auto' is parsed, then refused for the same reason
+        rclrc.Controller(robot, tracking_qd_noise="auto")
     w = rclrc.Controller(robot, reversal_weight_speed=0.03, reversal_weight_power=2.0, tau_d=2.0)  # row weights
     assert np.all(np.isfinite(run(w, robot, 300)))
     for kwargs in ({"projection_scale": -1.0}, {"qd_bound": -1.0}, {"Lambda": 1e9}, {"kappa": 1e300},

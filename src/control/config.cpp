@@ -123,6 +123,8 @@ void ControllerConfig::validate(int n, int N) const {
   if (qd_bound.size() != 0) vec(qd_bound, "qd_bound", n);
   if (qd_noise.size() != 0) checkQdNoise(qd_noise, n);
   if (tracking_qd_noise.size() != 0) checkQdNoise(tracking_qd_noise, n, "tracking_qd_noise");
+  if (tracking_qd_noise_auto && tracking_qd_noise.size() != 0)
+    bad("tracking_qd_noise", "auto and given deviations exclude each other");
   if (!std::isfinite(reversal_weight_speed) || reversal_weight_speed < 0.0)
     bad("reversal_weight_speed", "must be a finite number >= 0 [rad/s] (0: off)");
   if (!std::isfinite(reversal_weight_power) || !(reversal_weight_power > 0.0) || reversal_weight_power > 16.0)
@@ -268,8 +270,10 @@ ControllerConfig parseImpl(const std::string& text, const Model& model, int N, c
   if (root["torque_rate_limit"]) c.torque_rate_limit = perJoint(root["torque_rate_limit"], n, src, "torque_rate_limit");
   if (root["qd_bound"]) c.qd_bound = perJoint(root["qd_bound"], n, src, "qd_bound");
   if (root["qd_noise"]) c.qd_noise = perJoint(root["qd_noise"], n, src, "qd_noise");
-  if (root["tracking_qd_noise"])
-    c.tracking_qd_noise = perJoint(root["tracking_qd_noise"], n, src, "tracking_qd_noise");
+  if (const YAML::Node tn = root["tracking_qd_noise"]) {
+    if (tn.IsScalar() && tn.Scalar() == "auto") c.tracking_qd_noise_auto = true;
+    else c.tracking_qd_noise = perJoint(tn, n, src, "tracking_qd_noise");
+  }
   if (const YAML::Node sat = root["saturate"]) {
     if (!sat.IsScalar() || (sat.Scalar() != "true" && sat.Scalar() != "false"))
       throw LoadError(src + ": saturate: expected true or false");

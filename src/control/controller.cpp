@@ -140,8 +140,10 @@ AdaptiveController::AdaptiveController(const Model& model, const ControllerConfi
                                                                        : NoiseFilterKind::AccelerationFree,
                                      cfg_.filter_order, cfg_.alpha, cfg_.lambda_d, cfg_.dt);
   noise_in_filter_ = filt_->setNoiseCompensation(noise_.get());
-  for (Eigen::Index j = 0; j < cfg_.tracking_qd_noise.size(); ++j)
-    if (cfg_.tracking_qd_noise[j] > 0.0 && !(model_.friction.smoothing[j] > 0.0))
+  if (cfg_.tracking_qd_noise_auto) qd_est_ = std::make_unique<QdNoiseEstimator>(n_, cfg_.dt);
+  for (int j = 0; j < n_; ++j)
+    if ((qd_est_ || (j < cfg_.tracking_qd_noise.size() && cfg_.tracking_qd_noise[j] > 0.0)) &&
+        !(model_.friction.smoothing[j] > 0.0))
       throw std::invalid_argument("tracking_qd_noise[" + std::to_string(j) + "]: joint " + std::to_string(j + 1) +
                                   " has an exact-sign Coulomb term, whose noise mean has no bounded correction; "
                                   "give the model a coulomb_smoothing > 0 or set this entry to 0");
@@ -201,6 +203,7 @@ void AdaptiveController::project(VectorX& W, VectorX& gW) noexcept {
 void AdaptiveController::reset() noexcept {
   filt_->reset();
   if (rev_) rev_->reset();
+  if (qd_est_) qd_est_->reset();
   memory_.reset();
   W_ = cfg_.W0;
   applyGinv(W_, gW_);
@@ -267,14 +270,19 @@ Status AdaptiveController::step(const Measurement& meas, const Reference& ref, C
   else
     controlProducts(model_, rd_, bp_, meas.q, meas.qd, qr_d_, qr_dd_, W_, es_next_, tau_, tmpN_);
   if (xs) std::copy(rd_.X_up.begin(), rd_.X_up.end(), xs->begin());  // n transforms, no allocation
-  if (cfg_.tracking_qd_noise.size())  // the noise mean of Yᵀe_s (all-zero σ adds exact zeros)
+  if (qd_est_) {  // the noise mean of Yᵀe_s, with σ estimated from this and the last two q̇
+    qd_est_->prepare(meas.qd);
+    addTrackingNoiseMean(model_, qd_est_->candidateSigma(), m_, meas.qd, tmpN_);
+  } else if (cfg_.tracking_qd_noise.size()) {  // the same with σ given (all-zero σ adds exact zeros)
     addTrackingNoiseMean(model_, cfg_.tracking_qd_noise, m_, meas.qd, tmpN_);
+  }
   // Learns from the torque applied over the last period (the limited command); nothing is committed unless
   // the torque and everything adapt() computes are finite.
   if (!finite(tau_) || !finite(tmpN_) || !adapt(meas, tau_prev_, mom != nullptr || xs != nullptr)) {
     cmd.tau = tau_prev_;
     return Status::NonFiniteResult;
   }
+  if (qd_est_) qd_est_->commit();
   es_.swap(es_next_);
   last_q_ = meas.q;
   last_qd_ = meas.qd;

@@ -209,6 +209,7 @@ void runOne(const Model& plant, const Model& plant_after, const Model& ctrl_mode
   }
   res.W = *Wp;
   res.W_hat = ctrl.estimate();
+  if (const QdNoiseEstimator* est = ctrl.qdNoiseEstimator()) res.qd_noise_estimate = est->sigma();
   std::vector<float>& sorted = step_us;
   std::sort(sorted.begin(), sorted.end());
   if (!sorted.empty()) {
@@ -278,6 +279,8 @@ void writeSummary(const StudyResult& r, const std::string& path) {
     std::fprintf(f, ",\n   \"parameters\": {\"W\": %s,\n    \"W_hat\": %s,\n    \"W_e\": %s}",
                  numArray(c.W).c_str(), numArray(c.W_hat).c_str(),
                  c.W_e.size() ? numArray(c.W_e).c_str() : "null");
+    if (c.qd_noise_estimate.size())  // only with tracking_qd_noise: auto
+      std::fprintf(f, ",\n   \"qd_noise_estimate\": %s", numArray(c.qd_noise_estimate).c_str());
     if (c.expiry_on)  // only with expiry_rate or restart_threshold set: the default schema is unchanged
       std::fprintf(f, ",\n   \"expiry\": {\"restarts\": %ld, \"residual_statistic_max\": %s}", c.restarts,
                    num(c.residual_statistic_max).c_str());

@@ -77,6 +77,10 @@ struct ControllerConfig {
   /// controller; combines with qd_noise and reversal_weight_speed. The correction is a bounded term in Ŵ̇, so
   /// the law's errors stay uniformly ultimately bounded (docs/safeguards.md).
   VectorX tracking_qd_noise;
+  /// `tracking_qd_noise: auto`: σ estimated online from the measured q̇ (QdNoiseEstimator, the second
+  /// difference of q̇) instead of given; tracking_qd_noise must then be empty. Needs a smooth Coulomb shape on
+  /// every joint.
+  bool tracking_qd_noise_auto = false;
   /// Row weights near velocity reversals (ReversalWeights; README Robustness): the memory takes row j of
   /// (Φ_f, τ_f) with weight (1 − z_j)^p, z_j = L^r[exp(−(q̇_j/v_0)²)] the filtered share of samples near a reversal
   /// of joint j, so that Θ = Σ T Φ_fᵀ D Φ_f (weighted least squares; the identity, hence the law's stability

@@ -37,6 +37,7 @@
 #include "rclrc/learning/excitation_memory.hpp"
 #include "rclrc/learning/filtered_regressor.hpp"
 #include "rclrc/learning/noise_compensation.hpp"
+#include "rclrc/learning/qd_noise_estimator.hpp"
 #include "rclrc/learning/reversal_weights.hpp"
 
 namespace rclrc {
@@ -135,6 +136,8 @@ class AdaptiveController final : public Controller {
   const QdNoiseCompensation* noiseCompensation() const noexcept { return noise_.get(); }
   /// The row weights near reversals in use (ControllerConfig::reversal_weight_speed), nullptr when off.
   const ReversalWeights* reversalWeights() const noexcept { return rev_.get(); }
+  /// The online q̇-noise estimate of `tracking_qd_noise: auto`, nullptr otherwise.
+  const QdNoiseEstimator* qdNoiseEstimator() const noexcept { return qd_est_.get(); }
 
  private:
   bool usesMemory() const noexcept {
@@ -150,6 +153,7 @@ class AdaptiveController final : public Controller {
   std::unique_ptr<QdNoiseCompensation> noise_;  // ControllerConfig::qd_noise (nullptr: off)
   bool plain_factored_ = false;                 // active_ holds the factor of Γ⁻¹ alone (the PD guard)
   bool noise_in_filter_ = false;                // the filter evaluates noise_ (and corrects Φ2's mean)
+  std::unique_ptr<QdNoiseEstimator> qd_est_;    // tracking_qd_noise: auto (nullptr: off or σ given)
   std::unique_ptr<ReversalWeights> rev_;        // ControllerConfig::reversal_weight_speed (nullptr: off)
   MatrixX phi_w_;                               // D^½ Φ_f, D^½ τ_f: the weighted sample the memory takes
   VectorX tau_w_;
