@@ -1,6 +1,7 @@
 #include "control_record.hpp"
 
 #include <cmath>
+#include <cstdlib>
 #include <map>
 #include <utility>
 
@@ -33,7 +34,12 @@ void reference(const Model& model, double t, VectorX& q, VectorX& qd, VectorX& q
 ControllerConfig benchConfig(ControllerKind kind) {
   const Model& m = smoothPanda();
   const int N = computeBaseParameters(m).m + 3 * m.dof();
-  return ControllerConfig::paperDefaults(m, N, kind);
+  const ControllerConfig base = ControllerConfig::paperDefaults(m, N, kind);
+  const char* path = std::getenv("RCLRC_BENCH_CONFIG");  // a controller YAML over the defaults: its step's cost
+  if (!path || !*path) return base;
+  ControllerConfig c = loadControllerConfig(path, m, N, &base);
+  c.kind = kind;  // the benchmark's kind, whatever the file says
+  return c;
 }
 
 const Record& record(ControllerKind kind, int steps) {
