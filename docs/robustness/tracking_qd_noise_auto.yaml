@@ -1,0 +1,3 @@
+# The law's tracking term corrected for q-dot noise estimated online (README Robustness, "The law's bias");
+# everything else the default. rclrc reproduce [--noise-qd S] --config docs/robustness/tracking_qd_noise_auto.yaml
+tracking_qd_noise: auto
