@@ -35,7 +35,8 @@ ControllerConfig benchConfig(ControllerKind kind) {
   const Model& m = smoothPanda();
   const int N = computeBaseParameters(m).m + 3 * m.dof();
   const ControllerConfig base = ControllerConfig::paperDefaults(m, N, kind);
-  const char* path = std::getenv("RCLRC_BENCH_CONFIG");  // a controller YAML over the defaults: its step's cost
+  // RCLRC_BENCH_CONFIG: a controller YAML over the defaults, for its step's cost.
+  const char* path = std::getenv("RCLRC_BENCH_CONFIG");
   if (!path || !*path) return base;
   ControllerConfig c = loadControllerConfig(path, m, N, &base);
   c.kind = kind;  // the benchmark's kind, whatever the file says

@@ -149,8 +149,10 @@ class PyController {
       else if (key == "qd_noise")  // q̇-noise compensation of Θ (README Robustness)
         c.qd_noise = scalarOrVector(value, key, n);
       else if (key == "tracking_qd_noise") {  // q̇-noise mean of the tracking term (README Robustness)
-        if (py::isinstance<py::str>(value) && value.cast<std::string>() == "auto") c.tracking_qd_noise_auto = true;
-        else c.tracking_qd_noise = scalarOrVector(value, key, n);
+        if (py::isinstance<py::str>(value) && value.cast<std::string>() == "auto")
+          c.tracking_qd_noise_auto = true;
+        else
+          c.tracking_qd_noise = scalarOrVector(value, key, n);
       }
       else if (key == "reversal_weight_speed")  // row weights near reversals (README Robustness)
         c.reversal_weight_speed = toDouble(value, key);
@@ -238,8 +240,9 @@ void bindController(py::module_& m, ModelGetter model_of) {
       "Gains: alpha, tau_d, kappa, lambda_d, sigma, accept_min_speed, selection_margin (numbers);\n"
       "Lambda, K_c (number or n); Gamma (number, N or N x N); W0 (N); check_every, block_steps,\n"
       "spread_steps, iterations_per_step, max_iterations, filter_order (int); explicit_update, saturate (bool);\n"
-      "torque_rate_limit, qd_bound, qd_noise (number or n), tracking_qd_noise (number, n or 'auto'); projection_scale, expiry_rate,\n"
-      "restart_threshold, reversal_weight_speed (numbers, 0: off), reversal_weight_power;\n"
+      "torque_rate_limit, qd_bound, qd_noise (number or n), tracking_qd_noise (number, n or 'auto');\n"
+      "projection_scale, expiry_rate, restart_threshold, reversal_weight_speed (numbers, 0: off),\n"
+      "reversal_weight_power;\n"
       "base_parameters ('rpna' or 'qr'). Bad gains raise ValueError naming the field.")
       .def(py::init(&PyController::make), py::arg("robot"), py::arg("kind") = "rclrc", py::arg("dt") = 1e-3)
       .def_static(

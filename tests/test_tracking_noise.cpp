@@ -244,8 +244,8 @@ TEST(QdNoiseEstimator, AutoInTheController) {
   ctrl.reset();
   EXPECT_EQ(ctrl.qdNoiseEstimator()->sigma().cwiseAbs().maxCoeff(), 0.0);
   // auto needs a smooth Coulomb shape on every joint, and excludes given deviations.
-  EXPECT_THROW(AdaptiveController(Model::panda(), parseControllerConfig("tracking_qd_noise: auto", Model::panda(), N,
-                                                                        "c.yaml")),
+  const Model sign = Model::panda();
+  EXPECT_THROW(AdaptiveController(sign, parseControllerConfig("tracking_qd_noise: auto", sign, N, "c.yaml")),
                std::invalid_argument);
   ControllerConfig both = c;
   both.tracking_qd_noise = VectorX::Constant(n, 0.001);

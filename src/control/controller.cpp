@@ -144,9 +144,10 @@ AdaptiveController::AdaptiveController(const Model& model, const ControllerConfi
   for (int j = 0; j < n_; ++j)
     if ((qd_est_ || (j < cfg_.tracking_qd_noise.size() && cfg_.tracking_qd_noise[j] > 0.0)) &&
         !(model_.friction.smoothing[j] > 0.0))
-      throw std::invalid_argument("tracking_qd_noise[" + std::to_string(j) + "]: joint " + std::to_string(j + 1) +
-                                  " has an exact-sign Coulomb term, whose noise mean has no bounded correction; "
-                                  "give the model a coulomb_smoothing > 0 or set this entry to 0");
+      throw std::invalid_argument("tracking_qd_noise[" + std::to_string(j) + "]: joint " +
+                                  std::to_string(j + 1) +
+                                  " has an exact-sign Coulomb term, whose noise mean has no bounded "
+                                  "correction; give the model a coulomb_smoothing > 0 or set this entry to 0");
   if (usesMemory() && cfg_.reversal_weight_speed > 0.0) {
     rev_ = std::make_unique<ReversalWeights>(cfg_.alpha, cfg_.dt, cfg_.filter_order, cfg_.reversal_weight_speed,
                                              cfg_.reversal_weight_power, n_);

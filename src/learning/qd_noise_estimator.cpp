@@ -1,5 +1,6 @@
 #include "rclrc/learning/qd_noise_estimator.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 #include <string>
