@@ -154,8 +154,14 @@ class PyController {
         else
           c.tracking_qd_noise = scalarOrVector(value, key, n);
       }
-      else if (key == "reversal_weight_speed")  // row weights near reversals (README Robustness)
-        c.reversal_weight_speed = toDouble(value, key);
+      else if (key == "reversal_weight_speed") {  // row weights near reversals (README Robustness)
+        if (py::isinstance<py::str>(value) && value.cast<std::string>() == "auto")
+          c.reversal_weight_speed_auto = true;
+        else
+          c.reversal_weight_speed = toDouble(value, key);
+      }
+      else if (key == "reversal_weight_noise_factor")
+        c.reversal_weight_noise_factor = toDouble(value, key);
       else if (key == "reversal_weight_power")
         c.reversal_weight_power = toDouble(value, key);
       else if (key == "projection_scale")
@@ -241,8 +247,8 @@ void bindController(py::module_& m, ModelGetter model_of) {
       "Lambda, K_c (number or n); Gamma (number, N or N x N); W0 (N); check_every, block_steps,\n"
       "spread_steps, iterations_per_step, max_iterations, filter_order (int); explicit_update, saturate (bool);\n"
       "torque_rate_limit, qd_bound, qd_noise (number or n), tracking_qd_noise (number, n or 'auto');\n"
-      "projection_scale, expiry_rate, restart_threshold, reversal_weight_speed (numbers, 0: off),\n"
-      "reversal_weight_power;\n"
+      "projection_scale, expiry_rate, restart_threshold (numbers, 0: off), reversal_weight_speed (number,\n"
+      "0: off, or 'auto'), reversal_weight_power, reversal_weight_noise_factor (numbers);\n"
       "base_parameters ('rpna' or 'qr'). Bad gains raise ValueError naming the field.")
       .def(py::init(&PyController::make), py::arg("robot"), py::arg("kind") = "rclrc", py::arg("dt") = 1e-3)
       .def_static(

@@ -349,6 +349,50 @@ TEST(ExcitationMemory, KeptRayleighQuotientEqualsDirect) {
   }
 }
 
+// A weighted push (row_scale, the controller's ReversalWeights) is the push of the scaled copy D Φ_f, D τ_f:
+// the same Θ_k and N_k bit for bit after every push, the same selections and (Θ_e, N_e); its kept Rayleigh
+// quotient, (D Φ_f x) formed as D(Φ_f x), within rounding of the direct one. On every SIMD path (the fused
+// rank update weights in its transpose; the others scale a copy inside the memory).
+TEST(ExcitationMemory, RowScaledPushIsTheScaledCopysPush) {
+  for (const int every : {1, 5}) {
+    const int n = 4, N = 16;
+    Opt o;
+    o.dt = 1e-2;
+    o.window = 0.6;
+    o.block_steps = 7;
+    o.check_every = every;
+    ExcitationMemory mem(n, N, o), ref(n, N, o);
+    std::mt19937 rng(77);
+    std::uniform_real_distribution<double> U(0.0, 1.0);
+    const VectorX colscale = VectorX::LinSpaced(N, 0.0, -1.5).array().exp();
+    double worst = 0.0;
+    long compared = 0;
+    for (long k = 1; k <= 3000; ++k) {
+      const MatrixX P = swellingSample(rng, k, 900.0, colscale, n);
+      const VectorX t = VectorX::Random(n);
+      VectorX s(n);
+      for (int r = 0; r < n; ++r) s[r] = (k + r) % 11 == 0 ? 0.0 : U(rng);
+      const bool a = mem.push(P, t, true, nullptr, &s);
+      const bool b = ref.push(MatrixX(s.asDiagonal() * P), VectorX(s.cwiseProduct(t)), true);
+      ASSERT_EQ(a, b) << k;
+      ASSERT_TRUE(mem.theta() == ref.theta()) << k;
+      ASSERT_TRUE(mem.n() == ref.n()) << k;
+      const double kept = mem.keptRayleighQuotient();
+      if (std::isnan(kept)) continue;
+      const VectorX& x = mem.tracker().eigenvector();
+      worst = std::max(worst, std::abs(kept - x.dot(mem.theta() * x)) / mem.theta().diagonal().sum());
+      ++compared;
+    }
+    EXPECT_GT(mem.selectionVersion(), 10) << every;
+    EXPECT_EQ(mem.selectionVersion(), ref.selectionVersion()) << every;
+    EXPECT_TRUE(mem.thetaE() == ref.thetaE()) << every;
+    EXPECT_TRUE(mem.nE() == ref.nE()) << every;
+    EXPECT_EQ(mem.quickRejections(), ref.quickRejections()) << every;
+    EXPECT_GT(compared, 2000) << every;
+    EXPECT_LE(worst, 1e-14) << every;
+  }
+}
+
 // A check spread over pushes (stages, iterations_per_push) selects exactly what the same check does in one
 // push: the same Θ_e, N_e, σ_e bit for bit, in the same order, adopted a few pushes later. With checks due
 // while an evaluation runs, those are skipped and every selection is still exact.

@@ -136,6 +136,35 @@ TEST(Kernels, RankUpdateAndProductEqualsEigenBitForBit) {
   EXPECT_GT(cases, 80);
 }
 
+// The row scale of the fused rank update (the memory's weighted push, ReversalWeights): Φ and τ taken as D Φ,
+// D τ give the bits of passing that scaled copy, C and c, with weights of every size including 0 and 1.
+TEST(Kernels, RowScaledRankUpdateEqualsTheScaledCopy) {
+  std::mt19937 rng(913);
+  std::uniform_real_distribution<double> U(0.0, 1.0);
+  int cases = 0;
+  for (int N : {2, 3, 8, 9, 17, 64, 70})
+    for (int n : {1, 2, 3, 7, 12, 32}) {
+      if (!kernels::rankUpdateAndProductFused(n, N)) continue;  // where the fused kernel applies
+      const MatrixX Pbig = randomMatrix(n + 1, N, rng);
+      const Eigen::Ref<const MatrixX> P = Pbig.topRows(n);
+      VectorX s(n);
+      for (int r = 0; r < n; ++r) s[r] = r % 5 == 3 ? 0.0 : r % 5 == 4 ? 1.0 : U(rng);
+      const VectorX tau = randomMatrix(n, 1, rng), c0 = randomMatrix(N, 1, rng);
+      const MatrixX C0 = randomMatrix(N, N, rng);
+      const MatrixX Ps = s.asDiagonal() * P;
+      const VectorX taus = s.cwiseProduct(tau);
+      MatrixX C = C0, C_ref = C0;
+      VectorX c = c0, c_ref = c0;
+      kernels::rankUpdateLowerAndProduct(C, P, 1e-3, tau, c, s.data());
+      kernels::rankUpdateLowerAndProduct(C_ref, Ps, 1e-3, taus, c_ref);
+      ASSERT_TRUE(C == C_ref) << N << "x" << n;
+      ASSERT_TRUE(c == c_ref) << N << "x" << n;
+      ++cases;
+    }
+  if (cases == 0) GTEST_SKIP() << "the fused rank update does not apply here (" << kernels::variant() << ")";
+  EXPECT_GT(cases, 30);
+}
+
 TEST(Kernels, CholSolveMatchesEigen) {
   if (!kernels::avx2()) GTEST_SKIP() << "no AVX2 variant here (" << kernels::variant() << ")";
   std::mt19937 rng(7);

@@ -12,6 +12,7 @@
 #include "alloc_guard.hpp"
 #include "rclrc/control/config.hpp"
 #include "rclrc/control/controller.hpp"
+#include "rclrc/learning/qd_noise_estimator.hpp"
 #include "rclrc/learning/reversal_weights.hpp"
 #include "rclrc/model/loaders.hpp"
 #include "test_helpers.hpp"
@@ -173,10 +174,8 @@ TEST_P(WeightedKinds, MemoryHoldsTheWeightedSums) {
   EXPECT_TRUE(ctrl.reversalWeights()->rootWeights().isApprox(w.rootWeights(), 0.0));
 }
 
-TEST_P(WeightedKinds, NoAllocRejectedInputAndReset) {
-  const Model m = test::smoothPanda();
+void noAllocRejectedInputAndReset(const Model& m, const ControllerConfig& cfg) {
   const int n = m.dof();
-  const ControllerConfig cfg = weightedConfig(m, GetParam());
   AdaptiveController a(m, cfg), ref(m, cfg);
   Replay r(m);
   Command ca(n), cr(n);
@@ -194,6 +193,7 @@ TEST_P(WeightedKinds, NoAllocRejectedInputAndReset) {
   long allocations = 0;
   bool rejected = true;
   VectorX share = a.reversalWeights()->share(), bad = r.qd;  // sized before the guard
+  VectorX sigma = VectorX::Zero(n);
   MatrixX theta = a.memory().theta();
   {
     test::AllocGuard guard;
@@ -201,12 +201,14 @@ TEST_P(WeightedKinds, NoAllocRejectedInputAndReset) {
       // A q̇ with a NaN, and one beyond qd_bound: refused, and the weights' state is what it was.
       share = a.reversalWeights()->share();
       theta = a.memory().theta();
+      if (a.qdNoiseEstimator()) sigma = a.qdNoiseEstimator()->sigma();
       r.at(k);
       bad = r.qd;
       bad[round % n] = round % 2 ? std::numeric_limits<double>::quiet_NaN() : 1e6;
       const Status st = a.step(Measurement{r.q, bad}, Reference{r.q_d, r.qd_d, r.qdd_d}, ca);
       rejected = rejected && (st == Status::NonFinite || st == Status::OutOfRange) &&
-                 bitEqual(a.reversalWeights()->share(), share) && bitEqual(a.memory().theta(), theta);
+                 bitEqual(a.reversalWeights()->share(), share) && bitEqual(a.memory().theta(), theta) &&
+                 (!a.qdNoiseEstimator() || bitEqual(a.qdNoiseEstimator()->sigma(), sigma));
       valid(400);  // then every output bit for bit that of a controller that never saw it
     }
     allocations = guard.count();
@@ -227,8 +229,120 @@ TEST_P(WeightedKinds, NoAllocRejectedInputAndReset) {
   EXPECT_TRUE(bitEqual(a.estimate(), fresh.estimate()));
 }
 
+TEST_P(WeightedKinds, NoAllocRejectedInputAndReset) {
+  const Model m = test::smoothPanda();
+  noAllocRejectedInputAndReset(m, weightedConfig(m, GetParam()));
+}
+
+TEST_P(WeightedKinds, NoAllocRejectedInputAndResetAutoSpeed) {  // v_0 = k σ̂: the estimator's state too
+  const Model m = test::smoothPanda();
+  ControllerConfig cfg = weightedConfig(m, GetParam());
+  cfg.reversal_weight_speed = 0.0;
+  cfg.reversal_weight_speed_auto = true;
+  ASSERT_NE(AdaptiveController(m, cfg).qdNoiseEstimator(), nullptr);
+  noAllocRejectedInputAndReset(m, cfg);
+}
+
 INSTANTIATE_TEST_SUITE_P(Kinds, WeightedKinds, ::testing::Values(ControllerKind::Rclrc, ControllerKind::Clrc),
                          [](const auto& param_info) { return std::string(toString(param_info.param)); });
+
+// Per-joint speeds: a constant vector gives the scalar speed's bits; a speed of 0 is the limit v_0 → 0 (the
+// indicator 1 at q̇ = 0 exactly, else 0).
+TEST(ReversalWeights, PerJointSpeeds) {
+  const int n = 4;
+  ReversalWeights a(10.0, 1e-3, 2, 0.05, 3.0, n), b(10.0, 1e-3, 2, 1.0, 3.0, n);
+  ReversalWeights c(10.0, 1e-3, 2, 1.0, 3.0, n);
+  VectorX qd(n), v0 = VectorX::Constant(n, 0.05), zero = VectorX::Zero(n);
+  qd << 0.0, 0.02, 0.5, -0.04;
+  for (int k = 0; k < 50; ++k) {
+    qd *= 0.98;
+    a.prepare(qd, 1e-3);
+    b.prepare(qd, 1e-3, v0);
+    c.prepare(qd, 1e-3, zero);
+    ASSERT_TRUE(bitEqual(a.rootWeights(), b.rootWeights())) << k;
+    a.commit();
+    b.commit();
+    c.commit();
+  }
+  EXPECT_TRUE(bitEqual(a.share(), b.share()));
+  EXPECT_EQ(c.share()[0], 1.0);  // at rest throughout
+  for (int j = 1; j < n; ++j) EXPECT_EQ(c.share()[j], 0.0) << j;
+}
+
+// reversal_weight_speed: auto: the memory's Θ and N are the weighted sums with v_0,j = k σ̂_j, σ̂ from an
+// independent QdNoiseEstimator on the same noisy q̇; σ̂ finds the noise, and the weights are not trivial. On
+// noise-free data (σ̂ ≈ 0) every row keeps its full weight.
+TEST(ReversalWeights, AutoSpeedFollowsTheNoiseEstimate) {
+  const Model m = test::smoothPanda();
+  const int n = m.dof();
+  for (const double sigma : {1e-2, 0.0}) {
+    ControllerConfig cfg = weightedConfig(m, ControllerKind::Rclrc);
+    cfg.reversal_weight_speed = 0.0;
+    cfg.reversal_weight_speed_auto = true;
+    cfg.reversal_weight_noise_factor = 2.5;
+    AdaptiveController ctrl(m, cfg);
+    ASSERT_NE(ctrl.reversalWeights(), nullptr);
+    ASSERT_NE(ctrl.qdNoiseEstimator(), nullptr);
+    ReversalWeights w(cfg.alpha, cfg.dt, cfg.filter_order, 1.0, cfg.reversal_weight_power, n);
+    QdNoiseEstimator est(n, cfg.dt);
+    const int N = ctrl.numParameters();
+    MatrixX Th = MatrixX::Zero(N, N);
+    VectorX Nv = VectorX::Zero(N);
+    Replay r(m);
+    Command cmd(n);
+    std::mt19937 rng(5);
+    std::normal_distribution<double> g(0.0, 1.0);
+    double smallest_late = 1.0;
+    for (int k = 0; k < 3000; ++k) {
+      r.at(k);
+      VectorX qd = r.qd;
+      for (int j = 0; j < n; ++j) qd[j] += sigma * g(rng);
+      ASSERT_EQ(ctrl.step(Measurement{r.q, qd}, Reference{r.q_d, r.qd_d, r.qdd_d}, cmd), Status::Ok);
+      est.prepare(qd);
+      est.commit();
+      w.prepare(qd, cfg.dt, cfg.reversal_weight_noise_factor * est.sigma());
+      w.commit();
+      ASSERT_TRUE(bitEqual(ctrl.reversalWeights()->rootWeights(), w.rootWeights())) << k;
+      const VectorX d = w.rootWeights().cwiseAbs2();
+      if (k >= 1000) smallest_late = std::min(smallest_late, d.minCoeff());
+      const MatrixX& P = ctrl.filteredRegressor();
+      Th.noalias() += cfg.dt * P.transpose() * d.asDiagonal() * P;
+      Nv.noalias() += cfg.dt * P.transpose() * d.asDiagonal() * ctrl.filteredTorque();
+    }
+    EXPECT_LE((ctrl.memory().theta() - Th).cwiseAbs().maxCoeff(), 1e-10 * Th.cwiseAbs().maxCoeff()) << sigma;
+    EXPECT_LE((ctrl.memory().n() - Nv).cwiseAbs().maxCoeff(), 1e-10 * Nv.cwiseAbs().maxCoeff()) << sigma;
+    if (sigma > 0.0) {
+      for (int j = 0; j < n; ++j) EXPECT_NEAR(ctrl.qdNoiseEstimator()->sigma()[j], sigma, 0.1 * sigma) << j;
+      EXPECT_LT(smallest_late, 0.5);  // rows near a reversal count less than half
+    } else {
+      EXPECT_LT(ctrl.qdNoiseEstimator()->sigma().maxCoeff(), 1e-5);
+      EXPECT_GT(smallest_late, 0.999);  // noise-free: the weights leave the data as it is
+    }
+  }
+}
+
+// learn() feeds the estimator too (replay of a log with reversal_weight_speed: auto), in both modes.
+TEST(ReversalWeights, LearnFeedsTheNoiseEstimate) {
+  const Model m = test::smoothPanda();
+  const int n = m.dof();
+  ControllerConfig cfg = weightedConfig(m, ControllerKind::Rclrc);
+  cfg.reversal_weight_speed = 0.0;
+  cfg.reversal_weight_speed_auto = true;
+  AdaptiveController ctrl(m, cfg);
+  Replay r(m);
+  std::mt19937 rng(9);
+  std::normal_distribution<double> g(0.0, 3e-3);
+  const VectorX tau = VectorX::Zero(n);
+  for (int k = 0; k < 4000; ++k) {
+    r.at(k);
+    VectorX qd = r.qd;
+    for (int j = 0; j < n; ++j) qd[j] += g(rng);
+    ASSERT_EQ(ctrl.learn(Measurement{r.q, qd}, tau, k < 2000 ? AdaptiveController::LearnMode::FiltersOnly
+                                                   : AdaptiveController::LearnMode::Full),
+              Status::Ok);
+  }
+  for (int j = 0; j < n; ++j) EXPECT_NEAR(ctrl.qdNoiseEstimator()->sigma()[j], 3e-3, 3e-4) << j;
+}
 
 TEST(ReversalWeights, OffByDefaultAndConfigErrorsNameTheField) {
   const Model m = test::smoothPanda();
@@ -258,6 +372,30 @@ TEST(ReversalWeights, OffByDefaultAndConfigErrorsNameTheField) {
   const std::string both = message("reversal_weight_speed: 0.03\nqd_noise: 0.01\n");
   EXPECT_NE(both.find("qd_noise"), std::string::npos) << both;
   EXPECT_NE(both.find("reversal_weight_speed"), std::string::npos) << both;
+  // auto: v_0 = k σ̂
+  const ControllerConfig a =
+      parseControllerConfig("reversal_weight_speed: auto\nreversal_weight_noise_factor: 2\n", m, N);
+  EXPECT_TRUE(a.reversal_weight_speed_auto);
+  EXPECT_EQ(a.reversal_weight_speed, 0.0);
+  EXPECT_EQ(a.reversal_weight_noise_factor, 2.0);
+  EXPECT_EQ(def.reversal_weight_noise_factor, 3.0);
+  EXPECT_FALSE(def.reversal_weight_speed_auto);
+  const AdaptiveController ca(m, a);
+  EXPECT_NE(ca.reversalWeights(), nullptr);
+  EXPECT_NE(ca.qdNoiseEstimator(), nullptr);
+  EXPECT_NE(message("reversal_weight_speed: auto\nreversal_weight_noise_factor: 0\n")
+                .find("reversal_weight_noise_factor"), std::string::npos);
+  EXPECT_NE(message("reversal_weight_speed: fast\n").find("reversal_weight_speed"), std::string::npos);
+  const std::string auto_qd = message("reversal_weight_speed: auto\nqd_noise: 0.01\n");
+  EXPECT_NE(auto_qd.find("qd_noise"), std::string::npos) << auto_qd;
+  ControllerConfig both_ways = a;
+  both_ways.reversal_weight_speed = 0.03;
+  try {
+    both_ways.validate(m.dof(), N);
+    ADD_FAILURE() << "auto with a given speed was accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("reversal_weight_speed"), std::string::npos) << e.what();
+  }
 }
 
 }  // namespace

@@ -93,7 +93,11 @@ def test_safeguards(robot):
         rclrc.Controller(robot, tracking_qd_noise="auto")
     w = rclrc.Controller(robot, reversal_weight_speed=0.03, reversal_weight_power=2.0, tau_d=2.0)  # row weights
     assert np.all(np.isfinite(run(w, robot, 300)))
-    for kwargs in ({"projection_scale": -1.0}, {"qd_bound": -1.0}, {"Lambda": 1e9}, {"kappa": 1e300},
+    # v_0 from the online q-dot noise estimate (allowed with an exact-sign Coulomb term: no tracking correction)
+    wa = rclrc.Controller(robot, reversal_weight_speed="auto", reversal_weight_noise_factor=2.0, tau_d=2.0)
+    assert np.all(np.isfinite(run(wa, robot, 300)))
+    for kwargs in ({"projection_scale": -1.0}, {"reversal_weight_speed": "auto", "reversal_weight_noise_factor": 0.0},
+                   {"reversal_weight_speed": "auto", "qd_noise": 0.01}, {"qd_bound": -1.0}, {"Lambda": 1e9}, {"kappa": 1e300},
                    {"Gamma": 1e300}, {"qd_noise": -0.01}, {"qd_noise": [0.01, 0.01]},
                    {"reversal_weight_speed": -0.1}, {"reversal_weight_power": 0.0},
                    {"reversal_weight_speed": 0.03, "qd_noise": 0.01}, {"tracking_qd_noise": -0.01},

@@ -129,8 +129,13 @@ void ControllerConfig::validate(int n, int N) const {
     bad("reversal_weight_speed", "must be a finite number >= 0 [rad/s] (0: off)");
   if (!std::isfinite(reversal_weight_power) || !(reversal_weight_power > 0.0) || reversal_weight_power > 16.0)
     bad("reversal_weight_power", "must be a number in (0, 16]");
-  if (reversal_weight_speed > 0.0 && qd_noise.size() != 0 && qd_noise.cwiseAbs().maxCoeff() > 0.0)
+  if ((reversal_weight_speed > 0.0 || reversal_weight_speed_auto) && qd_noise.size() != 0 &&
+      qd_noise.cwiseAbs().maxCoeff() > 0.0)
     bad("reversal_weight_speed", "cannot be combined with qd_noise (its bias correction assumes unweighted rows)");
+  if (reversal_weight_speed_auto && reversal_weight_speed != 0.0)
+    bad("reversal_weight_speed", "auto and a given speed exclude each other");
+  if (!std::isfinite(reversal_weight_noise_factor) || !(reversal_weight_noise_factor > 0.0))
+    bad("reversal_weight_noise_factor", "must be a finite number > 0");
   if (!std::isfinite(projection_scale) || projection_scale < 0.0)
     bad("projection_scale", "must be a finite number >= 0 (0: no projection)");
 
@@ -222,6 +227,7 @@ ControllerConfig parseImpl(const std::string& text, const Model& model, int N, c
                                    "tracking_qd_noise",
                                    "reversal_weight_speed",
                                    "reversal_weight_power",
+                                   "reversal_weight_noise_factor",
                                    "projection_scale"};
   std::set<std::string> seen;
   for (const auto& kv : root) {
@@ -245,8 +251,8 @@ ControllerConfig parseImpl(const std::string& text, const Model& model, int N, c
                           {"sigma", &c.sigma},
                           {"accept_min_speed", &c.accept_min_speed},
                           {"selection_margin", &c.selection_margin},
-                          {"reversal_weight_speed", &c.reversal_weight_speed},
                           {"reversal_weight_power", &c.reversal_weight_power},
+                          {"reversal_weight_noise_factor", &c.reversal_weight_noise_factor},
                           {"projection_scale", &c.projection_scale}})
     if (root[key]) *dst = number(root[key], src, key);
   for (auto [key, dst] :
@@ -270,6 +276,10 @@ ControllerConfig parseImpl(const std::string& text, const Model& model, int N, c
   if (root["torque_rate_limit"]) c.torque_rate_limit = perJoint(root["torque_rate_limit"], n, src, "torque_rate_limit");
   if (root["qd_bound"]) c.qd_bound = perJoint(root["qd_bound"], n, src, "qd_bound");
   if (root["qd_noise"]) c.qd_noise = perJoint(root["qd_noise"], n, src, "qd_noise");
+  if (const YAML::Node rv = root["reversal_weight_speed"]) {  // a speed [rad/s], or auto: k σ̂
+    if (rv.IsScalar() && rv.Scalar() == "auto") c.reversal_weight_speed_auto = true;
+    else c.reversal_weight_speed = number(rv, src, "reversal_weight_speed");
+  }
   if (const YAML::Node tn = root["tracking_qd_noise"]) {
     if (tn.IsScalar() && tn.Scalar() == "auto") c.tracking_qd_noise_auto = true;
     else c.tracking_qd_noise = perJoint(tn, n, src, "tracking_qd_noise");

@@ -140,19 +140,22 @@ AdaptiveController::AdaptiveController(const Model& model, const ControllerConfi
                                                                        : NoiseFilterKind::AccelerationFree,
                                      cfg_.filter_order, cfg_.alpha, cfg_.lambda_d, cfg_.dt);
   noise_in_filter_ = filt_->setNoiseCompensation(noise_.get());
-  if (cfg_.tracking_qd_noise_auto) qd_est_ = std::make_unique<QdNoiseEstimator>(n_, cfg_.dt);
+  const bool weights = usesMemory() && (cfg_.reversal_weight_speed > 0.0 || cfg_.reversal_weight_speed_auto);
+  if (cfg_.tracking_qd_noise_auto || (weights && cfg_.reversal_weight_speed_auto))
+    qd_est_ = std::make_unique<QdNoiseEstimator>(n_, cfg_.dt);
   for (int j = 0; j < n_; ++j)
-    if ((qd_est_ || (j < cfg_.tracking_qd_noise.size() && cfg_.tracking_qd_noise[j] > 0.0)) &&
+    if ((cfg_.tracking_qd_noise_auto ||
+         (j < cfg_.tracking_qd_noise.size() && cfg_.tracking_qd_noise[j] > 0.0)) &&
         !(model_.friction.smoothing[j] > 0.0))
       throw std::invalid_argument("tracking_qd_noise[" + std::to_string(j) + "]: joint " +
                                   std::to_string(j + 1) +
                                   " has an exact-sign Coulomb term, whose noise mean has no bounded "
                                   "correction; give the model a coulomb_smoothing > 0 or set this entry to 0");
-  if (usesMemory() && cfg_.reversal_weight_speed > 0.0) {
-    rev_ = std::make_unique<ReversalWeights>(cfg_.alpha, cfg_.dt, cfg_.filter_order, cfg_.reversal_weight_speed,
+  if (weights) {  // with auto the speeds come from σ̂ each step (prepareWeights), the constructor's 1 unused
+    const double v0 = cfg_.reversal_weight_speed_auto ? 1.0 : cfg_.reversal_weight_speed;
+    rev_ = std::make_unique<ReversalWeights>(cfg_.alpha, cfg_.dt, cfg_.filter_order, v0,
                                              cfg_.reversal_weight_power, n_);
-    phi_w_ = MatrixX::Zero(n_, bp_.m + 3 * n_);
-    tau_w_ = VectorX::Zero(n_);
+    rev_speed_ = VectorX::Zero(n_);
   }
   W_ = cfg_.W0;
   rhs_ = xi_ = tmpN_ = b_e_ = pending_b_ = W_next_ = gW_next_ = dW_ = VectorX::Zero(N_);
@@ -271,8 +274,8 @@ Status AdaptiveController::step(const Measurement& meas, const Reference& ref, C
   else
     controlProducts(model_, rd_, bp_, meas.q, meas.qd, qr_d_, qr_dd_, W_, es_next_, tau_, tmpN_);
   if (xs) std::copy(rd_.X_up.begin(), rd_.X_up.end(), xs->begin());  // n transforms, no allocation
-  if (qd_est_) {  // the noise mean of Yᵀe_s, with σ estimated from this and the last two q̇
-    qd_est_->prepare(meas.qd);
+  if (qd_est_) qd_est_->prepare(meas.qd);  // σ̂ from this and the last two q̇
+  if (cfg_.tracking_qd_noise_auto) {  // the noise mean of Yᵀe_s, with σ̂
     addTrackingNoiseMean(model_, qd_est_->candidateSigma(), m_, meas.qd, tmpN_);
   } else if (cfg_.tracking_qd_noise.size()) {  // the same with σ given (all-zero σ adds exact zeros)
     addTrackingNoiseMean(model_, cfg_.tracking_qd_noise, m_, meas.qd, tmpN_);
@@ -301,20 +304,33 @@ Status AdaptiveController::learn(const Measurement& meas, const Eigen::Ref<const
   if (meas.q.size() != n_ || meas.qd.size() != n_ || tau_applied.size() != n_) return Status::BadSize;
   if (!meas.q.allFinite() || !meas.qd.allFinite() || !tau_applied.allFinite()) return Status::NonFinite;
   if (!withinBound(meas.qd, qd_bound_)) return Status::OutOfRange;
+  if (qd_est_) qd_est_->prepare(meas.qd);  // σ̂ follows every sample taken, in either mode
   if (mode == LearnMode::FiltersOnly) {
     if (cfg_.kind != ControllerKind::SlotineLi) {
       filt_->prepare(meas.q, meas.qd, tau_applied, cfg_.dt);
       if (!boundedSample(filt_->candidatePhiF(), filt_->candidateTauF())) return Status::NonFiniteResult;
       filt_->commit();
       if (rev_) {  // the weights' filter stays in step with the regressor's
-        rev_->prepare(meas.qd, cfg_.dt);
+        prepareWeights(meas.qd);
         rev_->commit();
       }
     }
+    if (qd_est_) qd_est_->commit();
     return Status::Ok;
   }
   tmpN_.setZero();  // no reference: the tracking term is off
-  return adapt(meas, tau_applied, false) ? Status::Ok : Status::NonFiniteResult;
+  if (!adapt(meas, tau_applied, false)) return Status::NonFiniteResult;
+  if (qd_est_) qd_est_->commit();
+  return Status::Ok;
+}
+
+void AdaptiveController::prepareWeights(const Eigen::Ref<const VectorX>& qd) noexcept {
+  if (cfg_.reversal_weight_speed_auto) {  // v_0,j = k σ̂_j, σ̂ prepared for this sample (step, learn)
+    rev_speed_ = cfg_.reversal_weight_noise_factor * qd_est_->candidateSigma();
+    rev_->prepare(qd, cfg_.dt, rev_speed_);
+  } else {
+    rev_->prepare(qd, cfg_.dt);
+  }
 }
 
 bool AdaptiveController::adapt(const Measurement& meas, const Eigen::Ref<const VectorX>& tau_applied,
@@ -339,16 +355,12 @@ bool AdaptiveController::adapt(const Measurement& meas, const Eigen::Ref<const V
   const bool accept = meas.qd.norm() >= cfg_.accept_min_speed;
   // With the q̇-noise compensation each sample brings its bias correction Z (C += T(Φ_fᵀΦ_f − ZᵀZ)).
   if (noise_ && !noise_in_filter_) noise_->evaluate(meas.q, memory_.pushes());  // else prepare() did
-  const MatrixX* pushPhi = &phiF;
-  const VectorX* pushTau = &tauF;
-  if (rev_) {  // rows near a reversal weighted down (ReversalWeights): the memory takes D^½ Φ_f, D^½ τ_f
-    rev_->prepare(meas.qd, cfg_.dt);
-    rev_->apply(phiF, tauF, phi_w_, tau_w_);
-    pushPhi = &phi_w_;
-    pushTau = &tau_w_;
-  }
-  const bool selected =
-      usesMemory() && memory_.push(*pushPhi, *pushTau, accept, noise_ ? &noise_->lastRows() : nullptr);
+  // Rows near a reversal weighted down (ReversalWeights): the memory takes D^½ Φ_f, D^½ τ_f, weighted inside
+  // its rank update (no copy).
+  if (rev_) prepareWeights(meas.qd);
+  const bool selected = usesMemory() && memory_.push(phiF, tauF, accept,
+                                                     noise_ ? &noise_->lastRows() : nullptr,
+                                                     rev_ ? &rev_->rootWeights() : nullptr);
   // PD guard: a compensated Θ_k can be indefinite, so before IE (no certified Θ_e) the law uses no window data.
   const bool guarded = noise_ && !memory_.excited();
 

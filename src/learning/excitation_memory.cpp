@@ -195,6 +195,8 @@ ExcitationMemory::ExcitationMemory(int n, int N, const Options& options)
   fit_n_.resize(N);
   r_.resize(N);
   px_.resize(std::max(n, kernels::kMaxRows));
+  phi_s_ = MatrixX::Zero(n, N);
+  tau_s_ = VectorX::Zero(n);
   reset();
 }
 
@@ -322,8 +324,9 @@ double ExcitationMemory::rayleighQuotient() noexcept {
 }
 
 bool ExcitationMemory::push(const Eigen::Ref<const MatrixX>& Phi_f, const Eigen::Ref<const VectorX>& tau_f,
-                            bool accept, const MatrixX* Z) noexcept {
+                            bool accept, const MatrixX* Z, const VectorX* row_scale) noexcept {
   assert(Phi_f.rows() == n_ && Phi_f.cols() == N_ && tau_f.size() == n_);
+  assert(!(Z && row_scale) && (!row_scale || row_scale->size() == n_));
   if (fill_ == opt_.block_steps) closeBlock();
   if (K_ > 1) {
     // The slot the next block's close reads and writes has not been touched for τ_d (the ring is larger than
@@ -339,7 +342,14 @@ bool ExcitationMemory::push(const Eigen::Ref<const MatrixX>& Phi_f, const Eigen:
   }
   // Current block: C += T Φ_fᵀ Φ_f (lower triangle), c += T Φ_fᵀ τ_f (eq. (7), rectangle rule); the step's
   // largest kernel (issue #12). With a bias correction, C −= T ZᵀZ.
-  kernels::rankUpdateLowerAndProduct(C_, Phi_f, opt_.dt, tau_f, c_);  // both from one transpose of Φ_f
+  if (row_scale && !kernels::rankUpdateAndProductFused(n_, N_)) {  // the weighted rows as a copy
+    phi_s_.noalias() = row_scale->asDiagonal() * Phi_f;
+    tau_s_ = row_scale->cwiseProduct(tau_f);
+    kernels::rankUpdateLowerAndProduct(C_, phi_s_, opt_.dt, tau_s_, c_);
+  } else {  // both from one transpose of Φ_f, weighted there when row_scale is given
+    kernels::rankUpdateLowerAndProduct(C_, Phi_f, opt_.dt, tau_f, c_,
+                                       row_scale ? row_scale->data() : nullptr);
+  }
   if (Z) {
     assert(Z->cols() == N_ && Z->rows() <= kernels::kMaxRows);
     kernels::rankUpdateLower(C_, *Z, -opt_.dt);
@@ -349,6 +359,7 @@ bool ExcitationMemory::push(const Eigen::Ref<const MatrixX>& Phi_f, const Eigen:
     const VectorX& x = tracker_.eigenvector();
     auto p = px_.head(n_);
     kernels::gemv(Phi_f, x, p, false);  // p = Φ_f x, Eigen's bits
+    if (row_scale) p.array() *= row_scale->array();  // (D Φ_f) x, the same bits on every path
     q_c_ += opt_.dt * p.squaredNorm();
     if (Z) {
       auto pz = px_.head(Z->rows());
@@ -529,7 +540,7 @@ std::size_t ExcitationMemory::memoryBytes() const noexcept {
   return sizeof(*this) - sizeof(tracker_) + tracker_.memoryBytes() + bytes(ring_) + bytes(C_) + bytes(c_) +
          bytes(S_) + bytes(E_) + bytes(SE_) + bytes(s_) + bytes(e_) + bytes(se_) + bytes(theta_) + bytes(nvec_) + bytes(theta_e_) +
          bytes(n_e_) + bytes(cand_) + bytes(cand_n_) - sizeof(fit_chol_) + fit_chol_.memoryBytes() +
-         bytes(w_e_) + bytes(fit_n_) + bytes(r_);
+         bytes(w_e_) + bytes(fit_n_) + bytes(r_) + bytes(phi_s_) + bytes(tau_s_);
 }
 
 }  // namespace rclrc

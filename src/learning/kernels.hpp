@@ -36,8 +36,11 @@ void syrkLowerAvx2(int N, int n, double alpha, const double* Phi, int ldp, doubl
 /// mat-vec `c.noalias() += alpha * (Φ.transpose() * τ)` in the SSE2 build (two partial sums over the rows r in
 /// pairs, even and odd, added, then the last row of an odd n, then scaled and added; unfused): bit for bit that
 /// expression (rank_update.hpp's rankUpdateLowerAndProduct), from the same transposed Φ.
+/// With row_scale (n) given, Φ(r, ·) and τ(r) are taken as row_scale[r] Φ(r, ·) and row_scale[r] τ(r), each
+/// product rounded once, as a scaled copy D Φ, D τ would hold them: the bits of that copy, without it.
 void syrkLowerAvx512(int N, int n, double alpha, const double* Phi, int ldp, double* C, int ldc,
-                     const double* tau = nullptr, double* c = nullptr) noexcept;
+                     const double* tau = nullptr, double* c = nullptr,
+                     const double* row_scale = nullptr) noexcept;
 
 /// b ← (L Lᵀ)⁻¹ b for a lower-triangular L (N × N column-major, leading dimension ldl, nonzero diagonal; the
 /// strict upper triangle is not read) and inv_diag[j] = 1 / L(j, j) (kept by the factor: 2N divisions fewer per

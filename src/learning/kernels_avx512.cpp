@@ -69,7 +69,7 @@ inline void groupUpTo(int V, int N, int n, int j, int i0, const double* PT, int 
 }  // namespace
 
 void syrkLowerAvx512(int N, int n, double alpha, const double* Phi, int ldp, double* C, int ldc, const double* tau,
-                     double* c) noexcept {
+                     double* c, const double* row_scale) noexcept {
   // The columns of C go in groups that share every load of Φᵀ: pairs while the columns are long (in chunks of
   // up to 8 vectors), 4 and 8 columns in the last blocks, so that a group has 8 to 16 independent accumulators.
   // Each element is the same fused chain as in syrkLowerAvx2 (the same bits).
@@ -83,7 +83,8 @@ void syrkLowerAvx512(int N, int n, double alpha, const double* Phi, int ldp, dou
     const __mmask8 m = lanes8(i, 0, N);
     const double* base = Phi + static_cast<long>(i) * ldp;
     for (int r = 0; r < n; ++r) {
-      const __m512d p = _mm512_mask_i32gather_pd(_mm512_setzero_pd(), m, idx, base + r, 8);
+      __m512d p = _mm512_mask_i32gather_pd(_mm512_setzero_pd(), m, idx, base + r, 8);
+      if (row_scale) p = _mm512_mul_pd(p, _mm512_set1_pd(row_scale[r]));  // s_r Φ(r, i), as a scalar one
       _mm512_store_pd(PT + r * ldt + i, p);
       _mm512_store_pd(SA + r * ldt + i, _mm512_mul_pd(va, p));  // α Φ(r, i), rounded as the scalar product
     }
@@ -91,7 +92,8 @@ void syrkLowerAvx512(int N, int n, double alpha, const double* Phi, int ldp, dou
   if (tau && n > 0) {  // c += α Φᵀτ from the rows of Φᵀ, 8 outputs at a time, in Eigen's order (kernels.hpp)
     const int ne = n & ~1;
     auto term = [&](int r, int i) {
-      return _mm512_mul_pd(_mm512_load_pd(PT + r * ldt + i), _mm512_set1_pd(tau[r]));
+      const double t = row_scale ? row_scale[r] * tau[r] : tau[r];  // s_r τ(r): the scaled row's torque
+      return _mm512_mul_pd(_mm512_load_pd(PT + r * ldt + i), _mm512_set1_pd(t));
     };
     for (int i = 0; i < N; i += 8) {
       __m512d sum;

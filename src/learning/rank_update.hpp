@@ -23,19 +23,28 @@ inline void rankUpdateLower(MatrixX& C, const Eigen::Ref<const MatrixX>& P, doub
   }
 }
 
+/// True when rankUpdateLowerAndProduct takes the AVX-512 rank update for n × N (and so takes a row scale).
+/// The kernel's order is that of Eigen's 2-double packets (SSE2, the portable build); a build whose Eigen
+/// uses wider packets (the native one) keeps Eigen's product. For N = 1 Eigen computes a dot product, in
+/// another order.
+inline bool rankUpdateAndProductFused(int n, int N) noexcept {
+  constexpr bool sse2_packets = Eigen::internal::packet_traits<double>::size == 2;
+  return sse2_packets && syrkLowerApplies(n, N) && avx512() && N > 1;
+}
+
 /// rankUpdateLower(C, P, alpha), and c += alpha Pᵀτ with the bits of Eigen's `c.noalias() += alpha * (P.transpose()
 /// * tau)`: by the AVX-512 rank update from its own transposed P where it applies (the excitation memory's push,
-/// issue #12), else by the two.
+/// issue #12), else by the two. row_scale (n, only where rankUpdateAndProductFused): P and τ taken as D P,
+/// D τ with D = diag(row_scale), bit for bit as that scaled copy (the memory's weighted rows).
 inline void rankUpdateLowerAndProduct(MatrixX& C, const Eigen::Ref<const MatrixX>& P, double alpha,
-                                      const Eigen::Ref<const VectorX>& tau, VectorX& c) noexcept {
+                                      const Eigen::Ref<const VectorX>& tau, VectorX& c,
+                                      const double* row_scale = nullptr) noexcept {
   const int n = static_cast<int>(P.rows()), N = static_cast<int>(P.cols());
-  // The kernel's order is that of Eigen's 2-double packets (SSE2, the portable build); a build whose Eigen uses
-  // wider packets (the native one) keeps Eigen's product. For N = 1 Eigen computes a dot product, in another order.
-  constexpr bool sse2_packets = Eigen::internal::packet_traits<double>::size == 2;
-  if (sse2_packets && syrkLowerApplies(n, N) && avx512() && N > 1 && tau.size() == n && c.size() == N) {
+  if (rankUpdateAndProductFused(n, N) && tau.size() == n && c.size() == N) {
     syrkLowerAvx512(N, n, alpha, P.data(), static_cast<int>(P.outerStride()), C.data(),
-                    static_cast<int>(C.outerStride()), tau.data(), c.data());
+                    static_cast<int>(C.outerStride()), tau.data(), c.data(), row_scale);
   } else {
+    assert(!row_scale);  // the caller passes a scaled copy where the fused kernel does not apply
     rankUpdateLower(C, P, alpha);
     c.noalias() += alpha * (P.transpose() * tau);
   }

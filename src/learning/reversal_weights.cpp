@@ -17,11 +17,18 @@ ReversalWeights::ReversalWeights(double alpha, double dt, int order, double spee
   root_w_ = VectorX::Ones(n);
 }
 
-void ReversalWeights::prepare(const Eigen::Ref<const VectorX>& qd, double step) noexcept {
+template <class Speed>
+void ReversalWeights::prepareWith(const Eigen::Ref<const VectorX>& qd, double step, Speed speed) noexcept {
   const double g = lpf_.gainFor(step);
   for (Eigen::Index j = 0; j < z_.rows(); ++j) {
-    const double v = qd[j] / v0_;
-    double u = std::exp(-v * v);  // the indicator of a reversal, in [0, 1]
+    const double v0 = speed(j);
+    double u;  // the indicator of a reversal, in [0, 1]
+    if (v0 > 0.0) {
+      const double v = qd[j] / v0;  // |v| = ∞ for a tiny v_0: u = 0
+      u = std::exp(-v * v);
+    } else {
+      u = qd[j] == 0.0 ? 1.0 : 0.0;  // the limit v_0 → 0
+    }
     for (int s = 0; s < order_; ++s) {
       // Each stage as the learning filter's (ZOH blend); stage s + 1 takes stage s's new value, as L² does.
       const double x = started_ ? z_(j, s) + g * (u - z_(j, s)) : u;
@@ -31,6 +38,15 @@ void ReversalWeights::prepare(const Eigen::Ref<const VectorX>& qd, double step) 
     const double rest = 1.0 - u;  // u ∈ [0, 1]: a convex blend of values in [0, 1]
     root_w_[j] = rest > 0.0 ? std::pow(rest, 0.5 * p_) : 0.0;
   }
+}
+
+void ReversalWeights::prepare(const Eigen::Ref<const VectorX>& qd, double step) noexcept {
+  prepareWith(qd, step, [this](Eigen::Index) { return v0_; });
+}
+
+void ReversalWeights::prepare(const Eigen::Ref<const VectorX>& qd, double step,
+                              const Eigen::Ref<const VectorX>& speed) noexcept {
+  prepareWith(qd, step, [&speed](Eigen::Index j) { return speed[j]; });
 }
 
 void ReversalWeights::apply(const MatrixX& phi, const VectorX& tau, MatrixX& phi_out,

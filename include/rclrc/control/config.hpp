@@ -88,6 +88,12 @@ struct ControllerConfig {
   /// q̇ noise's σ. Used by rclrc and clrc (the excitation memory); not combined with qd_noise.
   double reversal_weight_speed = 0.0;
   double reversal_weight_power = 3.0;  ///< p
+  /// `reversal_weight_speed: auto`: v_0,j = reversal_weight_noise_factor · σ̂_j with σ̂ the online q̇-noise
+  /// estimate (QdNoiseEstimator, shared with tracking_qd_noise: auto), so that the weights follow the noise
+  /// they guard against: on noise-free data (σ̂ ≈ 0) every row keeps its full weight but at an exact rest.
+  /// reversal_weight_speed must then be 0.
+  bool reversal_weight_speed_auto = false;
+  double reversal_weight_noise_factor = 3.0;  ///< k of the auto speed, > 0
   /// Parameter projection (robust-adaptive safeguard, docs/safeguards.md): after every update Ŵ is projected,
   /// in the Γ⁻¹ metric, onto the ball ‖Ŵ − W_nom‖_Γ⁻¹ ≤ projection_scale · ‖W_nom‖_Γ⁻¹ around the controller's
   /// own model parameters W_nom. Projection in that metric never increases ½W̃ᵀΓ⁻¹W̃ when the true parameters

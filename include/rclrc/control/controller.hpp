@@ -136,7 +136,8 @@ class AdaptiveController final : public Controller {
   const QdNoiseCompensation* noiseCompensation() const noexcept { return noise_.get(); }
   /// The row weights near reversals in use (ControllerConfig::reversal_weight_speed), nullptr when off.
   const ReversalWeights* reversalWeights() const noexcept { return rev_.get(); }
-  /// The online q̇-noise estimate of `tracking_qd_noise: auto`, nullptr otherwise.
+  /// The online q̇-noise estimate of `tracking_qd_noise: auto` or `reversal_weight_speed: auto`, nullptr
+  /// otherwise. It takes every sample step() or learn() accepts.
   const QdNoiseEstimator* qdNoiseEstimator() const noexcept { return qd_est_.get(); }
 
  private:
@@ -155,14 +156,14 @@ class AdaptiveController final : public Controller {
   bool noise_in_filter_ = false;                // the filter evaluates noise_ (and corrects Φ2's mean)
   std::unique_ptr<QdNoiseEstimator> qd_est_;    // tracking_qd_noise: auto (nullptr: off or σ given)
   std::unique_ptr<ReversalWeights> rev_;        // ControllerConfig::reversal_weight_speed (nullptr: off)
-  MatrixX phi_w_;                               // D^½ Φ_f, D^½ τ_f: the weighted sample the memory takes
-  VectorX tau_w_;
+  VectorX rev_speed_;                           // k σ̂ with reversal_weight_speed: auto
   bool factorNow(bool inverse = false) noexcept;  // active_ ← Cholesky of A_, in full; false if it failed
   // Filters, memory and law for one sample; tmpN_ holds the tracking term T-less (Φᵀ e_s, or 0). Returns
   // false (nothing committed but what the header says) if a computed quantity is not finite.
   // input_given: the filter's input for meas is already in its momentumInput() (Φ1, Φ2, Φ_G, Φ_fric) or
   // transformsInput() (the joint transforms), from step()'s pass.
   bool adapt(const Measurement& meas, const Eigen::Ref<const VectorX>& tau_applied, bool input_given) noexcept;
+  void prepareWeights(const Eigen::Ref<const VectorX>& qd) noexcept;  // rev_->prepare with v_0 or k σ̂
   void project(VectorX& W, VectorX& gW) noexcept;  // onto the ball; gW = Γ⁻¹W kept consistent
   void applyGinv(const VectorX& W, VectorX& out) const noexcept {  // out = Γ⁻¹W
     if (ginv_diagonal_) out = ginv_diag_.cwiseProduct(W);

@@ -176,8 +176,10 @@ class ExcitationMemory {
   /// The same with a bias correction (QdNoiseCompensation): the sample adds T (Φ_fᵀΦ_f − ZᵀZ) to Θ, Z having
   /// N columns and at most kernels::kMaxRows rows (nullptr: none, as above). Θ_k may then be indefinite; a
   /// selection still needs λ_min(Θ_k) > σ_e ≥ 0, certified by a Cholesky, so Θ_e is positive definite.
+  /// row_scale (n, not with Z): the sample's rows weighted, as push(D Φ_f, D τ_f) with D = diag(row_scale)
+  /// (ReversalWeights' D^½), without the caller's copy: Θ and N take the bits of that copy's push.
   bool push(const Eigen::Ref<const MatrixX>& Phi_f, const Eigen::Ref<const VectorX>& tau_f, bool accept,
-            const MatrixX* Z) noexcept;
+            const MatrixX* Z, const VectorX* row_scale = nullptr) noexcept;
 
   /// out = ξ = N_e - Θ_e Ŵ if excited(), else N_k - Θ_k Ŵ (eq. (9)); out has size N.
   void xi(const Eigen::Ref<const VectorX>& W_hat, Eigen::Ref<VectorX> out) const noexcept;
@@ -272,6 +274,8 @@ class ExcitationMemory {
   bool q_se_ok_ = false, q_c_ok_ = false;
   std::uint64_t q_x_ = 0;
   VectorX px_;  // Φ_f x or Z x (max(n, kernels::kMaxRows))
+  MatrixX phi_s_;  // D Φ_f, D τ_f of a weighted push where the fused rank update does not apply (n × N, n)
+  VectorX tau_s_;
 
   int n_, N_;
   Options opt_;

@@ -31,7 +31,13 @@ class ReversalWeights {
   /// committed state is unchanged. The first sample after construction or reset() starts every stage at its
   /// own indicator (no history).
   void prepare(const Eigen::Ref<const VectorX>& qd, double step) noexcept;
-  /// out = D^½ phi, tau_out = D^½ tau (rows scaled by √w_j of the prepared sample); sizes n × N, n.
+  /// The same with a speed v_0,j per joint (n, ≥ 0; `reversal_weight_speed: auto` passes k σ̂_j) instead of
+  /// the constructor's: v_0,j = 0 takes the indicator as 1 at q̇_j = 0 exactly and 0 elsewhere.
+  void prepare(const Eigen::Ref<const VectorX>& qd, double step,
+               const Eigen::Ref<const VectorX>& speed) noexcept;
+  /// out = D^½ phi, tau_out = D^½ tau (rows scaled by √w_j of the prepared sample); sizes n × N, n. The
+  /// controller does not copy: it passes rootWeights() to ExcitationMemory::push, which weights the rows with
+  /// these bits.
   void apply(const MatrixX& phi, const VectorX& tau, MatrixX& phi_out, VectorX& tau_out) const noexcept;
   /// √w_j of the prepared sample (n).
   const VectorX& rootWeights() const noexcept { return root_w_; }
@@ -51,6 +57,8 @@ class ReversalWeights {
   int order_;
   double v0_, p_;
   bool started_ = false;
+  template <class Speed>
+  void prepareWith(const Eigen::Ref<const VectorX>& qd, double step, Speed speed) noexcept;
   MatrixX z_, z_next_;  // n × order: the stages' states
   VectorX root_w_;
 };
