@@ -267,6 +267,15 @@ TEST(ReversalWeights, PerJointSpeeds) {
   EXPECT_TRUE(bitEqual(a.share(), b.share()));
   EXPECT_EQ(c.share()[0], 1.0);  // at rest throughout
   for (int j = 1; j < n; ++j) EXPECT_EQ(c.share()[j], 0.0) << j;
+  // Far beyond v_0 the indicator is exp(−v²) down to its last subnormal, and 0 where exp gives 0.
+  ReversalWeights d(10.0, 1e-3, 2, 1.0, 3.0, 3);
+  VectorX fast(3);
+  fast << std::sqrt(740.0), std::sqrt(745.0), std::sqrt(750.0);
+  d.prepare(fast, 1e-3, VectorX::Ones(3));  // the first sample: every stage at its own indicator
+  d.commit();
+  for (int j = 0; j < 3; ++j) EXPECT_EQ(d.share()[j], std::exp(-fast[j] * fast[j])) << j;
+  EXPECT_GT(d.share()[0], 0.0);
+  EXPECT_EQ(d.share()[2], 0.0);
 }
 
 // reversal_weight_speed: auto: the memory's Θ and N are the weighted sums with v_0,j = k σ̂_j, σ̂ from an

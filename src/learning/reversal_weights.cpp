@@ -25,7 +25,9 @@ void ReversalWeights::prepareWith(const Eigen::Ref<const VectorX>& qd, double st
     double u;  // the indicator of a reversal, in [0, 1]
     if (v0 > 0.0) {
       const double v = qd[j] / v0;  // |v| = ∞ for a tiny v_0: u = 0
-      u = std::exp(-v * v);
+      // exp(−x) is 0 in double for x ≥ 746; skipping it there avoids libm's underflow path (errno) at
+      // every step where v_0 ≪ |q̇| (auto on noise-free data) and gives the same bits.
+      u = v * v >= 746.0 ? 0.0 : std::exp(-v * v);
     } else {
       u = qd[j] == 0.0 ? 1.0 : 0.0;  // the limit v_0 → 0
     }
