@@ -168,6 +168,8 @@ class PyController {
         c.projection_scale = toDouble(value, key);
       else if (key == "expiry_rate")
         c.expiry_rate = toDouble(value, key);
+      else if (key == "restart_settle")
+        c.restart_settle = toDouble(value, key);
       else if (key == "restart_threshold")
         c.restart_threshold = toDouble(value, key);
       else if (key == "explicit_update")
@@ -247,7 +249,8 @@ void bindController(py::module_& m, ModelGetter model_of) {
       "Lambda, K_c (number or n); Gamma (number, N or N x N); W0 (N); check_every, block_steps,\n"
       "spread_steps, iterations_per_step, max_iterations, filter_order (int); explicit_update, saturate (bool);\n"
       "torque_rate_limit, qd_bound, qd_noise (number or n), tracking_qd_noise (number, n or 'auto');\n"
-      "projection_scale, expiry_rate, restart_threshold (numbers, 0: off), reversal_weight_speed (number,\n"
+      "projection_scale, expiry_rate, restart_threshold (numbers, 0: off), restart_settle (s),\n"
+      "reversal_weight_speed (number,\n"
       "0: off, or 'auto'), reversal_weight_power, reversal_weight_noise_factor (numbers);\n"
       "base_parameters ('rpna' or 'qr'). Bad gains raise ValueError naming the field.")
       .def(py::init(&PyController::make), py::arg("robot"), py::arg("kind") = "rclrc", py::arg("dt") = 1e-3)

@@ -198,6 +198,52 @@ TEST(PayloadExpiry, OffIsThePaperRuleBitForBit) {
   EXPECT_EQ(ma.sigmaE(), mb.sigmaE());
 }
 
+// The filtered samples of the first moments after a change mix the old and the new plant (the filter's
+// memory): here a ramp from W1 to W2 over 100 pushes, at a larger amplitude than what follows, so that
+// windows holding ramp samples win the argmax. The test fires inside the ramp; without a settling time the new
+// window's selections hold ramp samples and their fit misses W2 (until a second restart clears them); with
+// Expiry::settle past the ramp's end every selection after the one restart fits W2 to rounding, and the
+// window stays empty while it settles.
+TEST(PayloadExpiry, RestartSettleKeepsTheTransientOut) {
+  for (const double settle : {0.0, 1.5}) {
+    Opt o = smallOptions();
+    o.expiry.restart_threshold = 1e-3;
+    o.expiry.settle = settle;
+    ExcitationMemory mem(kRows, kParams, o);
+    Source src;
+    for (int k = 0; k < 1000; ++k) src.next(W1(), 1.0), mem.push(src.Phi, src.tau);
+    ASSERT_EQ(mem.restarts(), 0);
+    int fired_at = -1;
+    bool empty_while_settling = true;
+    double worst_fit = 0.0;  // over the selections after the first restart
+    std::int64_t version = mem.selectionVersion();
+    for (int k = 0; k < 2000; ++k) {
+      const double r = std::max(0.0, 1.0 - k / 100.0);  // the old plant's share in the filtered sample
+      src.next(W2() + r * (W1() - W2()), k < 100 ? 1.0 : 0.7);
+      mem.push(src.Phi, src.tau);
+      if (fired_at < 0 && mem.restarts() > 0) {
+        fired_at = k;
+        EXPECT_EQ(mem.settlingPushes(), std::llround(settle / o.dt));
+      }
+      if (mem.settlingPushes() > 0) empty_while_settling = empty_while_settling && mem.windowSteps() == 0;
+      if (fired_at >= 0 && mem.selectionVersion() != version)
+        worst_fit = std::max(worst_fit, relErr(fixedPoint(mem), W2()));
+      version = mem.selectionVersion();
+    }
+    ASSERT_GE(fired_at, 0) << settle;
+    EXPECT_LT(fired_at, 50) << settle;  // inside the ramp
+    EXPECT_TRUE(empty_while_settling);
+    EXPECT_EQ(mem.settlingPushes(), 0);
+    if (settle > 0.0) {
+      EXPECT_EQ(mem.restarts(), 1);
+      EXPECT_LT(worst_fit, 1e-9);
+    } else {
+      EXPECT_GT(worst_fit, 1e-3);
+    }
+    EXPECT_LT(relErr(fixedPoint(mem), W2()), 1e-9) << settle;  // in the end both fit the new data
+  }
+}
+
 TEST(PayloadExpiry, BadOptionsRejectedByName) {
   Opt o = smallOptions();
   o.expiry.rate = -1.0;
@@ -214,6 +260,14 @@ TEST(PayloadExpiry, BadOptionsRejectedByName) {
     FAIL() << "no throw";
   } catch (const std::invalid_argument& e) {
     EXPECT_NE(std::string(e.what()).find("expiry.restart_threshold"), std::string::npos) << e.what();
+  }
+  o = smallOptions();
+  o.expiry.settle = -1.0;
+  try {
+    ExcitationMemory m(kRows, kParams, o);
+    FAIL() << "no throw";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("expiry.settle"), std::string::npos) << e.what();
   }
 }
 
@@ -308,17 +362,22 @@ TEST(PayloadExpiry, ControllerRestartsAfterPayloadWithoutAllocation) {
 TEST(PayloadExpiry, ConfigFieldsParsedAndValidated) {
   const Model m = Model::panda();
   const int N = computeBaseParameters(m).m + 3 * m.dof();
-  const ControllerConfig c = parseControllerConfig("expiry_rate: 0.02\nrestart_threshold: 1e-3\n", m, N);
+  const ControllerConfig c =
+      parseControllerConfig("expiry_rate: 0.02\nrestart_threshold: 1e-3\nrestart_settle: 0.5\n", m, N);
   EXPECT_EQ(c.expiry_rate, 0.02);
   EXPECT_EQ(c.restart_threshold, 1e-3);
+  EXPECT_EQ(c.restart_settle, 0.5);
+  EXPECT_EQ(AdaptiveController(m, c).memory().options().expiry.settle, 0.5);  // it reaches the memory
   const ControllerConfig d = parseControllerConfig("", m, N);
   EXPECT_EQ(d.expiry_rate, 0.0);  // off by default: the paper's rule
   EXPECT_EQ(d.restart_threshold, 0.0);
+  EXPECT_EQ(d.restart_settle, 2.0);
   for (const auto& [yaml, field] : {std::pair<std::string, std::string>{"expiry_rate: -0.1", "expiry_rate"},
                                     {"restart_threshold: -1", "restart_threshold"},
                                     {"restart_threshold: .nan", "restart_threshold"},
                                     {"expiry_rate: fast", "expiry_rate"},
-                                    {"restart_threshold: [1, 2]", "restart_threshold"}}) {
+                                    {"restart_threshold: [1, 2]", "restart_threshold"},
+                                    {"restart_settle: -1", "restart_settle"}}) {
     try {
       parseControllerConfig(yaml, m, N, "cfg.yaml");
       ADD_FAILURE() << yaml << ": no error";

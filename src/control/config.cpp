@@ -84,6 +84,8 @@ void ControllerConfig::validate(int n, int N) const {
     bad("expiry_rate", "must be a finite number >= 0 [1/s]");
   if (!std::isfinite(restart_threshold) || restart_threshold < 0.0)
     bad("restart_threshold", "must be a finite number >= 0 (0: off)");
+  if (!std::isfinite(restart_settle) || restart_settle < 0.0 || restart_settle > 1e6)
+    bad("restart_settle", "must be a finite number in [0, 1e6] [s]");
   if (check_every < 1) bad("check_every", "must be >= 1");
   if (spread_steps < 1) bad("spread_steps", "must be >= 1");
   if (iterations_per_step < 0) bad("iterations_per_step", "must be >= 0");
@@ -215,6 +217,7 @@ ControllerConfig parseImpl(const std::string& text, const Model& model, int N, c
                                    "base_parameters",
                                    "selection_margin",
                                    "expiry_rate",
+                                   "restart_settle",
                                    "restart_threshold",
                                    "spread_steps",
                                    "iterations_per_step",
@@ -256,7 +259,8 @@ ControllerConfig parseImpl(const std::string& text, const Model& model, int N, c
                           {"projection_scale", &c.projection_scale}})
     if (root[key]) *dst = number(root[key], src, key);
   for (auto [key, dst] :
-       {std::pair{"expiry_rate", &c.expiry_rate}, {"restart_threshold", &c.restart_threshold}})
+       {std::pair{"expiry_rate", &c.expiry_rate}, {"restart_threshold", &c.restart_threshold},
+        {"restart_settle", &c.restart_settle}})
     if (root[key]) *dst = number(root[key], src, key);  // expiry of the stored data; ranges: validate()
   for (auto [key, dst, lo] : {std::tuple{"block_steps", &c.block_steps, 1},
                               {"check_every", &c.check_every, 1},

@@ -109,7 +109,7 @@ ExcitationMemory::Options memoryOptions(const ControllerConfig& c) {
   o.stages = c.spread_steps;
   o.iterations_per_push = c.iterations_per_step;
   o.max_iterations = c.max_iterations;
-  o.expiry = {c.expiry_rate, c.restart_threshold};  // docs/payload.md
+  o.expiry = {c.expiry_rate, c.restart_threshold, c.restart_settle};  // docs/payload.md
   return o;
 }
 }  // namespace

@@ -169,6 +169,9 @@ ExcitationMemory::ExcitationMemory(int n, int N, const Options& options)
   if (!(opt_.expiry.restart_threshold >= 0.0) || !std::isfinite(opt_.expiry.restart_threshold))
     badOption("expiry.restart_threshold must be a finite number >= 0, got " +
               std::to_string(opt_.expiry.restart_threshold));
+  if (!(opt_.expiry.settle >= 0.0) || !std::isfinite(opt_.expiry.settle) || opt_.expiry.settle > 1e6)
+    badOption("expiry.settle must be a finite number in [0, 1e6] s, got " +
+              std::to_string(opt_.expiry.settle));
   const double blocks = opt_.window / (opt_.block_steps * opt_.dt);
   if (!(blocks * (1.0 + 1e-9) >= 1.0))
     badOption("window (" + std::to_string(opt_.window) + " s) is shorter than one block (" +
@@ -242,12 +245,13 @@ void ExcitationMemory::reset() noexcept {
   r_.setZero();
   delta_ = std::numeric_limits<double>::quiet_NaN();
   delta_max_ = cusum_ = 0.0;
-  restarts_ = 0;
+  restarts_ = settle_left_ = 0;
 }
 
 void ExcitationMemory::setExpiry(const Expiry& expiry) noexcept {
   assert(expiry.rate >= 0.0 && std::isfinite(expiry.rate));
   assert(expiry.restart_threshold >= 0.0 && std::isfinite(expiry.restart_threshold));
+  assert(expiry.settle >= 0.0 && expiry.settle <= 1e6);
   if (!(expiry.restart_threshold > 0.0)) cusum_ = 0.0;
   opt_.expiry = expiry;
 }
@@ -327,6 +331,10 @@ bool ExcitationMemory::push(const Eigen::Ref<const MatrixX>& Phi_f, const Eigen:
                             bool accept, const MatrixX* Z, const VectorX* row_scale) noexcept {
   assert(Phi_f.rows() == n_ && Phi_f.cols() == N_ && tau_f.size() == n_);
   assert(!(Z && row_scale) && (!row_scale || row_scale->size() == n_));
+  if (settle_left_ > 0) {  // after a restart: the sample still carries the old plant through the filters
+    --settle_left_;
+    return false;
+  }
   if (fill_ == opt_.block_steps) closeBlock();
   if (K_ > 1) {
     // The slot the next block's close reads and writes has not been touched for τ_d (the ring is larger than
@@ -495,6 +503,7 @@ void ExcitationMemory::restart() noexcept {
   armed_from_ = std::numeric_limits<std::int64_t>::max();  // until a selection on the new window
   cusum_ = 0.0;
   ++restarts_;
+  settle_left_ = static_cast<std::int64_t>(std::llround(opt_.expiry.settle / opt_.dt));
 }
 
 void ExcitationMemory::xi(const Eigen::Ref<const VectorX>& W_hat, Eigen::Ref<VectorX> out) const noexcept {

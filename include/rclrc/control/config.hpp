@@ -43,6 +43,10 @@ struct ControllerConfig {
   /// Θ_e⁻¹N_e by more than θ (relative parameter change; CUSUM). ExcitationMemory::Expiry.
   double expiry_rate = 0.0;
   double restart_threshold = 0.0;
+  /// After a restart the window takes no sample for restart_settle [s]: the filtered samples of the first
+  /// seconds after a change still carry the old plant (≈ e^{−αt}(1 + αt) of it for L²; below 1e-7 after
+  /// 2 s at the default α = 10), and the test can fire within one second (docs/payload.md).
+  double restart_settle = 2.0;
   /// Steps over which the O(N³) work of a λ_min check (Cholesky) and of the refactorization of
   /// Γ⁻¹ + TκΘ_e after a new Θ_e is spread (1: each in one step). Bounds the worst-case step; see README.
   /// At most one step per 8-column panel of the N × N factor (larger values act as ⌈N/8⌉).

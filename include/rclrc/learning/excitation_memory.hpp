@@ -148,6 +148,10 @@ class ExcitationMemory {
   struct Expiry {
     double rate = 0.0;               ///< aging rate λ_x [1/s], finite, >= 0 (0: the score never ages)
     double restart_threshold = 0.0;  ///< CUSUM reference θ (relative parameter change), finite, >= 0 (0: off)
+    /// After a restart the window takes no sample for this long [s], finite, >= 0: the filtered samples
+    /// still carry the old plant through the filter's memory (≈ e^{−αt}(1 + αt) of the change for L² at
+    /// α), and the test fires within a second of a change (docs/payload.md).
+    double settle = 0.0;
   };
   struct Options {
     double dt = 1e-3;       ///< sample period T (s)
@@ -193,6 +197,8 @@ class ExcitationMemory {
   double residualStatistic() const noexcept { return delta_; }
   double maxResidualStatistic() const noexcept { return delta_max_; }
   double cusum() const noexcept { return cusum_; }
+  /// Pushes still to be skipped after the last restart (Expiry::settle), 0 otherwise.
+  std::int64_t settlingPushes() const noexcept { return settle_left_; }
   std::int64_t restarts() const noexcept { return restarts_; }
   /// The score a new window must beat now: (1 + margin) σ_e e^{−rate (t − t_e)} (0 right after a restart).
   double bar() const noexcept { return selectionBar(); }
@@ -319,6 +325,7 @@ class ExcitationMemory {
   VectorX w_e_, fit_n_, r_;        // W_e, the N_e being solved for, and N_k − Θ_k W_e
   double delta_ = 0.0, delta_max_ = 0.0, cusum_ = 0.0;
   std::int64_t restarts_ = 0;
+  std::int64_t settle_left_ = 0;  // pushes the window still skips after a restart (Expiry::settle)
 };
 
 }  // namespace rclrc
