@@ -279,7 +279,7 @@ void writeSummary(const StudyResult& r, const std::string& path) {
     std::fprintf(f, ",\n   \"parameters\": {\"W\": %s,\n    \"W_hat\": %s,\n    \"W_e\": %s}",
                  numArray(c.W).c_str(), numArray(c.W_hat).c_str(),
                  c.W_e.size() ? numArray(c.W_e).c_str() : "null");
-    if (c.qd_noise_estimate.size())  // only with tracking_qd_noise: auto
+    if (c.qd_noise_estimate.size())  // only with tracking_qd_noise: auto or reversal_weight_speed: auto
       std::fprintf(f, ",\n   \"qd_noise_estimate\": %s", numArray(c.qd_noise_estimate).c_str());
     if (c.expiry_on)  // only with expiry_rate or restart_threshold set: the default schema is unchanged
       std::fprintf(f, ",\n   \"expiry\": {\"restarts\": %ld, \"residual_statistic_max\": %s}", c.restarts,

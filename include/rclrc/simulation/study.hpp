@@ -58,7 +58,8 @@ struct ControllerResult {
   /// and the stored data's fit W_e = Θ_e⁻¹N_e (empty before the first selection); N entries each, so that the
   /// error's direction, not only its norm, can be averaged over runs (scripts/estimate_bias.py).
   VectorX W, W_hat, W_e;
-  /// `tracking_qd_noise: auto`: the controller's online σ̂ of the q̇ noise at the end (n); empty otherwise.
+  /// `tracking_qd_noise: auto` or `reversal_weight_speed: auto`: the controller's online σ̂ of the q̇ noise
+  /// at the end (n); empty otherwise.
   VectorX qd_noise_estimate;
   double step_us_median = NAN, step_us_p99 = NAN;
   double wall_s = 0;
