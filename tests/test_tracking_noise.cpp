@@ -243,10 +243,32 @@ TEST(QdNoiseEstimator, AutoInTheController) {
   EXPECT_EQ(ctrl.estimate(), W);
   ctrl.reset();
   EXPECT_EQ(ctrl.qdNoiseEstimator()->sigma().cwiseAbs().maxCoeff(), 0.0);
-  // auto needs a smooth Coulomb shape on every joint, and excludes given deviations.
+  // auto excludes given deviations; on an exact-sign Coulomb term it corrects the viscous entry only.
   const Model sign = Model::panda();
-  EXPECT_THROW(AdaptiveController(sign, parseControllerConfig("tracking_qd_noise: auto", sign, N, "c.yaml")),
-               std::invalid_argument);
+  AdaptiveController on_sign(sign,
+                             parseControllerConfig("tracking_qd_noise: auto\ntau_d: 2", sign, N, "c.yaml"));
+  const ControllerConfig plain_cfg = parseControllerConfig("tau_d: 2", sign, N, "c.yaml");
+  AdaptiveController plain(sign, plain_cfg);
+  VectorX added = VectorX::Zero(N);
+  const VectorX sig = VectorX::Constant(n, 0.004);
+  addTrackingNoiseMean(sign, sig, N - 3 * n, in.qd, added);
+  for (int j = 0; j < n; ++j) {
+    EXPECT_EQ(added[N - 3 * n + j], 0.004 * 0.004) << j;  // viscous
+    EXPECT_EQ(added[N - 2 * n + j], 0.0) << j;            // exact-sign Coulomb: left alone
+  }
+  Command c_sign(n), c_plain(n);
+  bool sign_ok = true;
+  for (int k = 0; k < 3000; ++k) {
+    in.at(k);
+    for (int j = 0; j < n; ++j) in.qd[j] += gauss(rng);
+    const Reference ref{in.q_d, in.qd_d, in.qdd_d};
+    sign_ok = sign_ok && on_sign.step(Measurement{in.q, in.qd}, ref, c_sign) == Status::Ok;
+    plain.step(Measurement{in.q, in.qd}, ref, c_plain);
+  }
+  EXPECT_TRUE(sign_ok);
+  EXPECT_TRUE(on_sign.estimate().allFinite());
+  for (int j = 0; j < n; ++j) EXPECT_NEAR(on_sign.qdNoiseEstimator()->sigma()[j], 0.004, 0.1 * 0.004) << j;
+  EXPECT_NE(on_sign.estimate(), plain.estimate());  // the viscous correction acts
   ControllerConfig both = c;
   both.tracking_qd_noise = VectorX::Constant(n, 0.001);
   EXPECT_THROW(both.validate(n, N), std::invalid_argument);

@@ -89,8 +89,10 @@ def test_safeguards(robot):
     rclrc.Controller(robot, qd_bound=3.0)
     rclrc.Controller(robot, qd_noise=[0.01] * robot.dof)  # the q-dot noise compensation (README Robustness)
     rclrc.Controller(robot, tracking_qd_noise=0.0)  # off; this Panda's exact-sign Coulomb term refuses > 0
-    with pytest.raises(ValueError, match="exact-sign"):  # 'auto' is parsed, then refused for the same reason
-        rclrc.Controller(robot, tracking_qd_noise="auto")
+    with pytest.raises(ValueError, match="exact-sign"):
+        rclrc.Controller(robot, tracking_qd_noise=0.003)
+    ta = rclrc.Controller(robot, tracking_qd_noise="auto", tau_d=2.0)  # auto: the viscous entries only here
+    assert np.all(np.isfinite(run(ta, robot, 300)))
     w = rclrc.Controller(robot, reversal_weight_speed=0.03, reversal_weight_power=2.0, tau_d=2.0)  # row weights
     assert np.all(np.isfinite(run(w, robot, 300)))
     # v_0 from the online q-dot noise estimate (allowed with an exact-sign Coulomb term: no tracking correction)
@@ -101,7 +103,7 @@ def test_safeguards(robot):
                    {"Gamma": 1e300}, {"qd_noise": -0.01}, {"qd_noise": [0.01, 0.01]},
                    {"reversal_weight_speed": -0.1}, {"reversal_weight_power": 0.0},
                    {"reversal_weight_speed": 0.03, "qd_noise": 0.01}, {"tracking_qd_noise": -0.01},
-                   {"tracking_qd_noise": [0.01, 0.01]}, {"tracking_qd_noise": 0.003}):
+                   {"tracking_qd_noise": [0.01, 0.01]}):
         with pytest.raises(ValueError):
             rclrc.Controller(robot, **kwargs)
 

@@ -143,9 +143,9 @@ AdaptiveController::AdaptiveController(const Model& model, const ControllerConfi
   const bool weights = usesMemory() && (cfg_.reversal_weight_speed > 0.0 || cfg_.reversal_weight_speed_auto);
   if (cfg_.tracking_qd_noise_auto || (weights && cfg_.reversal_weight_speed_auto))
     qd_est_ = std::make_unique<QdNoiseEstimator>(n_, cfg_.dt);
+  // A given σ_j > 0 on an exact-sign joint is refused; auto corrects only the viscous entry there (s' = 0).
   for (int j = 0; j < n_; ++j)
-    if ((cfg_.tracking_qd_noise_auto ||
-         (j < cfg_.tracking_qd_noise.size() && cfg_.tracking_qd_noise[j] > 0.0)) &&
+    if ((j < cfg_.tracking_qd_noise.size() && cfg_.tracking_qd_noise[j] > 0.0) &&
         !(model_.friction.smoothing[j] > 0.0))
       throw std::invalid_argument("tracking_qd_noise[" + std::to_string(j) + "]: joint " +
                                   std::to_string(j + 1) +

@@ -82,8 +82,9 @@ struct ControllerConfig {
   /// the law's errors stay uniformly ultimately bounded (docs/safeguards.md).
   VectorX tracking_qd_noise;
   /// `tracking_qd_noise: auto`: σ estimated online from the measured q̇ (QdNoiseEstimator, the second
-  /// difference of q̇) instead of given; tracking_qd_noise must then be empty. Needs a smooth Coulomb shape on
-  /// every joint.
+  /// difference of q̇) instead of given; tracking_qd_noise must then be empty. On a joint with an exact-sign
+  /// Coulomb term only the viscous entry is corrected (the sign's noise mean has no bounded per-sample
+  /// estimate), where a given σ_j > 0 is refused.
   bool tracking_qd_noise_auto = false;
   /// Row weights near velocity reversals (ReversalWeights; README Robustness): the memory takes row j of
   /// (Φ_f, τ_f) with weight (1 − z_j)^p, z_j = L^r[exp(−(q̇_j/v_0)²)] the filtered share of samples near a reversal

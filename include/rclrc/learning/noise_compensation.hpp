@@ -95,7 +95,8 @@ void checkQdNoise(const VectorX& sigma, int n = -1, const char* name = "qd_noise
 /// σ_j² for f_v,j (the column q̇_j) and σ_j² E[s'(q̇_j)] for f_c,j (Stein's lemma, E[s(q̇°+ν)ν] = σ² E[s'(q̇°+ν)],
 /// exact for Gaussian ν, so s'(q̇) of the measurement is an unbiased estimate), are added to tracking (N): sigma
 /// = σ per joint (n), m the link parameters' count. The link entries (Coriolis and Λ q̈_r terms) are not
-/// corrected: measured negligible. O(n), noexcept, no allocation.
+/// corrected: measured negligible. A joint with an exact-sign Coulomb term gets its viscous entry only
+/// (Model::coulombSlope is 0 there). O(n), noexcept, no allocation.
 void addTrackingNoiseMean(const Model& model, const VectorX& sigma, int m, const Eigen::Ref<const VectorX>& qd,
                           VectorX& tracking) noexcept;
 
