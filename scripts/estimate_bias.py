@@ -16,6 +16,7 @@ import argparse
 import json
 import math
 import os
+import statistics
 import sys
 
 
@@ -85,7 +86,7 @@ def analyse(runs, reference=None):
         s2 = sum(norm([e[j] - mean[j] for j in range(a, b)]) ** 2 for e in E) / (K - 1) / scale ** 2
         mean_err = norm(mean[a:b]) / scale
         r = {
-            "median": sorted(ind)[K // 2] if K % 2 else 0.5 * (sorted(ind)[K // 2 - 1] + sorted(ind)[K // 2]),
+            "median": statistics.median(ind),
             "rms": math.sqrt(sum(x * x for x in ind) / K),
             "mean_error": mean_err,                          # ‖ē‖
             "random_rms": math.sqrt(s2),                     # s, one run's random part

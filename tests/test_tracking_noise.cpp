@@ -162,12 +162,6 @@ TEST(TrackingNoise, ConfigErrorsNameTheField) {
   EXPECT_EQ(c.tracking_qd_noise.minCoeff(), 0.003);
 }
 
-}  // namespace
-}  // namespace rclrc
-
-namespace rclrc {
-namespace {
-
 // White noise of a different σ per joint on a smooth multi-sine q̇ at 1 kHz: σ̂ within 3 % after 60 s, and the
 // smooth q̇ alone gives σ̂ below 1e-5 (its second difference is T² q⃛).
 TEST(QdNoiseEstimator, RecoversWhiteNoiseAndIgnoresASmoothSignal) {
@@ -186,7 +180,9 @@ TEST(QdNoiseEstimator, RecoversWhiteNoiseAndIgnoresASmoothSignal) {
     noisy.commit();
     clean.prepare(qd);
     clean.commit();
-    if (k < 2) EXPECT_EQ(noisy.sigma().cwiseAbs().maxCoeff(), 0.0) << "no second difference yet";
+    if (k < 2) {
+      EXPECT_EQ(noisy.sigma().cwiseAbs().maxCoeff(), 0.0) << "no second difference yet";
+    }
   }
   for (int j = 0; j < n; ++j) EXPECT_NEAR(noisy.sigma()[j], sigma[j], 0.03 * sigma[j]) << j;
   EXPECT_LT(clean.sigma().maxCoeff(), 1e-5);
