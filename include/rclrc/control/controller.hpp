@@ -154,7 +154,7 @@ class AdaptiveController final : public Controller {
   std::unique_ptr<QdNoiseCompensation> noise_;  // ControllerConfig::qd_noise (nullptr: off)
   bool plain_factored_ = false;                 // active_ holds the factor of Γ⁻¹ alone (the PD guard)
   bool noise_in_filter_ = false;                // the filter evaluates noise_ (and corrects Φ2's mean)
-  std::unique_ptr<QdNoiseEstimator> qd_est_;    // tracking_qd_noise: auto (nullptr: off or σ given)
+  std::unique_ptr<QdNoiseEstimator> qd_est_;    // either auto option (nullptr: neither)
   std::unique_ptr<ReversalWeights> rev_;        // ControllerConfig::reversal_weight_speed (nullptr: off)
   VectorX rev_speed_;                           // k σ̂ with reversal_weight_speed: auto
   bool factorNow(bool inverse = false) noexcept;  // active_ ← Cholesky of A_, in full; false if it failed

@@ -127,7 +127,8 @@ class MinEigenTracker {
 /// State. push changes: the current block (C, c, fill), at block boundaries S, E, the ring slot and its
 /// cursor, Θ_k, N_k, the counters, the running check (snapshot, factor, iterate), and on selection Θ_e, N_e,
 /// σ_e, the version and the tracker's warm start; with expiry on also the stored fit's factor and W_e, the
-/// CUSUM, and on a restart the window (cleared) and the bar's score.
+/// CUSUM, and on a restart the window (cleared), the bar's score and the settling count (Expiry::settle: the
+/// pushes after a restart that change nothing but that count).
 /// The object is copyable; copy-assignment between memories of equal sizes (a snapshot and its restore) does
 /// not allocate and costs a memcpy of memoryBytes().
 class ExcitationMemory {
