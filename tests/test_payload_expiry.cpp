@@ -245,30 +245,23 @@ TEST(PayloadExpiry, RestartSettleKeepsTheTransientOut) {
 }
 
 TEST(PayloadExpiry, BadOptionsRejectedByName) {
+  auto rejected = [](Opt o, const std::string& field) {
+    try {
+      ExcitationMemory m(kRows, kParams, o);
+      FAIL() << field << ": no throw";
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find(field), std::string::npos) << e.what();
+    }
+  };
   Opt o = smallOptions();
   o.expiry.rate = -1.0;
-  try {
-    ExcitationMemory m(kRows, kParams, o);
-    FAIL() << "no throw";
-  } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find("expiry.rate"), std::string::npos) << e.what();
-  }
+  rejected(o, "expiry.rate");
   o = smallOptions();
   o.expiry.restart_threshold = NAN;
-  try {
-    ExcitationMemory m(kRows, kParams, o);
-    FAIL() << "no throw";
-  } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find("expiry.restart_threshold"), std::string::npos) << e.what();
-  }
+  rejected(o, "expiry.restart_threshold");
   o = smallOptions();
   o.expiry.settle = -1.0;
-  try {
-    ExcitationMemory m(kRows, kParams, o);
-    FAIL() << "no throw";
-  } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find("expiry.settle"), std::string::npos) << e.what();
-  }
+  rejected(o, "expiry.settle");
 }
 
 TEST(PayloadExpiry, NoAllocOnExpiryPaths) {
