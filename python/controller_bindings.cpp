@@ -149,16 +149,12 @@ class PyController {
       else if (key == "qd_noise")  // q̇-noise compensation of Θ (README Robustness)
         c.qd_noise = scalarOrVector(value, key, n);
       else if (key == "tracking_qd_noise") {  // q̇-noise mean of the tracking term (README Robustness)
-        if (py::isinstance<py::str>(value) && value.cast<std::string>() == "auto")
-          c.tracking_qd_noise_auto = true;
-        else
-          c.tracking_qd_noise = scalarOrVector(value, key, n);
+        c.tracking_qd_noise_auto = py::isinstance<py::str>(value) && value.cast<std::string>() == "auto";
+        c.tracking_qd_noise = c.tracking_qd_noise_auto ? rclrc::VectorX() : scalarOrVector(value, key, n);
       }
       else if (key == "reversal_weight_speed") {  // row weights near reversals (README Robustness)
-        if (py::isinstance<py::str>(value) && value.cast<std::string>() == "auto")
-          c.reversal_weight_speed_auto = true;
-        else
-          c.reversal_weight_speed = toDouble(value, key);
+        c.reversal_weight_speed_auto = py::isinstance<py::str>(value) && value.cast<std::string>() == "auto";
+        c.reversal_weight_speed = c.reversal_weight_speed_auto ? 0.0 : toDouble(value, key);
       }
       else if (key == "reversal_weight_noise_factor")
         c.reversal_weight_noise_factor = toDouble(value, key);
@@ -244,14 +240,15 @@ void bindController(py::module_& m, ModelGetter model_of) {
       m, "Controller",
       "Adaptive controller (rclrc, clrc, slotine_li or carc) of one robot: the paper's gains (tau_d = 30 s,\n"
       "Lambda = 10, Gamma = 0.2, kappa = 1, lambda_d = 50) with the noise-robust learning filter L^2 at\n"
-      "alpha = 10 (filter_order=1, alpha=5 give the paper's L at alpha = 5).\n"
+      "alpha = 10 (filter_order=1, alpha=5 give the paper's L at alpha = 5), and reversal_weight_speed and\n"
+      "tracking_qd_noise on 'auto' (from the online q-dot noise estimate; a given value wins).\n"
       "Gains: alpha, tau_d, kappa, lambda_d, sigma, accept_min_speed, selection_margin (numbers);\n"
       "Lambda, K_c (number or n); Gamma (number, N or N x N); W0 (N); check_every, block_steps,\n"
       "spread_steps, iterations_per_step, max_iterations, filter_order (int); explicit_update, saturate (bool);\n"
       "torque_rate_limit, qd_bound, qd_noise (number or n), tracking_qd_noise (number, n or 'auto');\n"
       "projection_scale, expiry_rate, restart_threshold (numbers, 0: off), restart_settle (s),\n"
-      "reversal_weight_speed (number,\n"
-      "0: off, or 'auto'), reversal_weight_power, reversal_weight_noise_factor (numbers);\n"
+      "reversal_weight_speed (number, 0: off, or 'auto'), reversal_weight_power,\n"
+      "reversal_weight_noise_factor (numbers);\n"
       "base_parameters ('rpna' or 'qr'). Bad gains raise ValueError naming the field.")
       .def(py::init(&PyController::make), py::arg("robot"), py::arg("kind") = "rclrc", py::arg("dt") = 1e-3)
       .def_static(

@@ -417,6 +417,7 @@ TEST(ReversalWeights, WeightedWindowFitsANoisyLogBetter) {
   const JointLog clean = simulatedLog(plant, 20.0, 0.0);
   ControllerConfig cfg = ControllerConfig::paperDefaults(plant, bp.m + 3 * n);
   cfg.tau_d = 25.0;  // the whole log in the window
+  cfg.reversal_weight_speed_auto = false;  // v0 = 0: unweighted
   auto fit = [&](const JointLog& log, double v0) {
     ControllerConfig c = cfg;
     c.reversal_weight_speed = v0;

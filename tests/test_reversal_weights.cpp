@@ -353,16 +353,25 @@ TEST(ReversalWeights, LearnFeedsTheNoiseEstimate) {
   for (int j = 0; j < n; ++j) EXPECT_NEAR(ctrl.qdNoiseEstimator()->sigma()[j], 3e-3, 3e-4) << j;
 }
 
-TEST(ReversalWeights, OffByDefaultAndConfigErrorsNameTheField) {
+// The default is auto; 0 turns the weights off, a given speed wins over auto, auto yields to qd_noise.
+TEST(ReversalWeights, AutoByDefaultAndConfigErrorsNameTheField) {
   const Model m = test::smoothPanda();
   const int N = computeBaseParameters(m).m + 3 * m.dof();
   const ControllerConfig def = ControllerConfig::paperDefaults(m, N);
   EXPECT_EQ(def.reversal_weight_speed, 0.0);
-  EXPECT_EQ(AdaptiveController(m, def).reversalWeights(), nullptr);
+  EXPECT_TRUE(def.reversal_weight_speed_auto);
+  EXPECT_TRUE(def.reversalWeightsAuto());
+  ASSERT_NE(AdaptiveController(m, def).reversalWeights(), nullptr);
+  EXPECT_NE(AdaptiveController(m, def).qdNoiseEstimator(), nullptr);
+  const ControllerConfig off = parseControllerConfig("reversal_weight_speed: 0\n", m, N);
+  EXPECT_FALSE(off.reversal_weight_speed_auto);
+  EXPECT_FALSE(off.reversalWeightsOn());
+  EXPECT_EQ(AdaptiveController(m, off).reversalWeights(), nullptr);
   ControllerConfig slotine = weightedConfig(m, ControllerKind::SlotineLi);  // no memory: nothing to weight
   EXPECT_EQ(AdaptiveController(m, slotine).reversalWeights(), nullptr);
   const ControllerConfig c = parseControllerConfig("reversal_weight_speed: 0.03\nreversal_weight_power: 2\n", m, N);
   EXPECT_EQ(c.reversal_weight_speed, 0.03);
+  EXPECT_FALSE(c.reversal_weight_speed_auto);  // a given speed clears auto
   EXPECT_EQ(c.reversal_weight_power, 2.0);
   const AdaptiveController ctrl(m, c);
   ASSERT_NE(ctrl.reversalWeights(), nullptr);
@@ -388,23 +397,29 @@ TEST(ReversalWeights, OffByDefaultAndConfigErrorsNameTheField) {
   EXPECT_EQ(a.reversal_weight_speed, 0.0);
   EXPECT_EQ(a.reversal_weight_noise_factor, 2.0);
   EXPECT_EQ(def.reversal_weight_noise_factor, 3.0);
-  EXPECT_FALSE(def.reversal_weight_speed_auto);
+  const ControllerConfig fixed_then_auto =
+      parseControllerConfig("reversal_weight_speed: auto\n", m, N, "cfg.yaml", &c);  // over a given speed
+  EXPECT_TRUE(fixed_then_auto.reversalWeightsAuto());
+  EXPECT_EQ(fixed_then_auto.reversal_weight_speed, 0.0);
   const AdaptiveController ca(m, a);
   EXPECT_NE(ca.reversalWeights(), nullptr);
   EXPECT_NE(ca.qdNoiseEstimator(), nullptr);
   EXPECT_NE(message("reversal_weight_speed: auto\nreversal_weight_noise_factor: 0\n")
                 .find("reversal_weight_noise_factor"), std::string::npos);
   EXPECT_NE(message("reversal_weight_speed: fast\n").find("reversal_weight_speed"), std::string::npos);
-  const std::string auto_qd = message("reversal_weight_speed: auto\nqd_noise: 0.01\n");
-  EXPECT_NE(auto_qd.find("qd_noise"), std::string::npos) << auto_qd;
+  // auto beside qd_noise: the weights yield (the compensation assumes unweighted rows)
+  const ControllerConfig auto_qd =
+      parseControllerConfig("reversal_weight_speed: auto\nqd_noise: 0.01\n", m, N);
+  EXPECT_FALSE(auto_qd.reversalWeightsOn());
+  EXPECT_EQ(AdaptiveController(m, auto_qd).reversalWeights(), nullptr);
+  // a given speed beside auto (set in C++): the given speed acts
   ControllerConfig both_ways = a;
   both_ways.reversal_weight_speed = 0.03;
-  try {
-    both_ways.validate(m.dof(), N);
-    ADD_FAILURE() << "auto with a given speed was accepted";
-  } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find("reversal_weight_speed"), std::string::npos) << e.what();
-  }
+  EXPECT_NO_THROW(both_ways.validate(m.dof(), N));
+  EXPECT_FALSE(both_ways.reversalWeightsAuto());
+  const AdaptiveController cb(m, both_ways);
+  ASSERT_NE(cb.reversalWeights(), nullptr);
+  EXPECT_EQ(cb.reversalWeights()->speed(), 0.03);
 }
 
 }  // namespace

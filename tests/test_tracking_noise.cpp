@@ -210,7 +210,11 @@ TEST(QdNoiseEstimator, AutoInTheController) {
   EXPECT_EQ(c.tracking_qd_noise.size(), 0);
   AdaptiveController ctrl(model, c);
   ASSERT_NE(ctrl.qdNoiseEstimator(), nullptr);
-  EXPECT_EQ(AdaptiveController(model, ControllerConfig::paperDefaults(model, N)).qdNoiseEstimator(), nullptr);
+  EXPECT_TRUE(ControllerConfig::paperDefaults(model, N).trackingNoiseAuto());  // the default
+  const ControllerConfig off =
+      parseControllerConfig("tracking_qd_noise: 0\nreversal_weight_speed: 0", model, N, "c.yaml");
+  EXPECT_FALSE(off.trackingNoiseAuto());
+  EXPECT_EQ(AdaptiveController(model, off).qdNoiseEstimator(), nullptr);
   test::Replay in(model);
   std::mt19937 rng(3);
   std::normal_distribution<double> gauss(0.0, 0.004);
@@ -239,11 +243,12 @@ TEST(QdNoiseEstimator, AutoInTheController) {
   EXPECT_EQ(ctrl.estimate(), W);
   ctrl.reset();
   EXPECT_EQ(ctrl.qdNoiseEstimator()->sigma().cwiseAbs().maxCoeff(), 0.0);
-  // auto excludes given deviations; on an exact-sign Coulomb term it corrects the viscous entry only.
+  // A given σ wins over auto; on an exact-sign Coulomb term auto corrects the viscous entry only.
   const Model sign = Model::panda();
   AdaptiveController on_sign(sign,
                              parseControllerConfig("tracking_qd_noise: auto\ntau_d: 2", sign, N, "c.yaml"));
-  const ControllerConfig plain_cfg = parseControllerConfig("tau_d: 2", sign, N, "c.yaml");
+  const ControllerConfig plain_cfg =
+      parseControllerConfig("tau_d: 2\ntracking_qd_noise: 0", sign, N, "c.yaml");
   AdaptiveController plain(sign, plain_cfg);
   VectorX added = VectorX::Zero(N);
   const VectorX sig = VectorX::Constant(n, 0.004);
@@ -265,9 +270,23 @@ TEST(QdNoiseEstimator, AutoInTheController) {
   EXPECT_TRUE(on_sign.estimate().allFinite());
   for (int j = 0; j < n; ++j) EXPECT_NEAR(on_sign.qdNoiseEstimator()->sigma()[j], 0.004, 0.1 * 0.004) << j;
   EXPECT_NE(on_sign.estimate(), plain.estimate());  // the viscous correction acts
-  ControllerConfig both = c;
-  both.tracking_qd_noise = VectorX::Constant(n, 0.001);
-  EXPECT_THROW(both.validate(n, N), std::invalid_argument);
+  ControllerConfig both = c, given = c;  // auto and a given σ set in C++: the given σ acts
+  both.tracking_qd_noise = given.tracking_qd_noise = VectorX::Constant(n, 0.001);
+  given.tracking_qd_noise_auto = false;
+  EXPECT_NO_THROW(both.validate(n, N));
+  EXPECT_FALSE(both.trackingNoiseAuto());
+  AdaptiveController c_both(model, both), c_given(model, given);
+  Command cb(n), cg(n);
+  for (int k = 0; k < 500; ++k) {
+    in.at(k);
+    for (int j = 0; j < n; ++j) in.qd[j] += gauss(rng);
+    const Reference ref{in.q_d, in.qd_d, in.qdd_d};
+    ASSERT_EQ(c_both.step(Measurement{in.q, in.qd}, ref, cb), Status::Ok);
+    ASSERT_EQ(c_given.step(Measurement{in.q, in.qd}, ref, cg), Status::Ok);
+  }
+  EXPECT_EQ(c_both.estimate(), c_given.estimate());
+  EXPECT_EQ(parseControllerConfig("tracking_qd_noise: 0.001", model, N, "c.yaml", &c).tracking_qd_noise_auto,
+            false);  // a given σ clears auto
 }
 
 }  // namespace

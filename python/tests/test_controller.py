@@ -98,8 +98,15 @@ def test_safeguards(robot):
     # v_0 from the online q-dot noise estimate (allowed with an exact-sign Coulomb term: no tracking correction)
     wa = rclrc.Controller(robot, reversal_weight_speed="auto", reversal_weight_noise_factor=2.0, tau_d=2.0)
     assert np.all(np.isfinite(run(wa, robot, 300)))
+    # Both autos are the default (the same as asking for them); auto weights yield to a given qd_noise.
+    d, e = rclrc.Controller(robot, tau_d=2.0), rclrc.Controller(robot, reversal_weight_speed="auto",
+                                                                 tracking_qd_noise="auto", tau_d=2.0)
+    assert np.array_equal(run(d, robot, 300), run(e, robot, 300))
+    o = rclrc.Controller(robot, reversal_weight_speed=0.0, tracking_qd_noise=0.0, tau_d=2.0)  # both off
+    assert not np.array_equal(run(o, robot, 300), run(rclrc.Controller(robot, tau_d=2.0), robot, 300))
+    rclrc.Controller(robot, reversal_weight_speed="auto", qd_noise=0.01)
     for kwargs in ({"projection_scale": -1.0}, {"reversal_weight_speed": "auto", "reversal_weight_noise_factor": 0.0},
-                   {"reversal_weight_speed": "auto", "qd_noise": 0.01}, {"qd_bound": -1.0}, {"Lambda": 1e9}, {"kappa": 1e300},
+                   {"qd_bound": -1.0}, {"Lambda": 1e9}, {"kappa": 1e300},
                    {"Gamma": 1e300}, {"qd_noise": -0.01}, {"qd_noise": [0.01, 0.01]},
                    {"reversal_weight_speed": -0.1}, {"reversal_weight_power": 0.0},
                    {"reversal_weight_speed": 0.03, "qd_noise": 0.01}, {"tracking_qd_noise": -0.01},

@@ -125,17 +125,12 @@ void ControllerConfig::validate(int n, int N) const {
   if (qd_bound.size() != 0) vec(qd_bound, "qd_bound", n);
   if (qd_noise.size() != 0) checkQdNoise(qd_noise, n);
   if (tracking_qd_noise.size() != 0) checkQdNoise(tracking_qd_noise, n, "tracking_qd_noise");
-  if (tracking_qd_noise_auto && tracking_qd_noise.size() != 0)
-    bad("tracking_qd_noise", "auto and given deviations exclude each other");
   if (!std::isfinite(reversal_weight_speed) || reversal_weight_speed < 0.0)
     bad("reversal_weight_speed", "must be a finite number >= 0 [rad/s] (0: off)");
   if (!std::isfinite(reversal_weight_power) || !(reversal_weight_power > 0.0) || reversal_weight_power > 16.0)
     bad("reversal_weight_power", "must be a number in (0, 16]");
-  if ((reversal_weight_speed > 0.0 || reversal_weight_speed_auto) && qd_noise.size() != 0 &&
-      qd_noise.cwiseAbs().maxCoeff() > 0.0)
+  if (reversal_weight_speed > 0.0 && qd_noise.size() != 0 && qd_noise.cwiseAbs().maxCoeff() > 0.0)
     bad("reversal_weight_speed", "cannot be combined with qd_noise (its bias correction assumes unweighted rows)");
-  if (reversal_weight_speed_auto && reversal_weight_speed != 0.0)
-    bad("reversal_weight_speed", "auto and a given speed exclude each other");
   if (!std::isfinite(reversal_weight_noise_factor) || !(reversal_weight_noise_factor > 0.0))
     bad("reversal_weight_noise_factor", "must be a finite number > 0");
   if (!std::isfinite(projection_scale) || projection_scale < 0.0)
@@ -280,13 +275,13 @@ ControllerConfig parseImpl(const std::string& text, const Model& model, int N, c
   if (root["torque_rate_limit"]) c.torque_rate_limit = perJoint(root["torque_rate_limit"], n, src, "torque_rate_limit");
   if (root["qd_bound"]) c.qd_bound = perJoint(root["qd_bound"], n, src, "qd_bound");
   if (root["qd_noise"]) c.qd_noise = perJoint(root["qd_noise"], n, src, "qd_noise");
-  if (const YAML::Node rv = root["reversal_weight_speed"]) {  // a speed [rad/s], or auto: k σ̂
-    if (rv.IsScalar() && rv.Scalar() == "auto") c.reversal_weight_speed_auto = true;
-    else c.reversal_weight_speed = number(rv, src, "reversal_weight_speed");
+  if (const YAML::Node rv = root["reversal_weight_speed"]) {  // auto: k σ̂; a speed [rad/s]; 0: off
+    c.reversal_weight_speed_auto = rv.IsScalar() && rv.Scalar() == "auto";
+    c.reversal_weight_speed = c.reversal_weight_speed_auto ? 0.0 : number(rv, src, "reversal_weight_speed");
   }
-  if (const YAML::Node tn = root["tracking_qd_noise"]) {
-    if (tn.IsScalar() && tn.Scalar() == "auto") c.tracking_qd_noise_auto = true;
-    else c.tracking_qd_noise = perJoint(tn, n, src, "tracking_qd_noise");
+  if (const YAML::Node tn = root["tracking_qd_noise"]) {  // auto: σ̂; given σ (0: off)
+    c.tracking_qd_noise_auto = tn.IsScalar() && tn.Scalar() == "auto";
+    c.tracking_qd_noise = c.tracking_qd_noise_auto ? VectorX() : perJoint(tn, n, src, "tracking_qd_noise");
   }
   if (const YAML::Node sat = root["saturate"]) {
     if (!sat.IsScalar() || (sat.Scalar() != "true" && sat.Scalar() != "false"))

@@ -140,8 +140,8 @@ AdaptiveController::AdaptiveController(const Model& model, const ControllerConfi
                                                                        : NoiseFilterKind::AccelerationFree,
                                      cfg_.filter_order, cfg_.alpha, cfg_.lambda_d, cfg_.dt);
   noise_in_filter_ = filt_->setNoiseCompensation(noise_.get());
-  const bool weights = usesMemory() && (cfg_.reversal_weight_speed > 0.0 || cfg_.reversal_weight_speed_auto);
-  if (cfg_.tracking_qd_noise_auto || (weights && cfg_.reversal_weight_speed_auto))
+  const bool weights = usesMemory() && cfg_.reversalWeightsOn();
+  if (cfg_.trackingNoiseAuto() || (weights && cfg_.reversalWeightsAuto()))
     qd_est_ = std::make_unique<QdNoiseEstimator>(n_, cfg_.dt);
   // A given σ_j > 0 on an exact-sign joint is refused; auto corrects only the viscous entry there (s' = 0).
   for (int j = 0; j < n_; ++j)
@@ -152,7 +152,7 @@ AdaptiveController::AdaptiveController(const Model& model, const ControllerConfi
                                   " has an exact-sign Coulomb term, whose noise mean has no bounded "
                                   "correction; give the model a coulomb_smoothing > 0 or set this entry to 0");
   if (weights) {  // with auto the speeds come from σ̂ each step (prepareWeights), the constructor's 1 unused
-    const double v0 = cfg_.reversal_weight_speed_auto ? 1.0 : cfg_.reversal_weight_speed;
+    const double v0 = cfg_.reversalWeightsAuto() ? 1.0 : cfg_.reversal_weight_speed;
     rev_ = std::make_unique<ReversalWeights>(cfg_.alpha, cfg_.dt, cfg_.filter_order, v0,
                                              cfg_.reversal_weight_power, n_);
     rev_speed_ = VectorX::Zero(n_);
@@ -275,7 +275,7 @@ Status AdaptiveController::step(const Measurement& meas, const Reference& ref, C
     controlProducts(model_, rd_, bp_, meas.q, meas.qd, qr_d_, qr_dd_, W_, es_next_, tau_, tmpN_);
   if (xs) std::copy(rd_.X_up.begin(), rd_.X_up.end(), xs->begin());  // n transforms, no allocation
   if (qd_est_) qd_est_->prepare(meas.qd);  // σ̂ from this and the last two q̇
-  if (cfg_.tracking_qd_noise_auto) {  // the noise mean of Yᵀe_s, with σ̂
+  if (cfg_.trackingNoiseAuto()) {  // the noise mean of Yᵀe_s, with σ̂
     addTrackingNoiseMean(model_, qd_est_->candidateSigma(), m_, meas.qd, tmpN_);
   } else if (cfg_.tracking_qd_noise.size()) {  // the same with σ given (all-zero σ adds exact zeros)
     addTrackingNoiseMean(model_, cfg_.tracking_qd_noise, m_, meas.qd, tmpN_);
@@ -325,7 +325,7 @@ Status AdaptiveController::learn(const Measurement& meas, const Eigen::Ref<const
 }
 
 void AdaptiveController::prepareWeights(const Eigen::Ref<const VectorX>& qd) noexcept {
-  if (cfg_.reversal_weight_speed_auto) {  // v_0,j = k σ̂_j, σ̂ prepared for this sample (step, learn)
+  if (cfg_.reversalWeightsAuto()) {  // v_0,j = k σ̂_j, σ̂ prepared for this sample (step, learn)
     rev_speed_ = cfg_.reversal_weight_noise_factor * qd_est_->candidateSigma();
     rev_->prepare(qd, cfg_.dt, rev_speed_);
   } else {

@@ -1,9 +1,10 @@
 #pragma once
 // Controller gains and options (YAML schema in README "Controller configuration"). Defaults are the paper's
 // simulation settings (section VI) — τ_d = 30 s, Λ = 10 I, Γ = 0.2 I, κ = 1, K_c = diag(20,20,20,20,8,8,5) on a
-// 7-joint robot (20 per joint otherwise), λ_d = 50, T = 1 ms, Ŵ(0) = 0 — except the learning filter: L² at
-// α = 10 instead of the paper's L at α = 5, chosen on measurements of q̇ noise (README, Robustness);
-// filter_order = 1 with alpha = 5 is the paper's exactly.
+// 7-joint robot (20 per joint otherwise), λ_d = 50, T = 1 ms, Ŵ(0) = 0 — except three remedies for q̇ noise,
+// chosen on measurements (README, Robustness): the learning filter L² at α = 10 instead of the paper's L at
+// α = 5 (filter_order = 1 with alpha = 5 is the paper's exactly), and reversal_weight_speed and
+// tracking_qd_noise on auto (both from the online noise estimate; they leave noise-free data nearly alone).
 #include <string>
 
 #include "rclrc/model/model.hpp"
@@ -81,23 +82,25 @@ struct ControllerConfig {
   /// controller; combines with qd_noise and reversal_weight_speed. The correction is a bounded term in Ŵ̇, so
   /// the law's errors stay uniformly ultimately bounded (docs/safeguards.md).
   VectorX tracking_qd_noise;
-  /// `tracking_qd_noise: auto`: σ estimated online from the measured q̇ (QdNoiseEstimator, the second
-  /// difference of q̇) instead of given; tracking_qd_noise must then be empty. On a joint with an exact-sign
-  /// Coulomb term only the viscous entry is corrected (the sign's noise mean has no bounded per-sample
-  /// estimate), where a given σ_j > 0 is refused.
-  bool tracking_qd_noise_auto = false;
+  /// `tracking_qd_noise: auto` (the default): σ estimated online from the measured q̇ (QdNoiseEstimator,
+  /// the second difference of q̇) instead of given. A given tracking_qd_noise (non-empty; all zero: off)
+  /// wins over auto. On a joint with an exact-sign Coulomb term only the viscous entry is corrected (the
+  /// sign's noise mean has no bounded per-sample estimate), where a given σ_j > 0 is refused.
+  bool tracking_qd_noise_auto = true;
   /// Row weights near velocity reversals (ReversalWeights; README Robustness): the memory takes row j of
   /// (Φ_f, τ_f) with weight (1 − z_j)^p, z_j = L^r[exp(−(q̇_j/v_0)²)] the filtered share of samples near a reversal
   /// of joint j, so that Θ = Σ T Φ_fᵀ D Φ_f (weighted least squares; the identity, hence the law's stability
-  /// argument, holds row by row). reversal_weight_speed v_0 [rad/s or m/s], 0: off (the default); a few times the
-  /// q̇ noise's σ. Used by rclrc and clrc (the excitation memory); not combined with qd_noise.
+  /// argument, holds row by row). reversal_weight_speed v_0 [rad/s or m/s]: a given speed > 0 wins over auto;
+  /// a few times the q̇ noise's σ. Used by rclrc and clrc (the excitation memory); a given speed is not
+  /// combined with qd_noise. Off: reversal_weight_speed = 0 and reversal_weight_speed_auto = false.
   double reversal_weight_speed = 0.0;
   double reversal_weight_power = 3.0;  ///< p
-  /// `reversal_weight_speed: auto`: v_0,j = reversal_weight_noise_factor · σ̂_j with σ̂ the online q̇-noise
-  /// estimate (QdNoiseEstimator, shared with tracking_qd_noise: auto), so that the weights follow the noise
-  /// they guard against: on noise-free data (σ̂ ≈ 0) every row keeps its full weight but at an exact rest.
-  /// reversal_weight_speed must then be 0.
-  bool reversal_weight_speed_auto = false;
+  /// `reversal_weight_speed: auto` (the default): v_0,j = reversal_weight_noise_factor · σ̂_j with σ̂ the
+  /// online q̇-noise estimate (QdNoiseEstimator, shared with tracking_qd_noise: auto), so that the weights
+  /// follow the noise they guard against: on noise-free data (σ̂ ≈ 0) every row keeps its full weight but
+  /// at an exact rest. Acts only while reversal_weight_speed = 0 and qd_noise is off (auto yields to a given
+  /// σ there, whose bias correction assumes unweighted rows).
+  bool reversal_weight_speed_auto = true;
   double reversal_weight_noise_factor = 3.0;  ///< k of the auto speed, > 0
   /// Parameter projection (robust-adaptive safeguard, docs/safeguards.md): after every update Ŵ is projected,
   /// in the Γ⁻¹ metric, onto the ball ‖Ŵ − W_nom‖_Γ⁻¹ ≤ projection_scale · ‖W_nom‖_Γ⁻¹ around the controller's
@@ -109,6 +112,15 @@ struct ControllerConfig {
   bool explicit_update = false;
   VectorX W0;  ///< initial estimate Ŵ(0) (N), zeros by default
   BaseParameterMethod base_method = BaseParameterMethod::Rpna;
+
+  /// The options as they act: reversal weights on (a given speed, or auto); their speeds from σ̂ (auto, no
+  /// given speed, qd_noise off); the tracking correction from σ̂ (auto, no given σ).
+  bool reversalWeightsOn() const noexcept { return reversal_weight_speed > 0.0 || reversalWeightsAuto(); }
+  bool reversalWeightsAuto() const noexcept {
+    return reversal_weight_speed_auto && reversal_weight_speed == 0.0 &&
+           !(qd_noise.size() != 0 && qd_noise.cwiseAbs().maxCoeff() > 0.0);
+  }
+  bool trackingNoiseAuto() const noexcept { return tracking_qd_noise_auto && tracking_qd_noise.size() == 0; }
 
   /// The paper's defaults for a model whose estimate has N = m + 3n entries.
   static ControllerConfig paperDefaults(const Model& model, int N,
