@@ -276,6 +276,19 @@ TEST(ReversalWeights, PerJointSpeeds) {
   for (int j = 0; j < 3; ++j) EXPECT_EQ(d.share()[j], std::exp(-fast[j] * fast[j])) << j;
   EXPECT_GT(d.share()[0], 0.0);
   EXPECT_EQ(d.share()[2], 0.0);
+  // unit(): every √w_j exactly 1 (a share below 1.1e-16 gives 1 − z = 1 in double), and only then.
+  EXPECT_TRUE(d.unit());
+  ReversalWeights e(10.0, 1e-3, 2, 0.05, 3.0, 2);
+  VectorX far = VectorX::Constant(2, 1.0), near = far;
+  near[1] = 0.01;
+  e.prepare(far, 1e-3);
+  EXPECT_TRUE(e.unit());
+  for (int j = 0; j < 2; ++j) EXPECT_EQ(e.rootWeights()[j], 1.0) << j;
+  e.prepare(near, 1e-3);
+  EXPECT_FALSE(e.unit());
+  EXPECT_LT(e.rootWeights()[1], 1.0);
+  e.reset();
+  EXPECT_TRUE(e.unit());
 }
 
 // reversal_weight_speed: auto: the memory's Θ and N are the weighted sums with v_0,j = k σ̂_j, σ̂ from an

@@ -356,11 +356,11 @@ bool AdaptiveController::adapt(const Measurement& meas, const Eigen::Ref<const V
   // With the q̇-noise compensation each sample brings its bias correction Z (C += T(Φ_fᵀΦ_f − ZᵀZ)).
   if (noise_ && !noise_in_filter_) noise_->evaluate(meas.q, memory_.pushes());  // else prepare() did
   // Rows near a reversal weighted down (ReversalWeights): the memory takes D^½ Φ_f, D^½ τ_f, weighted inside
-  // its rank update (no copy).
+  // its rank update (no copy); with every weight exactly 1 the rows go unweighted (the same bits).
   if (rev_) prepareWeights(meas.qd);
   const bool selected = usesMemory() && memory_.push(phiF, tauF, accept,
                                                      noise_ ? &noise_->lastRows() : nullptr,
-                                                     rev_ ? &rev_->rootWeights() : nullptr);
+                                                     rev_ && !rev_->unit() ? &rev_->rootWeights() : nullptr);
   // PD guard: a compensated Θ_k can be indefinite, so before IE (no certified Θ_e) the law uses no window data.
   const bool guarded = noise_ && !memory_.excited();
 

@@ -20,6 +20,7 @@ ReversalWeights::ReversalWeights(double alpha, double dt, int order, double spee
 template <class Speed>
 void ReversalWeights::prepareWith(const Eigen::Ref<const VectorX>& qd, double step, Speed speed) noexcept {
   const double g = lpf_.gainFor(step);
+  bool unit = true;
   for (Eigen::Index j = 0; j < z_.rows(); ++j) {
     const double v0 = speed(j);
     double u;  // the indicator of a reversal, in [0, 1]
@@ -38,8 +39,11 @@ void ReversalWeights::prepareWith(const Eigen::Ref<const VectorX>& qd, double st
       u = x;
     }
     const double rest = 1.0 - u;  // u ∈ [0, 1]: a convex blend of values in [0, 1]
-    root_w_[j] = rest > 0.0 ? std::pow(rest, 0.5 * p_) : 0.0;
+    // pow(1, y) = 1 exactly: far from every reversal (most steps) the weight needs no pow.
+    root_w_[j] = rest == 1.0 ? 1.0 : (rest > 0.0 ? std::pow(rest, 0.5 * p_) : 0.0);
+    unit = unit && root_w_[j] == 1.0;
   }
+  unit_ = unit;
 }
 
 void ReversalWeights::prepare(const Eigen::Ref<const VectorX>& qd, double step) noexcept {
@@ -67,6 +71,7 @@ void ReversalWeights::reset() noexcept {
   z_.setZero();
   z_next_.setZero();
   root_w_.setOnes();
+  unit_ = true;
 }
 
 }  // namespace rclrc

@@ -41,6 +41,9 @@ class ReversalWeights {
   void apply(const MatrixX& phi, const VectorX& tau, MatrixX& phi_out, VectorX& tau_out) const noexcept;
   /// √w_j of the prepared sample (n).
   const VectorX& rootWeights() const noexcept { return root_w_; }
+  /// Every √w_j of the prepared sample is exactly 1 (far from every reversal): weighting would multiply by 1,
+  /// so the controller pushes the rows unweighted, the same bits without the scaling's work.
+  bool unit() const noexcept { return unit_; }
   /// The filtered indicator z_j of the last filter stage, committed state (n).
   Eigen::Ref<const VectorX> share() const noexcept { return z_.col(order_ - 1); }
   /// Adopt the prepared state.
@@ -57,6 +60,7 @@ class ReversalWeights {
   int order_;
   double v0_, p_;
   bool started_ = false;
+  bool unit_ = true;
   template <class Speed>
   void prepareWith(const Eigen::Ref<const VectorX>& qd, double step, Speed speed) noexcept;
   MatrixX z_, z_next_;  // n × order: the stages' states

@@ -93,7 +93,9 @@ class Model {
   double coulombSlope(int j, double qd) const {
     const double eps = friction.smoothing[j];
     if (!(eps > 0.0)) return 0.0;
-    const double t = std::tanh(qd / eps);
+    const double x = qd / eps;
+    if (std::abs(x) >= 22.0) return 0.0;  // tanh(x) rounds to ±1 there (1 − tanh ≤ 2e-19): the same 0
+    const double t = std::tanh(x);
     return (1.0 - t * t) / eps;
   }
   /// Friction torque of joint j: f_v q̇ + (f_c [+ Δ_s e^{−(q̇/v_s)²}]) s(q̇) + f_o.
