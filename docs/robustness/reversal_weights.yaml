@@ -2,3 +2,5 @@
 # reversals"); everything else the default. rclrc reproduce --config docs/robustness/reversal_weights.yaml
 reversal_weight_speed: 0.03
 reversal_weight_power: 3
+# Pinned off since both remedies became the default in 37e77a7, so that this file gives the README's figures.
+tracking_qd_noise: 0
