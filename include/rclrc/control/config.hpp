@@ -77,10 +77,11 @@ struct ControllerConfig {
   VectorX qd_noise;
   /// q̇ measurement noise σ_j [rad/s or m/s] (n) that the law's tracking term Yᵀe_s is corrected for
   /// (addTrackingNoiseMean; README Robustness, "The law's bias"): Y and e_s share the measured q̇, so Yᵀe_s has
-  /// a noise mean that drifts Ŵ; its friction entries are added back each step. Empty or all zero: off (the
-  /// default). Needs a smooth Coulomb shape (coulomb_smoothing > 0) on every joint with σ_j > 0. Every adaptive
-  /// controller; combines with qd_noise and reversal_weight_speed. The correction is a bounded term in Ŵ̇, so
-  /// the law's errors stay uniformly ultimately bounded (docs/safeguards.md).
+  /// a noise mean that drifts Ŵ; its friction entries are added back each step. Empty: σ̂ instead while
+  /// tracking_qd_noise_auto (the default); all zero: off. A given σ_j > 0 needs a smooth Coulomb shape
+  /// (coulomb_smoothing > 0) on its joint. Every adaptive controller; combines with qd_noise and
+  /// reversal_weight_speed. The correction is a bounded term in Ŵ̇, so the law's errors stay uniformly
+  /// ultimately bounded (docs/safeguards.md).
   VectorX tracking_qd_noise;
   /// `tracking_qd_noise: auto` (the default): σ estimated online from the measured q̇ (QdNoiseEstimator,
   /// the second difference of q̇) instead of given. A given tracking_qd_noise (non-empty; all zero: off)
