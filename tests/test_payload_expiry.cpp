@@ -70,6 +70,18 @@ void runJump(ExcitationMemory& mem, int after = 2000) {
   for (int k = 0; k < after; ++k) src.next(W2(), 0.7), mem.push(src.Phi, src.tau);
 }
 
+/// Options with the restart test at θ = 1e-3.
+Opt restartOptions() {
+  Opt o = smallOptions();
+  o.expiry.restart_threshold = 1e-3;
+  return o;
+}
+
+/// Phase 1 alone: W1 at amplitude 1 for 1000 pushes.
+void phaseOne(ExcitationMemory& mem, Source& src) {
+  for (int k = 0; k < 1000; ++k) src.next(W1(), 1.0), mem.push(src.Phi, src.tau);
+}
+
 double relErr(const VectorX& a, const VectorX& b) {
   return (a - b).norm() / b.norm();
 }
@@ -110,11 +122,9 @@ TEST(PayloadExpiry, RestartTestReplacesStaleData) {
 }
 
 TEST(PayloadExpiry, RestartFiresOnlyAfterTheJump) {
-  Opt o = smallOptions();
-  o.expiry.restart_threshold = 1e-3;
-  ExcitationMemory mem(kRows, kParams, o);
+  ExcitationMemory mem(kRows, kParams, restartOptions());
   Source src;
-  for (int k = 0; k < 1000; ++k) src.next(W1(), 1.0), mem.push(src.Phi, src.tau);
+  phaseOne(mem, src);
   EXPECT_EQ(mem.restarts(), 0);
   int fired_at = -1;
   for (int k = 0; k < 1000 && fired_at < 0; ++k) {
@@ -128,6 +138,35 @@ TEST(PayloadExpiry, RestartFiresOnlyAfterTheJump) {
   EXPECT_LT(fired_at, 60);
   EXPECT_EQ(mem.windowSteps(), 0);
   EXPECT_DOUBLE_EQ(mem.bar(), 0.0);
+}
+
+// A window with almost none of the stored data's content (rows weighted near 0, as the reversal weights do
+// in a hold) does not fire the test, even with data that disagree with the stored fit; new data still do.
+TEST(PayloadExpiry, RestartTestSkipsAnEmptiedWindow) {
+  ExcitationMemory mem(kRows, kParams, restartOptions());
+  Source src;
+  phaseOne(mem, src);
+  ASSERT_EQ(mem.restarts(), 0);
+  const VectorX tiny = VectorX::Constant(kRows, 1e-9);  // √w: w = 1e-18, the window's trace ~1e-18 of Θ_e's
+  for (int k = 0; k < 600; ++k) {
+    src.next(W2(), 1.0);
+    src.tau += VectorX::Constant(kRows, 0.3);  // and inconsistent with any parameters
+    mem.push(src.Phi, src.tau, true, nullptr, &tiny);
+  }
+  EXPECT_EQ(mem.restarts(), 0);
+  EXPECT_LT(mem.theta().trace(), ExcitationMemory::kMinWindowShare * mem.thetaE().trace());
+  for (int k = 0; k < 1000 && mem.restarts() == 0; ++k) src.next(W2(), 0.7), mem.push(src.Phi, src.tau);
+  EXPECT_GE(mem.restarts(), 1);
+  // The same pushes at full weight do fire: what the test skips is the window's emptiness, not the data.
+  ExcitationMemory full(kRows, kParams, restartOptions());
+  Source s2;
+  phaseOne(full, s2);
+  for (int k = 0; k < 600 && full.restarts() == 0; ++k) {
+    s2.next(W2(), 1.0);
+    s2.tau += VectorX::Constant(kRows, 0.3);
+    full.push(s2.Phi, s2.tau);
+  }
+  EXPECT_GE(full.restarts(), 1);
 }
 
 TEST(PayloadExpiry, AgedScoreDecaysExponentially) {

@@ -482,6 +482,10 @@ bool ExcitationMemory::restartTest() noexcept {
   assembleLower();
   const double tr = theta_.diagonal().sum(), wn = w_e_.norm();
   if (!(tr > 0.0) || !(wn > 0.0)) return false;
+  // A window with almost none of the stored data's content cannot testify to a change: in a hold the row
+  // weights take the rows near rest out, tr(Θ_k) falls to ~1e-12 of tr(Θ_e), and δ, a ratio of two vanishing
+  // sums, fired on the Gen3 (README Robustness). Such checks neither raise nor drain the CUSUM.
+  if (!(tr >= kMinWindowShare * theta_e_.diagonal().sum())) return false;
   r_ = nvec_;
   r_.noalias() -= theta_.selfadjointView<Eigen::Lower>() * w_e_;
   delta_ = r_.norm() / (tr * wn);

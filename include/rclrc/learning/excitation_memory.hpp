@@ -154,6 +154,10 @@ class ExcitationMemory {
     /// α), and the test fires within a second of a change (docs/payload.md).
     double settle = 0.0;
   };
+  /// The restart test skips a window whose tr(Θ_k) is below this share of tr(Θ_e): it holds almost none of
+  /// the stored data's content (a hold whose rows near rest the reversal weights took out), and its δ is a
+  /// ratio of two vanishing sums. A skipped check changes neither δ nor the CUSUM.
+  static constexpr double kMinWindowShare = 1e-3;
   struct Options {
     double dt = 1e-3;       ///< sample period T (s)
     double window = 30.0;   ///< τ_d (s)
