@@ -129,7 +129,7 @@ void ControllerConfig::validate(int n, int N) const {
     bad("reversal_weight_speed", "must be a finite number >= 0 [rad/s] (0: off)");
   if (!std::isfinite(reversal_weight_power) || !(reversal_weight_power > 0.0) || reversal_weight_power > 16.0)
     bad("reversal_weight_power", "must be a number in (0, 16]");
-  if (reversal_weight_speed > 0.0 && qd_noise.size() != 0 && qd_noise.cwiseAbs().maxCoeff() > 0.0)
+  if (reversal_weight_speed > 0.0 && qdNoiseOn())
     bad("reversal_weight_speed", "cannot be combined with qd_noise (its bias correction assumes unweighted rows)");
   if (!std::isfinite(reversal_weight_noise_factor) || !(reversal_weight_noise_factor > 0.0))
     bad("reversal_weight_noise_factor", "must be a finite number > 0");

@@ -141,7 +141,9 @@ AdaptiveController::AdaptiveController(const Model& model, const ControllerConfi
                                      cfg_.filter_order, cfg_.alpha, cfg_.lambda_d, cfg_.dt);
   noise_in_filter_ = filt_->setNoiseCompensation(noise_.get());
   const bool weights = usesMemory() && cfg_.reversalWeightsOn();
-  if (cfg_.trackingNoiseAuto() || (weights && cfg_.reversalWeightsAuto()))
+  weights_auto_ = weights && cfg_.reversalWeightsAuto();
+  tracking_auto_ = cfg_.trackingNoiseAuto();
+  if (tracking_auto_ || weights_auto_)
     qd_est_ = std::make_unique<QdNoiseEstimator>(n_, cfg_.dt);
   // A given σ_j > 0 on an exact-sign joint is refused; auto corrects only the viscous entry there (s' = 0).
   for (int j = 0; j < n_; ++j)
@@ -152,7 +154,7 @@ AdaptiveController::AdaptiveController(const Model& model, const ControllerConfi
                                   " has an exact-sign Coulomb term, whose noise mean has no bounded "
                                   "correction; give the model a coulomb_smoothing > 0 or set this entry to 0");
   if (weights) {  // with auto the speeds come from σ̂ each step (prepareWeights), the constructor's 1 unused
-    const double v0 = cfg_.reversalWeightsAuto() ? 1.0 : cfg_.reversal_weight_speed;
+    const double v0 = weights_auto_ ? 1.0 : cfg_.reversal_weight_speed;
     rev_ = std::make_unique<ReversalWeights>(cfg_.alpha, cfg_.dt, cfg_.filter_order, v0,
                                              cfg_.reversal_weight_power, n_);
     rev_speed_ = VectorX::Zero(n_);
@@ -275,7 +277,7 @@ Status AdaptiveController::step(const Measurement& meas, const Reference& ref, C
     controlProducts(model_, rd_, bp_, meas.q, meas.qd, qr_d_, qr_dd_, W_, es_next_, tau_, tmpN_);
   if (xs) std::copy(rd_.X_up.begin(), rd_.X_up.end(), xs->begin());  // n transforms, no allocation
   if (qd_est_) qd_est_->prepare(meas.qd);  // σ̂ from this and the last two q̇
-  if (cfg_.trackingNoiseAuto()) {  // the noise mean of Yᵀe_s, with σ̂
+  if (tracking_auto_) {  // the noise mean of Yᵀe_s, with σ̂
     addTrackingNoiseMean(model_, qd_est_->candidateSigma(), m_, meas.qd, tmpN_);
   } else if (cfg_.tracking_qd_noise.size()) {  // the same with σ given (all-zero σ adds exact zeros)
     addTrackingNoiseMean(model_, cfg_.tracking_qd_noise, m_, meas.qd, tmpN_);
@@ -325,7 +327,7 @@ Status AdaptiveController::learn(const Measurement& meas, const Eigen::Ref<const
 }
 
 void AdaptiveController::prepareWeights(const Eigen::Ref<const VectorX>& qd) noexcept {
-  if (cfg_.reversalWeightsAuto()) {  // v_0,j = k σ̂_j, σ̂ prepared for this sample (step, learn)
+  if (weights_auto_) {  // v_0,j = k σ̂_j, σ̂ prepared for this sample (step, learn)
     rev_speed_ = cfg_.reversal_weight_noise_factor * qd_est_->candidateSigma();
     rev_->prepare(qd, cfg_.dt, rev_speed_);
   } else {

@@ -118,9 +118,10 @@ struct ControllerConfig {
   /// given speed, qd_noise off); the tracking correction from σ̂ (auto, no given σ).
   bool reversalWeightsOn() const noexcept { return reversal_weight_speed > 0.0 || reversalWeightsAuto(); }
   bool reversalWeightsAuto() const noexcept {
-    return reversal_weight_speed_auto && reversal_weight_speed == 0.0 &&
-           !(qd_noise.size() != 0 && qd_noise.cwiseAbs().maxCoeff() > 0.0);
+    return reversal_weight_speed_auto && reversal_weight_speed == 0.0 && !qdNoiseOn();
   }
+  /// The q̇-noise compensation of Θ acts (qd_noise has an entry > 0).
+  bool qdNoiseOn() const noexcept { return qd_noise.size() != 0 && qd_noise.cwiseAbs().maxCoeff() > 0.0; }
   bool trackingNoiseAuto() const noexcept { return tracking_qd_noise_auto && tracking_qd_noise.size() == 0; }
 
   /// The paper's defaults for a model whose estimate has N = m + 3n entries.

@@ -154,6 +154,8 @@ class AdaptiveController final : public Controller {
   std::unique_ptr<QdNoiseCompensation> noise_;  // ControllerConfig::qd_noise (nullptr: off)
   bool plain_factored_ = false;                 // active_ holds the factor of Γ⁻¹ alone (the PD guard)
   bool noise_in_filter_ = false;                // the filter evaluates noise_ (and corrects Φ2's mean)
+  bool weights_auto_ = false;                   // rev_ with v_0 = k σ̂ (fixed at construction)
+  bool tracking_auto_ = false;                  // cfg_.trackingNoiseAuto(), fixed at construction
   std::unique_ptr<QdNoiseEstimator> qd_est_;    // either auto option (nullptr: neither)
   std::unique_ptr<ReversalWeights> rev_;        // ControllerConfig::reversal_weight_speed (nullptr: off)
   VectorX rev_speed_;                           // k σ̂ with reversal_weight_speed: auto
