@@ -25,7 +25,11 @@ using test::smoothPanda;
 std::string header(int n) {
   std::string h = "t";
   for (const char* p : {"q", "qd", "tau"})
-    for (int j = 1; j <= n; ++j) h += "," + std::string(p) + std::to_string(j);
+    for (int j = 1; j <= n; ++j) {  // appended piece by piece: GCC 12 warns (-Wrestrict) on "," + string
+      h += ',';
+      h += p;
+      h += std::to_string(j);
+    }
   return h + "\n";
 }
 

@@ -96,9 +96,9 @@ TEST(ReversalWeights, PrepareLeavesTheCommittedStateAndResetForgets) {
   }
 }
 
-// D^½ Φ W = D^½ τ whenever Φ W = τ: the weighting keeps the filtered identity row by row.
-TEST(ReversalWeights, WeightedRowsKeepTheIdentity) {
-  const int n = 4, N = 9;
+// Near a reversal the row counts less: the joint at speed keeps its full weight, the one at rest almost none.
+TEST(ReversalWeights, SlowJointsCountLess) {
+  const int n = 4;
   ReversalWeights w(10.0, 1e-3, 2, 0.05, 3.0, n);
   VectorX qd(n);
   qd << 0.0, 0.02, 0.5, -0.04;
@@ -106,20 +106,11 @@ TEST(ReversalWeights, WeightedRowsKeepTheIdentity) {
     w.prepare(qd, 1e-3);
     w.commit();
   }
-  std::mt19937 rng(7);
-  std::uniform_real_distribution<double> u(-1.0, 1.0);
-  MatrixX phi(n, N), phi_w(n, N);
-  VectorX W(N), tau_w(n);
-  for (int i = 0; i < phi.size(); ++i) phi.data()[i] = u(rng);
-  for (int i = 0; i < N; ++i) W[i] = u(rng);
-  const VectorX tau = phi * W;
-  w.apply(phi, tau, phi_w, tau_w);
-  EXPECT_LE((phi_w * W - tau_w).cwiseAbs().maxCoeff(), 1e-14);
-  for (int j = 0; j < n; ++j) {
-    EXPECT_EQ(phi_w.row(j), (w.rootWeights()[j] * phi.row(j)).eval()) << j;
-  }
-  EXPECT_GT(w.rootWeights()[2], 0.999);  // the fast joint counts in full, the slow ones less
+  EXPECT_GT(w.rootWeights()[2], 0.999);
   EXPECT_LT(w.rootWeights()[0], 0.01);
+  EXPECT_LT(w.rootWeights()[0], w.rootWeights()[1]);  // 0.02 is nearer the reversal than 0.04
+  EXPECT_LT(w.rootWeights()[1], w.rootWeights()[3]);
+  EXPECT_FALSE(w.unit());
 }
 
 TEST(ReversalWeights, BadArgumentsThrow) {

@@ -55,12 +55,6 @@ void ReversalWeights::prepare(const Eigen::Ref<const VectorX>& qd, double step,
   prepareWith(qd, step, [&speed](Eigen::Index j) { return speed[j]; });
 }
 
-void ReversalWeights::apply(const MatrixX& phi, const VectorX& tau, MatrixX& phi_out,
-                            VectorX& tau_out) const noexcept {
-  phi_out = root_w_.asDiagonal() * phi;  // sizes fixed at construction: no allocation
-  tau_out = root_w_.cwiseProduct(tau);
-}
-
 void ReversalWeights::commit() noexcept {
   z_ = z_next_;
   started_ = true;

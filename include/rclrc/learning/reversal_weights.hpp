@@ -13,7 +13,7 @@
 // the law and its stability argument are those of unweighted data. The weights change how much each sample
 // counts, not what it says; they cost λ_min(Θ), so the data term converges more slowly (README: with κ = 3).
 //
-// Real-time: prepare/apply/commit are noexcept and never allocate; prepare leaves the committed state alone
+// Real-time: prepare/commit are noexcept and never allocate; prepare leaves the committed state alone
 // (a rejected step changes nothing).
 #include <Eigen/Core>
 #include "rclrc/learning/filters.hpp"
@@ -35,11 +35,8 @@ class ReversalWeights {
   /// the constructor's: v_0,j = 0 takes the indicator as 1 at q̇_j = 0 exactly and 0 elsewhere.
   void prepare(const Eigen::Ref<const VectorX>& qd, double step,
                const Eigen::Ref<const VectorX>& speed) noexcept;
-  /// out = D^½ phi, tau_out = D^½ tau (rows scaled by √w_j of the prepared sample); sizes n × N, n. The
-  /// controller does not copy: it passes rootWeights() to ExcitationMemory::push, which weights the rows with
-  /// these bits.
-  void apply(const MatrixX& phi, const VectorX& tau, MatrixX& phi_out, VectorX& tau_out) const noexcept;
-  /// √w_j of the prepared sample (n).
+  /// √w_j of the prepared sample (n). The controller does not copy the rows: it passes these to
+  /// ExcitationMemory::push, which weights them inside its rank update.
   const VectorX& rootWeights() const noexcept { return root_w_; }
   /// Every √w_j of the prepared sample is exactly 1 (far from every reversal): weighting would multiply by 1,
   /// so the controller pushes the rows unweighted, the same bits without the scaling's work.
