@@ -17,7 +17,7 @@ struct Record {
 /// The Panda with f_c tanh(q̇/0.01), built once.
 const Model& smoothPanda();
 /// The paper's defaults for a kind on smoothPanda(), or with RCLRC_BENCH_CONFIG=FILE that controller YAML over
-/// them (the kind kept): the cost of a configuration's step (README Speed).
+/// them (the kind kept): the cost of a configuration's step (docs/speed.md).
 ControllerConfig benchConfig(ControllerKind kind);
 /// The first `steps` periods of the closed-loop run of `kind` (multi-sine reference); cached per (kind, steps).
 const Record& record(ControllerKind kind, int steps);

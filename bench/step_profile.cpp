@@ -1,4 +1,4 @@
-// Steady-state profile driver for the control step (README Speed): BM_ControlStep re-warms a fresh
+// Steady-state profile driver for the control step (docs/speed.md): BM_ControlStep re-warms a fresh
 // controller whenever its 40 s record runs out, so most of a perf profile of it is warm-up replays. This
 // driver records one long closed-loop run, replays its first 31 s (the 30 s window full), and only then
 // enables perf through its control FIFO, for the remaining steps, then disables it:
@@ -11,7 +11,7 @@
 // alone and sorts the steps by what the memory and the controller did in them (Class below: a selection, a
 // check's periods by their place and with a block close in them, a close alone, the controller's staged
 // factor of a newer Θ_e, its L⁻¹, none of these), with each class's quantiles and its share of the steps above
-// the overall p99: where the p99 comes from (README Speed). --warm S0 replays S0 s before the timed steps
+// the overall p99: where the p99 comes from (docs/speed.md). --warm S0 replays S0 s before the timed steps
 // instead of 31 (2: the window filling, as BM_ControlStep's _filling variants).
 #include <algorithm>
 #include <cerrno>

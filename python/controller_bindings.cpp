@@ -146,13 +146,13 @@ class PyController {
         c.torque_rate_limit = scalarOrVector(value, key, n);
       else if (key == "qd_bound")
         c.qd_bound = scalarOrVector(value, key, n);
-      else if (key == "qd_noise")  // q̇-noise compensation of Θ (README Robustness)
+      else if (key == "qd_noise")  // q̇-noise compensation of Θ (docs/robustness.md)
         c.qd_noise = scalarOrVector(value, key, n);
-      else if (key == "tracking_qd_noise") {  // q̇-noise mean of the tracking term (README Robustness)
+      else if (key == "tracking_qd_noise") {  // q̇-noise mean of the tracking term (docs/robustness.md)
         c.tracking_qd_noise_auto = py::isinstance<py::str>(value) && value.cast<std::string>() == "auto";
         c.tracking_qd_noise = c.tracking_qd_noise_auto ? rclrc::VectorX() : scalarOrVector(value, key, n);
       }
-      else if (key == "reversal_weight_speed") {  // row weights near reversals (README Robustness)
+      else if (key == "reversal_weight_speed") {  // row weights near reversals (docs/robustness.md)
         c.reversal_weight_speed_auto = py::isinstance<py::str>(value) && value.cast<std::string>() == "auto";
         c.reversal_weight_speed = c.reversal_weight_speed_auto ? 0.0 : toDouble(value, key);
       }

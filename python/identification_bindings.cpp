@@ -127,5 +127,6 @@ void bindIdentification(py::module_& m, const rclrc::Model& (*model_of)(py::hand
         "number or n numbers [rad/s]. Raises ValueError for bad arguments or logs.");
   m.def(
       "estimate_qd_noise", [](const rclrc::JointLog& log) { return rclrc::estimateQdNoise(log); }, py::arg("log"),
-      "Standard deviation of white qd noise per joint (n) from the log's second differences (README Robustness).");
+      "Standard deviation of white qd noise per joint (n) from the log's second differences "
+      "(docs/robustness.md).");
 }

@@ -409,7 +409,7 @@ TEST(SecondOrderFilter, KeepsTheIdentityAndRemovesMostOfTheNoiseBias) {
   EXPECT_LT(fce, f1e);
 }
 
-// Row weights near reversals (ReversalWeights, README Robustness) on the data they are for: the window's
+// Row weights near reversals (ReversalWeights, docs/robustness.md) on the data they are for: the window's
 // least-squares fit Θ⁻¹N from the controller's own learning pass (learn(), open loop: the noise is in the
 // measured q̇ only), with and without the weights, σ = 1e-2 rad/s, three seeds; and noise-free, where the
 // weighted fit must still recover the plant (the identity holds row by row).

@@ -1,7 +1,7 @@
-// Row weights of the learning data near velocity reversals (ReversalWeights, README Robustness): the filtered
-// indicator against its closed form, the weighted identity, the controller's memory against Σ T Φ_fᵀ D Φ_f
-// summed independently, and the real-time contract with the weights on (no allocation, a rejected input
-// changes nothing, reset, determinism), and the configuration.
+// Row weights of the learning data near velocity reversals (ReversalWeights, docs/robustness.md): the
+// filtered indicator against its closed form, the weights' order near reversals, the controller's memory
+// against Σ T Φ_fᵀ D Φ_f summed independently, and the real-time contract with the weights on (no allocation,
+// a rejected input changes nothing, reset, determinism), and the configuration.
 #include <gtest/gtest.h>
 
 #include <cmath>

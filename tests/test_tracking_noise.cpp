@@ -1,4 +1,4 @@
-// The q̇-noise mean of the law's tracking term (tracking_qd_noise, addTrackingNoiseMean; README Robustness,
+// The q̇-noise mean of the law's tracking term (tracking_qd_noise, addTrackingNoiseMean; docs/robustness.md,
 // "The law's bias"): Y and e_s share the measured q̇, so Yᵀe_s has a noise mean. Checked by Monte Carlo against
 // the noise-free Yᵀe_s, through the controller's own step, for no allocation, and for the config's errors.
 #include <gtest/gtest.h>

@@ -87,7 +87,7 @@ def test_safeguards(robot):
     off = rclrc.Controller(robot, "carc", projection_scale=0.0)
     assert off.projection_radius == 0.0
     rclrc.Controller(robot, qd_bound=3.0)
-    rclrc.Controller(robot, qd_noise=[0.01] * robot.dof)  # the q-dot noise compensation (README Robustness)
+    rclrc.Controller(robot, qd_noise=[0.01] * robot.dof)  # the q-dot noise compensation (docs/robustness.md)
     rclrc.Controller(robot, tracking_qd_noise=0.0)  # off; this Panda's exact-sign Coulomb term refuses > 0
     with pytest.raises(ValueError, match="exact-sign"):
         rclrc.Controller(robot, tracking_qd_noise=0.003)

@@ -434,9 +434,9 @@ bool AdaptiveController::adapt(const Measurement& meas, const Eigen::Ref<const V
           // Neither a newer factor nor a spread check in progress (the periods that do the least): the factor
           // in use forms its L⁻¹, a stage a period. The solve then takes two mat-vecs (it changes rounding
           // only). A newer selection starts its factor without waiting. In the selecting period (its check's
-          // last inverse iterations, the heaviest of the filling, README Speed) the stage is deferred: the next
-          // period starts the new Θ_e's factor, which replaces this one before it takes another stage, so the
-          // stage would be wasted unless it completes L⁻¹ (then it runs; the same bits either way).
+          // last inverse iterations, the heaviest of the filling, docs/speed.md) the stage is deferred: the
+          // next period starts the new Θ_e's factor, which replaces this one before it takes another stage,
+          // so the stage would be wasted unless it completes L⁻¹ (then it runs; the same bits either way).
           active_.advanceInverse(selected);
         }
         b = &b_e_;

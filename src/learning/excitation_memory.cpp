@@ -393,7 +393,7 @@ bool ExcitationMemory::push(const Eigen::Ref<const MatrixX>& Phi_f, const Eigen:
     // xᵀ(S + E)x for the next check's quotient, in a push that neither checks nor closes a block: the same
     // product of the same S + E and x that the check would form (both change only at a close or a refined
     // check, which mark it stale), so the same bits, out of the check's period (with the Cholesky's copy and
-    // first stage, the heaviest of a check; README Speed).
+    // first stage, the heaviest of a check; docs/speed.md).
     keepWindowQuotient();
   }
   if (eval_ != Eval::Idle) {  // a spread check is running: advance it; a check due now is skipped
@@ -484,7 +484,7 @@ bool ExcitationMemory::restartTest() noexcept {
   if (!(tr > 0.0) || !(wn > 0.0)) return false;
   // A window with almost none of the stored data's content cannot testify to a change: in a hold the row
   // weights take the rows near rest out, tr(Θ_k) falls to ~1e-12 of tr(Θ_e), and δ, a ratio of two vanishing
-  // sums, fired on the Gen3 (README Robustness). Such checks neither raise nor drain the CUSUM.
+  // sums, fired on the Gen3 (docs/robustness.md). Such checks neither raise nor drain the CUSUM.
   if (!(tr >= kMinWindowShare * theta_e_.diagonal().sum())) return false;
   r_ = nvec_;
   r_.noalias() -= theta_.selfadjointView<Eigen::Lower>() * w_e_;

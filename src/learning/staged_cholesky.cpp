@@ -20,9 +20,10 @@ StagedCholesky::StagedCholesky(int N, int stages, int panel, bool inverse_capabl
   inv_diag_ = VectorX::Zero(N);
   // Work of panel [j, j+b) in multiply-add units, fitted to per-panel timings of the AVX2 kernels for N = 64,
   // b = 8 (BM_ExcitationCheck/llt_panel/*: 0.50 0.70 0.75 0.76 0.74 0.64 0.51 0.33 µs; llt_start 0.43 µs;
-  // README Speed): panelCost() below; start()'s copy, startCost(), runs in the first stage's period and counts
-  // in it. The stages are the contiguous split of the panels with the least heaviest stage (exact, over at most
-  // N/b panels), every stage at least one panel: the heaviest stage bounds the periods that carry one.
+  // docs/speed.md): panelCost() below; start()'s copy, startCost(), runs in the first stage's period and
+  // counts in it. The stages are the contiguous split of the panels with the least heaviest stage (exact,
+  // over at most N/b panels), every stage at least one panel: the heaviest stage bounds the periods that
+  // carry one.
   std::vector<int> starts;
   std::vector<double> cost;
   for (int j = 0; j < N; j += panel) {

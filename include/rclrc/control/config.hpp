@@ -2,7 +2,7 @@
 // Controller gains and options (YAML schema in README "Controller configuration"). Defaults are the paper's
 // simulation settings (section VI) — τ_d = 30 s, Λ = 10 I, Γ = 0.2 I, κ = 1, K_c = diag(20,20,20,20,8,8,5) on a
 // 7-joint robot (20 per joint otherwise), λ_d = 50, T = 1 ms, Ŵ(0) = 0 — except three remedies for q̇ noise,
-// chosen on measurements (README, Robustness): the learning filter L² at α = 10 instead of the paper's L at
+// chosen on measurements (docs/robustness.md): the learning filter L² at α = 10 instead of the paper's L at
 // α = 5 (filter_order = 1 with alpha = 5 is the paper's exactly), and reversal_weight_speed and
 // tracking_qd_noise on auto (both from the online noise estimate; they leave noise-free data nearly alone).
 #include <string>
@@ -24,7 +24,7 @@ struct ControllerConfig {
   double dt = 1e-3;                ///< control period T [s]
   double alpha = 10.0;             ///< filter L(s) = α/(s+α) [rad/s] (the paper: 5, with filter_order 1)
   /// Relative degree of the learning filter: 1 = L (the paper's), 2 = L² (SecondOrderFilteredRegressor;
-  /// robust to q̇ noise, README Robustness).
+  /// robust to q̇ noise, docs/robustness.md).
   int filter_order = 2;
   double tau_d = 30.0;             ///< excitation window [s]
   VectorX Lambda;                  ///< Λ (n), sliding-surface gains [1/s]
@@ -55,7 +55,7 @@ struct ControllerConfig {
   int iterations_per_step = 2;  ///< inverse iterations per step of a spread check (0: until converged)
   /// Inverse iterations of a check before its eigen-solve fallback (~120 µs in one step for N = 64). Slow
   /// convergence happens early in the window filling, when λ_min jumps far above σ_e; 50 (25 steps at 2 per
-  /// step) avoids most fallbacks there (README, Speed).
+  /// step) avoids most fallbacks there (docs/speed.md).
   int max_iterations = 50;
   /// Actuator limits, applied to every command as the last step (the libfranka/ros2_control place): clamp to
   /// the model's tau_max when it has torque limits (on by default), then an optional rate limit
@@ -69,15 +69,15 @@ struct ControllerConfig {
   /// the model has none).
   VectorX qd_bound;
   /// q̇ measurement noise: standard deviation σ_j of white noise on the measured q̇_j [rad/s or m/s] (n), for the
-  /// errors-in-variables compensation of Θ (QdNoiseCompensation; README Robustness): each sample adds
+  /// errors-in-variables compensation of Θ (QdNoiseCompensation; docs/robustness.md): each sample adds
   /// T (Φ_fᵀΦ_f − B), B the noise's expected part. Empty or all zero: off (the default). Used by rclrc and clrc
   /// (the excitation memory); with it on, the law uses no window data before the first selection (the PD guard:
   /// only a certified positive-definite Θ_e enters the law). Estimate σ at rest or from the second difference of
   /// q̇ (README).
   VectorX qd_noise;
   /// q̇ measurement noise σ_j [rad/s or m/s] (n) that the law's tracking term Yᵀe_s is corrected for
-  /// (addTrackingNoiseMean; README Robustness, "The law's bias"): Y and e_s share the measured q̇, so Yᵀe_s has
-  /// a noise mean that drifts Ŵ; its friction entries are added back each step. Empty: σ̂ instead while
+  /// (addTrackingNoiseMean; docs/robustness.md, "The law's bias"): Y and e_s share the measured q̇, so Yᵀe_s
+  /// has a noise mean that drifts Ŵ; its friction entries are added back each step. Empty: σ̂ instead while
   /// tracking_qd_noise_auto (the default); all zero: off. A given σ_j > 0 needs a smooth Coulomb shape
   /// (coulomb_smoothing > 0) on its joint. Every adaptive controller; combines with qd_noise and
   /// reversal_weight_speed. The correction is a bounded term in Ŵ̇, so the law's errors stay uniformly
@@ -88,7 +88,7 @@ struct ControllerConfig {
   /// wins over auto. On a joint with an exact-sign Coulomb term only the viscous entry is corrected (the
   /// sign's noise mean has no bounded per-sample estimate), where a given σ_j > 0 is refused.
   bool tracking_qd_noise_auto = true;
-  /// Row weights near velocity reversals (ReversalWeights; README Robustness): the memory takes row j of
+  /// Row weights near velocity reversals (ReversalWeights; docs/robustness.md): the memory takes row j of
   /// (Φ_f, τ_f) with weight (1 − z_j)^p, z_j = L^r[exp(−(q̇_j/v_0)²)] the filtered share of samples near a reversal
   /// of joint j, so that Θ = Σ T Φ_fᵀ D Φ_f (weighted least squares; the identity, hence the law's stability
   /// argument, holds row by row). reversal_weight_speed v_0 [rad/s or m/s]: a given speed > 0 wins over auto;

@@ -51,8 +51,8 @@ struct IdentificationOptions {
   int smooth_order = 3;
   int idim_decimation = 10;  ///< idim keeps every this-many grid samples
   double max_gap = 5e-3;     ///< steps longer than this are reported as gaps [s]
-  /// af/ddf: q̇-noise compensation of Θ (QdNoiseCompensation, README Robustness) for white noise of this standard
-  /// deviation per joint (n, e.g. estimateQdNoise(log)); empty or all zero: off.
+  /// af/ddf: q̇-noise compensation of Θ (QdNoiseCompensation, docs/robustness.md) for white noise of this
+  /// standard deviation per joint (n, e.g. estimateQdNoise(log)); empty or all zero: off.
   VectorX qd_noise;
 
   /// Throws std::invalid_argument naming the option and the reason.

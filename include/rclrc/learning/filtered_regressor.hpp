@@ -151,7 +151,7 @@ class DdfFilteredRegressor final : public FilteredRegressorBase {
 /// filtered regressor (its own lpf, the same α). Since L is linear, Φ_f⁽¹⁾W = τ_f⁽¹⁾ gives Φ_f W = τ_f exactly, and
 /// the acceleration-free regressor then has the continuous form L²[ṗ] = α(L[p] − L²[p]) (s L² = α(L − L²)): the
 /// raw q̇ of the current sample enters with weight α_d (1−β) ≈ α²T instead of α_d ≈ α, which removes most of the
-/// errors-in-variables bias of q̇ noise in Θ (README, Robustness). The price: more lag, a smaller λ_min(Θ).
+/// errors-in-variables bias of q̇ noise in Θ (docs/robustness.md). The price: more lag, a smaller λ_min(Θ).
 class SecondOrderFilteredRegressor final : public FilteredRegressorBase {
  public:
   /// Takes ownership of the first stage, which must have been built with the same model, bp, alpha and dt.

@@ -1,6 +1,6 @@
 #pragma once
 // Errors-in-variables bias compensation of the excitation matrix for white q̇ noise (issue #10, remedy 2;
-// README Robustness, docs/notation.md "q̇ noise").
+// docs/robustness.md, docs/notation.md "q̇ noise").
 //
 // With a measured q̇_m = q̇ + ν, ν white with standard deviation σ_j on joint j, Φ_f gains the zero-mean part
 //   Φ_f^ν,k = Σ_j Σ_i ν_j,k-i (c1_i a_j(q_k-i) + cv_i f_j),   a_j(q) = [Φ1(q, e_j) P_m, 0],  f_j = e_j e_{m+j}ᵀ,
@@ -14,7 +14,7 @@
 // subtracts from its input (a first-moment correction of Φ_f itself). Neglected: the variance of Φ2's noise (it
 // enters through L only, ~1/α of the Φ1 channel's amplitude), the
 // Coulomb columns' mean bias E[s(q̇ + ν)] ≠ s(q̇) (a nonlinearity, not a variance: its first-order correction
-// s − (σ²/2)s'' was measured and dropped, README Robustness), and, in closed loop, the
+// s − (σ²/2)s'' was measured and dropped, docs/robustness.md), and, in closed loop, the
 // correlation of ν with the applied torque through the feedback (τ_f is a one-step-delayed L of τ, so the cross
 // sum Σ c1_i d_i is O(αT) smaller than s11; gains().cross gives it).
 //
@@ -91,7 +91,7 @@ void checkQdNoise(const VectorX& sigma, int n = -1, const char* name = "qd_noise
 /// The noise mean of the law's tracking term, removed. The control regressor Y = [Φ(q, q̇, q̇_r, q̈_r) P_m,
 /// Φ_fric(q̇)] and e_s = (q̇_d − q̇) + Λe both take the measured q̇ = q̇° + ν, so with white ν of variance σ_j²
 /// E[Yᵀe_s] = Y°ᵀe_s° − Σ_j σ_j² E[∂Y_j/∂q̇_j]ᵀ: a drift of Ŵ by Γ times it, which the data term can only
-/// balance at an offset of order σ²/(κλ(Θ_e)) (README Robustness, "The law's bias"). Its friction entries,
+/// balance at an offset of order σ²/(κλ(Θ_e)) (docs/robustness.md, "The law's bias"). Its friction entries,
 /// σ_j² for f_v,j (the column q̇_j) and σ_j² E[s'(q̇_j)] for f_c,j (Stein's lemma, E[s(q̇°+ν)ν] = σ² E[s'(q̇°+ν)],
 /// exact for Gaussian ν, so s'(q̇) of the measurement is an unbiased estimate), are added to tracking (N): sigma
 /// = σ per joint (n), m the link parameters' count. The link entries (Coriolis and Λ q̈_r terms) are not

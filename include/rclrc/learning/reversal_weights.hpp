@@ -1,9 +1,9 @@
 #pragma once
-// Row weights of the learning data near velocity reversals (README Robustness, "q̇ noise").
+// Row weights of the learning data near velocity reversals (docs/robustness.md, "q̇ noise").
 //
 // Row j of a filtered sample (Φ_f, τ_f) is joint j's filtered torque balance. Its Coulomb entry L^r[s(q̇_j)]
 // is the part that q̇ noise corrupts most: where |q̇_j| is within a few noise deviations of zero, the shape
-// s(q̇/ε) of the measured q̇ is close to a coin toss (README Robustness measures this channel's share of the
+// s(q̇/ε) of the measured q̇ is close to a coin toss (docs/robustness.md measures this channel's share of the
 // error). The weight of row j is
 //   w_j = (1 − z_j)^p,   z_j = L^r[exp(−(q̇_j / v_0)²)],
 // with L^r the learning filter itself (same α and order), so that z_j ∈ [0, 1] is the share of the row's
