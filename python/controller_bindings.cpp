@@ -156,6 +156,15 @@ class PyController {
         c.reversal_weight_speed_auto = py::isinstance<py::str>(value) && value.cast<std::string>() == "auto";
         c.reversal_weight_speed = c.reversal_weight_speed_auto ? 0.0 : toDouble(value, key);
       }
+      else if (key == "joint_weights") {  // per-joint row weights (docs/robustness.md): 'auto', 'none' or n
+        const bool word = py::isinstance<py::str>(value);
+        const std::string w = word ? value.cast<std::string>() : std::string();
+        if (word && w != "auto" && w != "none")
+          throw py::value_error("joint_weights: expected 'auto', 'none' or a number per joint, got '" + w +
+                                "'");
+        c.joint_weights_auto = w == "auto";
+        c.joint_weights = word ? rclrc::VectorX() : scalarOrVector(value, key, n);
+      }
       else if (key == "reversal_weight_noise_factor")
         c.reversal_weight_noise_factor = toDouble(value, key);
       else if (key == "reversal_weight_power")
@@ -248,7 +257,7 @@ void bindController(py::module_& m, ModelGetter model_of) {
       "torque_rate_limit, qd_bound, qd_noise (number or n), tracking_qd_noise (number, n or 'auto');\n"
       "projection_scale, expiry_rate, restart_threshold (numbers, 0: off), restart_settle (s),\n"
       "reversal_weight_speed (number, 0: off, or 'auto'), reversal_weight_power,\n"
-      "reversal_weight_noise_factor (numbers);\n"
+      "reversal_weight_noise_factor (numbers); joint_weights ('auto', 'none' or n; off by default);\n"
       "base_parameters ('rpna' or 'qr'). Bad gains raise ValueError naming the field.")
       .def(py::init(&PyController::make), py::arg("robot"), py::arg("kind") = "rclrc", py::arg("dt") = 1e-3)
       .def_static(
@@ -296,6 +305,10 @@ void bindController(py::module_& m, ModelGetter model_of) {
       .def_property_readonly(
           "filtered_torque", [](const PyController& p) { return rclrc::VectorX(p.c().filteredTorque()); },
           "Filtered torque tau_f of the last step (n).")
+      .def_property_readonly(
+          "joint_weights",
+          [](const PyController& p) { return rclrc::VectorX(p.c().jointRootWeights().cwiseAbs2()); },
+          "The per-joint row weights omega in use (n; empty when joint_weights is off).")
       .def_property_readonly(
           "excitation_min_eig", [](const PyController& p) { return p.c().memory().sigmaE(); },
           "sigma_e = lambda_min(Theta_e).")

@@ -4,6 +4,7 @@
 // a rejected input changes nothing, reset, determinism), and the configuration.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <random>
@@ -12,6 +13,7 @@
 #include "alloc_guard.hpp"
 #include "rclrc/control/config.hpp"
 #include "rclrc/control/controller.hpp"
+#include "rclrc/dynamics/dynamics.hpp"
 #include "rclrc/learning/qd_noise_estimator.hpp"
 #include "rclrc/learning/reversal_weights.hpp"
 #include "rclrc/model/loaders.hpp"
@@ -119,6 +121,16 @@ TEST(ReversalWeights, BadArgumentsThrow) {
   EXPECT_THROW(ReversalWeights(10.0, 1e-3, 2, 0.03, -1.0, 2), std::invalid_argument);
   EXPECT_THROW(ReversalWeights(10.0, 1e-3, 2, std::nan(""), 3.0, 2), std::invalid_argument);
   EXPECT_THROW(ReversalWeights(10.0, 1e-3, 2, 0.03, 3.0, 0), std::invalid_argument);
+}
+
+// The message a YAML config's load throws ("no error" if it loads).
+std::string configError(const Model& m, int N, const std::string& yaml) {
+  try {
+    parseControllerConfig(yaml, m, N, "cfg.yaml");
+  } catch (const std::exception& e) {
+    return std::string(e.what());
+  }
+  return std::string("no error");
 }
 
 ControllerConfig weightedConfig(const Model& m, ControllerKind kind) {
@@ -381,14 +393,7 @@ TEST(ReversalWeights, AutoByDefaultAndConfigErrorsNameTheField) {
   ASSERT_NE(ctrl.reversalWeights(), nullptr);
   EXPECT_EQ(ctrl.reversalWeights()->speed(), 0.03);
   EXPECT_EQ(ctrl.reversalWeights()->order(), c.filter_order);
-  auto message = [&](const std::string& yaml) {
-    try {
-      parseControllerConfig(yaml, m, N, "cfg.yaml");
-    } catch (const std::exception& e) {
-      return std::string(e.what());
-    }
-    return std::string("no error");
-  };
+  auto message = [&](const std::string& yaml) { return configError(m, N, yaml); };
   EXPECT_NE(message("reversal_weight_speed: -1\n").find("reversal_weight_speed"), std::string::npos);
   EXPECT_NE(message("reversal_weight_power: 0\n").find("reversal_weight_power"), std::string::npos);
   const std::string both = message("reversal_weight_speed: 0.03\nqd_noise: 0.01\n");
@@ -427,4 +432,115 @@ TEST(ReversalWeights, AutoByDefaultAndConfigErrorsNameTheField) {
 }
 
 }  // namespace
+// Per-joint row weights (joint_weights). autoJointWeights against the mass matrix built column by column from
+// inverse dynamics (M e_j = ID(q, 0, e_j) − ID(q, 0, 0)), not from the CRBA it uses.
+TEST(JointWeights, AutoFromTheMassMatrixRows) {
+  for (const Model& m : {test::smoothPanda(), loadRobot("ur5e"), loadRobot("iiwa14")}) {
+    const int n = m.dof();
+    Data data(m);
+    const VectorX zero = VectorX::Zero(n);
+    const VectorX base = inverseDynamics(m, data, m.home, zero, zero);
+    MatrixX M(n, n);
+    for (int j = 0; j < n; ++j) M.col(j) = inverseDynamics(m, data, m.home, zero, VectorX::Unit(n, j)) - base;
+    const VectorX rows = M.rowwise().norm();
+    const VectorX w = autoJointWeights(m);
+    ASSERT_EQ(w.size(), n) << m.name;
+    for (int j = 0; j < n; ++j) {
+      const double expect = std::min(1e6, std::pow(rows.maxCoeff() / rows[j], 2));
+      EXPECT_NEAR(w[j], expect, 1e-9 * expect) << m.name << " " << j;
+    }
+    EXPECT_EQ(w.minCoeff(), 1.0) << m.name;  // the heaviest joint's rows keep their weight
+  }
+  // A joint whose rows carry (almost) no inertia gets the cap, not an infinite weight.
+  Model light = test::smoothPanda();
+  light.joints.back().W.setZero();
+  const VectorX w = autoJointWeights(light);
+  EXPECT_EQ(w[light.dof() - 1], 1e6);
+  EXPECT_TRUE(w.allFinite());
+}
+
+ControllerConfig jointWeightedConfig(const Model& m, ControllerKind kind, bool reversal) {
+  ControllerConfig c = weightedConfig(m, kind);
+  if (!reversal) {
+    c.reversal_weight_speed = 0.0;
+    c.reversal_weight_speed_auto = false;
+  }
+  c.joint_weights_auto = true;
+  return c;
+}
+
+// The memory's Θ and N are Σ T Φ_fᵀ D Φ_f and Σ T Φ_fᵀ D τ_f with D = diag(ω) (auto weights), times the
+// reversal weights of an independent run when those are on too; and not the unweighted sums.
+TEST_P(WeightedKinds, JointWeightsInTheMemory) {
+  const Model m = test::smoothPanda();
+  const int n = m.dof();
+  const VectorX omega = autoJointWeights(m);
+  for (const bool reversal : {false, true}) {
+    const ControllerConfig cfg = jointWeightedConfig(m, GetParam(), reversal);
+    AdaptiveController ctrl(m, cfg);
+    ASSERT_EQ(ctrl.reversalWeights() != nullptr, reversal);
+    ASSERT_EQ(ctrl.jointRootWeights().size(), n);
+    EXPECT_LE((ctrl.jointRootWeights().cwiseAbs2() - omega).cwiseAbs().maxCoeff(), 1e-12 * omega.maxCoeff());
+    ReversalWeights w(cfg.alpha, cfg.dt, cfg.filter_order, 0.05, cfg.reversal_weight_power, n);
+    const int N = ctrl.numParameters();
+    MatrixX Th = MatrixX::Zero(N, N), ThU = MatrixX::Zero(N, N);
+    VectorX Nv = VectorX::Zero(N);
+    Replay r(m);
+    Command cmd(n);
+    for (int k = 0; k < 3000; ++k) {
+      r.at(k);
+      ASSERT_EQ(ctrl.step(Measurement{r.q, r.qd}, Reference{r.q_d, r.qd_d, r.qdd_d}, cmd), Status::Ok);
+      w.prepare(r.qd, cfg.dt);
+      w.commit();
+      const VectorX d = reversal ? VectorX(w.rootWeights().cwiseAbs2().cwiseProduct(omega)) : omega;
+      const MatrixX& P = ctrl.filteredRegressor();
+      Th.noalias() += cfg.dt * P.transpose() * d.asDiagonal() * P;
+      ThU.noalias() += cfg.dt * P.transpose() * P;
+      Nv.noalias() += cfg.dt * P.transpose() * d.asDiagonal() * ctrl.filteredTorque();
+    }
+    const double scale = Th.cwiseAbs().maxCoeff();
+    EXPECT_LE((ctrl.memory().theta() - Th).cwiseAbs().maxCoeff(), 1e-10 * scale) << reversal;
+    EXPECT_LE((ctrl.memory().n() - Nv).cwiseAbs().maxCoeff(), 1e-10 * Nv.cwiseAbs().maxCoeff()) << reversal;
+    EXPECT_GT((ctrl.memory().theta() - ThU).cwiseAbs().maxCoeff(), 1e-2 * scale) << reversal;
+  }
+}
+
+TEST_P(WeightedKinds, JointWeightsNoAllocRejectedInputAndReset) {
+  const Model m = test::smoothPanda();
+  noAllocRejectedInputAndReset(m, jointWeightedConfig(m, GetParam(), true));
+}
+
+// Off by default; `auto`, `none` and given weights from YAML, a given list winning over auto; the errors name
+// the field; auto yields to qd_noise, and given weights beside it are refused; no memory, nothing to weight.
+TEST(JointWeights, ConfigAndPrecedence) {
+  const Model m = test::smoothPanda();
+  const int n = m.dof(), N = computeBaseParameters(m).m + 3 * n;
+  const ControllerConfig def = ControllerConfig::paperDefaults(m, N);
+  EXPECT_FALSE(def.jointWeightsOn());
+  EXPECT_EQ(AdaptiveController(m, def).jointRootWeights().size(), 0);
+  const ControllerConfig a = parseControllerConfig("joint_weights: auto\n", m, N);
+  EXPECT_TRUE(a.jointWeightsAuto());
+  EXPECT_EQ(AdaptiveController(m, a).jointRootWeights().size(), n);
+  EXPECT_FALSE(parseControllerConfig("joint_weights: none\n", m, N, "cfg.yaml", &a).jointWeightsOn());
+  const ControllerConfig g =
+      parseControllerConfig("joint_weights: [1, 2, 3, 4, 5, 6, 7]\n", m, N, "cfg.yaml", &a);
+  EXPECT_FALSE(g.joint_weights_auto);  // a given list clears auto
+  const AdaptiveController cg(m, g);
+  for (int j = 0; j < n; ++j) EXPECT_EQ(cg.jointRootWeights()[j], std::sqrt(j + 1.0)) << j;
+  ControllerConfig with_noise = a;
+  with_noise.qd_noise = VectorX::Constant(n, 0.01);
+  EXPECT_FALSE(with_noise.jointWeightsOn());
+  EXPECT_EQ(AdaptiveController(m, with_noise).jointRootWeights().size(), 0);
+  ControllerConfig slotine = a;
+  slotine.kind = ControllerKind::SlotineLi;
+  EXPECT_EQ(AdaptiveController(m, slotine).jointRootWeights().size(), 0);
+  auto message = [&](const std::string& yaml) { return configError(m, N, yaml); };
+  for (const std::string bad : {"joint_weights: [1, 2]\n", "joint_weights: [1, 1, 1, 1, 1, 1, 0]\n",
+                                "joint_weights: [1, 1, 1, 1, 1, 1, 2e6]\n", "joint_weights: heavy\n",
+                                "joint_weights: [1, 1, 1, 1, 1, 1, 1]\nqd_noise: 0.01\n"}) {
+    const std::string e = message(bad);
+    EXPECT_NE(e.find("joint_weights"), std::string::npos) << bad << ": " << e;
+  }
+}
+
 }  // namespace rclrc

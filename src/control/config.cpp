@@ -4,6 +4,7 @@
 
 #include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
+#include <algorithm>
 #include <cstdio>
 #include <cmath>
 #include <set>
@@ -11,6 +12,7 @@
 #include <tuple>
 #include <vector>
 
+#include "rclrc/dynamics/dynamics.hpp"
 #include "rclrc/learning/noise_compensation.hpp"
 #include "rclrc/model/loaders.hpp"
 #include "../yaml_document.hpp"
@@ -53,6 +55,22 @@ ControllerConfig ControllerConfig::paperDefaults(const Model& model, int N, Cont
   if (n == 7) c.K_c << 20, 20, 20, 20, 8, 8, 5;
   c.W0 = VectorX::Zero(N);
   return c;
+}
+
+namespace {
+constexpr double kMaxJointWeight = 1e6;  // joint_weights: the largest weight, given or auto
+}  // namespace
+
+VectorX autoJointWeights(const Model& model) {
+  Data data(model);
+  const VectorX rows = crba(model, data, model.home).rowwise().norm();
+  const double heaviest = rows.maxCoeff();
+  VectorX w(rows.size());
+  for (Eigen::Index j = 0; j < rows.size(); ++j) {
+    const double r = heaviest / rows[j];
+    w[j] = std::isfinite(r) ? std::min(kMaxJointWeight, r * r) : kMaxJointWeight;
+  }
+  return w;
 }
 
 namespace {
@@ -133,6 +151,12 @@ void ControllerConfig::validate(int n, int N) const {
     bad("reversal_weight_speed", "cannot be combined with qd_noise (its bias correction assumes unweighted rows)");
   if (!std::isfinite(reversal_weight_noise_factor) || !(reversal_weight_noise_factor > 0.0))
     bad("reversal_weight_noise_factor", "must be a finite number > 0");
+  if (joint_weights.size() != 0) {
+    vec(joint_weights, "joint_weights", n);
+    if (joint_weights.maxCoeff() > kMaxJointWeight) bad("joint_weights", "each weight must be at most 1e6");
+    if (qdNoiseOn())
+      bad("joint_weights", "cannot be combined with qd_noise (its bias correction assumes unweighted rows)");
+  }
   if (!std::isfinite(projection_scale) || projection_scale < 0.0)
     bad("projection_scale", "must be a finite number >= 0 (0: no projection)");
 
@@ -226,6 +250,7 @@ ControllerConfig parseImpl(const std::string& text, const Model& model, int N, c
                                    "reversal_weight_speed",
                                    "reversal_weight_power",
                                    "reversal_weight_noise_factor",
+                                   "joint_weights",
                                    "projection_scale"};
   std::set<std::string> seen;
   for (const auto& kv : root) {
@@ -278,6 +303,11 @@ ControllerConfig parseImpl(const std::string& text, const Model& model, int N, c
   if (const YAML::Node rv = root["reversal_weight_speed"]) {  // auto: k σ̂; a speed [rad/s]; 0: off
     c.reversal_weight_speed_auto = rv.IsScalar() && rv.Scalar() == "auto";
     c.reversal_weight_speed = c.reversal_weight_speed_auto ? 0.0 : number(rv, src, "reversal_weight_speed");
+  }
+  if (const YAML::Node jw = root["joint_weights"]) {  // auto: from M(home); none; given weights
+    const bool word = jw.IsScalar() && (jw.Scalar() == "auto" || jw.Scalar() == "none");
+    c.joint_weights_auto = word && jw.Scalar() == "auto";
+    c.joint_weights = word ? VectorX() : perJoint(jw, n, src, "joint_weights");
   }
   if (const YAML::Node tn = root["tracking_qd_noise"]) {  // auto: σ̂; given σ (0: off)
     c.tracking_qd_noise_auto = tn.IsScalar() && tn.Scalar() == "auto";

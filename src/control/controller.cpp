@@ -159,6 +159,10 @@ AdaptiveController::AdaptiveController(const Model& model, const ControllerConfi
                                              cfg_.reversal_weight_power, n_);
     rev_speed_ = VectorX::Zero(n_);
   }
+  if (usesMemory() && cfg_.jointWeightsOn()) {
+    joint_root_ = (cfg_.joint_weights.size() ? cfg_.joint_weights : autoJointWeights(model_)).cwiseSqrt();
+    row_root_ = joint_root_;
+  }
   W_ = cfg_.W0;
   rhs_ = xi_ = tmpN_ = b_e_ = pending_b_ = W_next_ = gW_next_ = dW_ = VectorX::Zero(N_);
   Y_ = MatrixX::Zero(n_, N_);
@@ -357,12 +361,21 @@ bool AdaptiveController::adapt(const Measurement& meas, const Eigen::Ref<const V
   const bool accept = meas.qd.norm() >= cfg_.accept_min_speed;
   // With the q̇-noise compensation each sample brings its bias correction Z (C += T(Φ_fᵀΦ_f − ZᵀZ)).
   if (noise_ && !noise_in_filter_) noise_->evaluate(meas.q, memory_.pushes());  // else prepare() did
-  // Rows near a reversal weighted down (ReversalWeights): the memory takes D^½ Φ_f, D^½ τ_f, weighted inside
-  // its rank update (no copy); with every weight exactly 1 the rows go unweighted (the same bits).
+  // Rows near a reversal weighted down (ReversalWeights) and each joint's rows by its weight ω_j
+  // (joint_weights): the memory takes D^½ Φ_f, D^½ τ_f, weighted inside its rank update (no copy); with every
+  // weight exactly 1 the rows go unweighted (the same bits).
   if (rev_) prepareWeights(meas.qd);
+  const VectorX* rows = rev_ && !rev_->unit() ? &rev_->rootWeights() : nullptr;
+  if (joint_root_.size()) {
+    if (rows) {
+      row_root_ = rows->cwiseProduct(joint_root_);  // sized at construction: no allocation
+      rows = &row_root_;
+    } else {
+      rows = &joint_root_;
+    }
+  }
   const bool selected = usesMemory() && memory_.push(phiF, tauF, accept,
-                                                     noise_ ? &noise_->lastRows() : nullptr,
-                                                     rev_ && !rev_->unit() ? &rev_->rootWeights() : nullptr);
+                                                     noise_ ? &noise_->lastRows() : nullptr, rows);
   // PD guard: a compensated Θ_k can be indefinite, so before IE (no certified Θ_e) the law uses no window data.
   const bool guarded = noise_ && !memory_.excited();
 

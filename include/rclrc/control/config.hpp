@@ -103,6 +103,16 @@ struct ControllerConfig {
   /// σ there, whose bias correction assumes unweighted rows).
   bool reversal_weight_speed_auto = true;
   double reversal_weight_noise_factor = 3.0;  ///< k of the auto speed, > 0
+  /// Per-joint row weights of the learning data (weighted least squares across the joints' equations, as
+  /// Gautier's IDIM-WLS weights them by each joint's error deviation; docs/robustness.md, "Per-joint
+  /// weights"): the memory takes row j of (Φ_f, τ_f) with weight ω_j, times the reversal weight, so that
+  /// Θ = Σ T Φ_fᵀ D Φ_f; the identity, hence the law's stability argument, holds row by row. joint_weights
+  /// (n, each in (0, 1e6]): given weights, which win over auto. Used by rclrc and clrc (the excitation
+  /// memory); not combined with qd_noise, whose bias correction assumes unweighted rows.
+  VectorX joint_weights;
+  /// `joint_weights: auto`: ω = autoJointWeights(model), from the model's own mass matrix at its home
+  /// posture. Off by default; yields to qd_noise.
+  bool joint_weights_auto = false;
   /// Parameter projection (robust-adaptive safeguard, docs/safeguards.md): after every update Ŵ is projected,
   /// in the Γ⁻¹ metric, onto the ball ‖Ŵ − W_nom‖_Γ⁻¹ ≤ projection_scale · ‖W_nom‖_Γ⁻¹ around the controller's
   /// own model parameters W_nom. Projection in that metric never increases ½W̃ᵀΓ⁻¹W̃ when the true parameters
@@ -123,6 +133,11 @@ struct ControllerConfig {
   /// The q̇-noise compensation of Θ acts (qd_noise has an entry > 0).
   bool qdNoiseOn() const noexcept { return qd_noise.size() != 0 && qd_noise.cwiseAbs().maxCoeff() > 0.0; }
   bool trackingNoiseAuto() const noexcept { return tracking_qd_noise_auto && tracking_qd_noise.size() == 0; }
+  /// Per-joint row weights act: given, or auto (no given weights, qd_noise off).
+  bool jointWeightsOn() const noexcept { return joint_weights.size() != 0 || jointWeightsAuto(); }
+  bool jointWeightsAuto() const noexcept {
+    return joint_weights_auto && joint_weights.size() == 0 && !qdNoiseOn();
+  }
 
   /// The paper's defaults for a model whose estimate has N = m + 3n entries.
   static ControllerConfig paperDefaults(const Model& model, int N,
@@ -133,6 +148,12 @@ struct ControllerConfig {
   /// of Γ in [1e-9, 1e6], |W0| ≤ 1e12 — beyond them the step's arithmetic can overflow).
   void validate(int n, int N) const;
 };
+
+/// The weights of `joint_weights: auto` (n): ω_j = min(1e6, (max_k ‖M_k‖ / ‖M_j‖)²), M_j row j of the model's
+/// mass matrix at model.home. White q̇ noise n enters row j of Φ_f W through the filter's α_d Φ1 (L) or
+/// α(L − L²)[Φ1] (L²) term as (M n)_j, so ω_j is the inverse of that term's variance, the heaviest joint's
+/// weight 1 (the cap keeps Θ's scale within double's reach where a model gives a joint almost no inertia).
+VectorX autoJointWeights(const Model& model);
 
 /// Reads a YAML config over the paper's defaults; throws LoadError "<file>: <field>: <reason>".
 /// Scalars or per-joint lists for Lambda and K_c; Gamma a scalar, a list of N (diagonal) or an N × N list.

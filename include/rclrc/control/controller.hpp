@@ -136,6 +136,8 @@ class AdaptiveController final : public Controller {
   const QdNoiseCompensation* noiseCompensation() const noexcept { return noise_.get(); }
   /// The row weights near reversals in use (ControllerConfig::reversal_weight_speed), nullptr when off.
   const ReversalWeights* reversalWeights() const noexcept { return rev_.get(); }
+  /// √ω_j of the per-joint row weights in use (ControllerConfig::joint_weights; n), empty when off.
+  const VectorX& jointRootWeights() const noexcept { return joint_root_; }
   /// The online q̇-noise estimate of `tracking_qd_noise: auto` or `reversal_weight_speed: auto`, nullptr
   /// otherwise. It takes every sample step() or learn() accepts.
   const QdNoiseEstimator* qdNoiseEstimator() const noexcept { return qd_est_.get(); }
@@ -159,6 +161,7 @@ class AdaptiveController final : public Controller {
   std::unique_ptr<QdNoiseEstimator> qd_est_;    // either auto option (nullptr: neither)
   std::unique_ptr<ReversalWeights> rev_;        // ControllerConfig::reversal_weight_speed (nullptr: off)
   VectorX rev_speed_;                           // k σ̂ with reversal_weight_speed: auto
+  VectorX joint_root_, row_root_;               // √ω (joint_weights; empty: off); its product with rev_'s
   bool factorNow(bool inverse = false) noexcept;  // active_ ← Cholesky of A_, in full; false if it failed
   // Filters, memory and law for one sample; tmpN_ holds the tracking term T-less (Φᵀ e_s, or 0). Returns
   // false (nothing committed but what the header says) if a computed quantity is not finite.
