@@ -250,14 +250,15 @@ void bindController(py::module_& m, ModelGetter model_of) {
       "Adaptive controller (rclrc, clrc, slotine_li or carc) of one robot: the paper's gains (tau_d = 30 s,\n"
       "Lambda = 10, Gamma = 0.2, kappa = 1, lambda_d = 50) with the noise-robust learning filter L^2 at\n"
       "alpha = 10 (filter_order=1, alpha=5 give the paper's L at alpha = 5), and reversal_weight_speed and\n"
-      "tracking_qd_noise on 'auto' (from the online q-dot noise estimate; a given value wins).\n"
+      "tracking_qd_noise on 'auto' (from the online q-dot noise estimate; a given value wins), and\n"
+      "joint_weights on 'auto' (per-joint row weights from the mass matrix at home; 'none': off).\n"
       "Gains: alpha, tau_d, kappa, lambda_d, sigma, accept_min_speed, selection_margin (numbers);\n"
       "Lambda, K_c (number or n); Gamma (number, N or N x N); W0 (N); check_every, block_steps,\n"
       "spread_steps, iterations_per_step, max_iterations, filter_order (int); explicit_update, saturate (bool);\n"
       "torque_rate_limit, qd_bound, qd_noise (number or n), tracking_qd_noise (number, n or 'auto');\n"
       "projection_scale, expiry_rate, restart_threshold (numbers, 0: off), restart_settle (s),\n"
       "reversal_weight_speed (number, 0: off, or 'auto'), reversal_weight_power,\n"
-      "reversal_weight_noise_factor (numbers); joint_weights ('auto', 'none' or n; off by default);\n"
+      "reversal_weight_noise_factor (numbers); joint_weights ('auto', the default, 'none' or n);\n"
       "base_parameters ('rpna' or 'qr'). Bad gains raise ValueError naming the field.")
       .def(py::init(&PyController::make), py::arg("robot"), py::arg("kind") = "rclrc", py::arg("dt") = 1e-3)
       .def_static(

@@ -386,6 +386,9 @@ TEST(AdaptiveController, ExplicitEulerDivergesSemiImplicitStaysBounded) {
   const Model plant = pandaSmooth();
   ControllerConfig cfg = ControllerConfig::paperDefaults(plant, numParams(plant), ControllerKind::Rclrc);
   cfg.check_every = 10;
+  // Unweighted rows: with the per-joint weights Θ_e's largest eigenvalue is ~1e4 times larger, and the explicit
+  // law jumps across the projection's ball every step, which the plant does not survive.
+  cfg.joint_weights_auto = false;
   ControllerConfig ex = cfg;
   ex.explicit_update = true;
   ex.projection_scale = 0.0;  // the paper's law, without the safeguard

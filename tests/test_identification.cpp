@@ -478,8 +478,17 @@ TEST(Identification, ReplayConvergesToTheSameAndIsDeterministic) {
   std::printf("replay on the simulated log: link %.3g, friction %.3g after %.1f s, %lld selections\n", el, ef,
               r.t_end, static_cast<long long>(r.selections));
   EXPECT_LT(el, 1e-4);
-  EXPECT_LT(ef, 1e-4);
+  // The default per-joint weights (joint_weights: auto) count the light wrist's rows most, whose friction
+  // floor on this log is 1.0e-4; without them the floor is below 1e-4 too.
+  EXPECT_LT(ef, 2e-4);
   EXPECT_GT(relErr(r.W_5.head(m), W.head(m)), el);  // it was learning
+  ControllerConfig unweighted = cfg;
+  unweighted.joint_weights_auto = false;
+  const ReplayResult ru = replayLog(plant, log, unweighted, o);
+  const double elu = relErr(ru.W_end.head(m), W.head(m)), efu = relErr(ru.W_end.tail(3 * n), W.tail(3 * n));
+  std::printf("without the per-joint weights: link %.3g, friction %.3g\n", elu, efu);
+  EXPECT_LT(elu, 1e-4);
+  EXPECT_LT(efu, 1e-4);
   const ReplayResult r2 = replayLog(plant, log, cfg, o);
   EXPECT_EQ(r2.W_end, r.W_end);  // bit for bit
   EXPECT_EQ(r2.W_10, r.W_10);

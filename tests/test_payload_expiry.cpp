@@ -357,6 +357,9 @@ TEST(PayloadExpiry, ControllerRestartsAfterPayloadWithoutAllocation) {
   c.tau_d = 2.0;
   c.restart_threshold = 1e-3;
   c.expiry_rate = 0.01;
+  // θ = 1e-3 is calibrated on unweighted rows: δ's normalization by tr(Θ_k) is not invariant under per-joint
+  // weights, which on this short motion keep δ below θ (the study's payload run fires with them: README).
+  c.joint_weights_auto = false;
   AdaptiveController ctrl(before, c);
   Motion mo(before);
   int k = 0;

@@ -137,6 +137,7 @@ ControllerConfig weightedConfig(const Model& m, ControllerKind kind) {
   ControllerConfig c = ControllerConfig::paperDefaults(m, computeBaseParameters(m).m + 3 * m.dof(), kind);
   c.tau_d = 4.0;  // the window fills and slides within the test
   c.reversal_weight_speed = 0.05;
+  c.joint_weights_auto = false;  // the reversal weights alone (jointWeightedConfig adds the per-joint ones)
   return c;
 }
 
@@ -516,12 +517,14 @@ TEST(JointWeights, ConfigAndPrecedence) {
   const Model m = test::smoothPanda();
   const int n = m.dof(), N = computeBaseParameters(m).m + 3 * n;
   const ControllerConfig def = ControllerConfig::paperDefaults(m, N);
-  EXPECT_FALSE(def.jointWeightsOn());
-  EXPECT_EQ(AdaptiveController(m, def).jointRootWeights().size(), 0);
-  const ControllerConfig a = parseControllerConfig("joint_weights: auto\n", m, N);
+  EXPECT_TRUE(def.jointWeightsAuto());  // the default
+  EXPECT_EQ(AdaptiveController(m, def).jointRootWeights().size(), n);
+  const ControllerConfig none = parseControllerConfig("joint_weights: none\n", m, N);
+  EXPECT_FALSE(none.jointWeightsOn());
+  EXPECT_EQ(AdaptiveController(m, none).jointRootWeights().size(), 0);
+  const ControllerConfig a = parseControllerConfig("joint_weights: auto\n", m, N, "cfg.yaml", &none);
   EXPECT_TRUE(a.jointWeightsAuto());
   EXPECT_EQ(AdaptiveController(m, a).jointRootWeights().size(), n);
-  EXPECT_FALSE(parseControllerConfig("joint_weights: none\n", m, N, "cfg.yaml", &a).jointWeightsOn());
   const ControllerConfig g =
       parseControllerConfig("joint_weights: [1, 2, 3, 4, 5, 6, 7]\n", m, N, "cfg.yaml", &a);
   EXPECT_FALSE(g.joint_weights_auto);  // a given list clears auto

@@ -116,18 +116,18 @@ def test_safeguards(robot):
 
 
 def test_joint_weights(robot):
-    # Off by default; 'auto' from the mass matrix's rows at home (the heaviest joint's weight 1), 'none' off,
+    # 'auto' by default, from the mass matrix's rows at home (the heaviest joint's weight 1); 'none' off;
     # given weights as they are; errors raise ValueError naming the field.
-    assert rclrc.Controller(robot).joint_weights.size == 0
     row = np.linalg.norm(np.asarray(robot.mass_matrix(robot.home)), axis=1)
     a = rclrc.Controller(robot, joint_weights="auto", tau_d=2.0)
     assert np.allclose(a.joint_weights, (row.max() / row) ** 2, rtol=1e-12)
+    assert np.array_equal(rclrc.Controller(robot).joint_weights, a.joint_weights)
     assert rclrc.Controller(robot, joint_weights="none").joint_weights.size == 0
     g = rclrc.Controller(robot, joint_weights=[1, 2, 3, 4, 5, 6, 7])
     assert np.allclose(g.joint_weights, np.arange(1, 8), rtol=1e-15)
     tau_a = run(a, robot, 300)
     assert np.all(np.isfinite(tau_a))
-    assert not np.array_equal(tau_a, run(rclrc.Controller(robot, tau_d=2.0), robot, 300))
+    assert not np.array_equal(tau_a, run(rclrc.Controller(robot, joint_weights="none", tau_d=2.0), robot, 300))
     for kwargs in ({"joint_weights": "heavy"}, {"joint_weights": [1.0, 2.0]}, {"joint_weights": 0.0},
                    {"joint_weights": [1.0] * 7, "qd_noise": 0.01}):
         with pytest.raises(ValueError, match="joint_weights"):

@@ -1,10 +1,11 @@
 #pragma once
 // Controller gains and options (YAML schema in README "Controller configuration"). Defaults are the paper's
 // simulation settings (section VI) — τ_d = 30 s, Λ = 10 I, Γ = 0.2 I, κ = 1, K_c = diag(20,20,20,20,8,8,5) on a
-// 7-joint robot (20 per joint otherwise), λ_d = 50, T = 1 ms, Ŵ(0) = 0 — except three remedies for q̇ noise,
+// 7-joint robot (20 per joint otherwise), λ_d = 50, T = 1 ms, Ŵ(0) = 0 — except four remedies for q̇ noise,
 // chosen on measurements (docs/robustness.md): the learning filter L² at α = 10 instead of the paper's L at
-// α = 5 (filter_order = 1 with alpha = 5 is the paper's exactly), and reversal_weight_speed and
-// tracking_qd_noise on auto (both from the online noise estimate; they leave noise-free data nearly alone).
+// α = 5 (filter_order = 1 with alpha = 5 is the paper's exactly), reversal_weight_speed and
+// tracking_qd_noise on auto (both from the online noise estimate; they leave noise-free data nearly alone),
+// and joint_weights on auto (per-joint row weights from the model's mass matrix).
 #include <string>
 
 #include "rclrc/model/model.hpp"
@@ -110,9 +111,9 @@ struct ControllerConfig {
   /// (n, each in (0, 1e6]): given weights, which win over auto. Used by rclrc and clrc (the excitation
   /// memory); not combined with qd_noise, whose bias correction assumes unweighted rows.
   VectorX joint_weights;
-  /// `joint_weights: auto`: ω = autoJointWeights(model), from the model's own mass matrix at its home
-  /// posture. Off by default; yields to qd_noise.
-  bool joint_weights_auto = false;
+  /// `joint_weights: auto` (the default): ω = autoJointWeights(model), from the model's own mass matrix at
+  /// its home posture; `none` turns the weights off. Yields to qd_noise.
+  bool joint_weights_auto = true;
   /// Parameter projection (robust-adaptive safeguard, docs/safeguards.md): after every update Ŵ is projected,
   /// in the Γ⁻¹ metric, onto the ball ‖Ŵ − W_nom‖_Γ⁻¹ ≤ projection_scale · ‖W_nom‖_Γ⁻¹ around the controller's
   /// own model parameters W_nom. Projection in that metric never increases ½W̃ᵀΓ⁻¹W̃ when the true parameters
