@@ -386,8 +386,8 @@ TEST(AdaptiveController, ExplicitEulerDivergesSemiImplicitStaysBounded) {
   const Model plant = pandaSmooth();
   ControllerConfig cfg = ControllerConfig::paperDefaults(plant, numParams(plant), ControllerKind::Rclrc);
   cfg.check_every = 10;
-  // Unweighted rows: with the per-joint weights Θ_e's largest eigenvalue is ~1e4 times larger, and the explicit
-  // law jumps across the projection's ball every step, which the plant does not survive.
+  // Unweighted rows, as in the paper: with the per-joint weights (the wrist's ω_7 = 2.2e4) the explicit law's
+  // run with the projection does not stay finite either (measured).
   cfg.joint_weights_auto = false;
   ControllerConfig ex = cfg;
   ex.explicit_update = true;

@@ -127,7 +127,8 @@ def test_joint_weights(robot):
     assert np.allclose(g.joint_weights, np.arange(1, 8), rtol=1e-15)
     tau_a = run(a, robot, 300)
     assert np.all(np.isfinite(tau_a))
-    assert not np.array_equal(tau_a, run(rclrc.Controller(robot, joint_weights="none", tau_d=2.0), robot, 300))
+    unweighted = rclrc.Controller(robot, joint_weights="none", tau_d=2.0)
+    assert not np.array_equal(tau_a, run(unweighted, robot, 300))
     for kwargs in ({"joint_weights": "heavy"}, {"joint_weights": [1.0, 2.0]}, {"joint_weights": 0.0},
                    {"joint_weights": [1.0] * 7, "qd_noise": 0.01}):
         with pytest.raises(ValueError, match="joint_weights"):
