@@ -7,3 +7,4 @@ reversal_weight_speed: auto
 reversal_weight_noise_factor: 3
 reversal_weight_power: 3
 tracking_qd_noise: auto
+joint_weights: none  # measured before the per-joint weights became the default

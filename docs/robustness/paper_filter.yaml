@@ -5,3 +5,4 @@ alpha: 5
 # default in 37e77a7, so that this file gives the README's figures).
 reversal_weight_speed: 0
 tracking_qd_noise: 0
+joint_weights: none  # measured before the per-joint weights became the default

@@ -3,3 +3,4 @@
 # rclrc reproduce [--noise-qd S] --config docs/robustness/remedies_off.yaml
 reversal_weight_speed: 0
 tracking_qd_noise: 0
+joint_weights: none  # measured before the per-joint weights became the default

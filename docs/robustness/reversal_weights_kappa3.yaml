@@ -5,3 +5,4 @@ reversal_weight_power: 3
 kappa: 3
 # Pinned off since both remedies became the default in 37e77a7, so that this file gives the README's figures.
 tracking_qd_noise: 0
+joint_weights: none  # measured before the per-joint weights became the default

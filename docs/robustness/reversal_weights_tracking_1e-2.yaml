@@ -4,3 +4,4 @@
 reversal_weight_speed: 0.03
 reversal_weight_power: 3
 tracking_qd_noise: 0.01
+joint_weights: none  # measured before the per-joint weights became the default

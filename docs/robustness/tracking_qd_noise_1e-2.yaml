@@ -3,3 +3,4 @@
 tracking_qd_noise: 0.01
 # Pinned off since both remedies became the default in 37e77a7, so that this file gives the README's figures.
 reversal_weight_speed: 0
+joint_weights: none  # measured before the per-joint weights became the default

@@ -1,0 +1,4 @@
+# The restart test (restart.yaml) without the per-joint row weights, the previous default's row (docs/payload.md):
+# rclrc reproduce --payload 1.5,0,0,0.1 --payload-time 100 --duration 200 --controllers rclrc --no-plots --config F
+restart_threshold: 1e-3
+joint_weights: none
