@@ -7,8 +7,12 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <filesystem>
+#include <fstream>
 #include <limits>
 #include <random>
+#include <regex>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -646,6 +650,36 @@ TEST(AdaptiveController, CommandsStayWithinTheLimits) {
   }
   std::printf("%d steps accepted, %d rejected\n", ok, rejected);
   EXPECT_GT(ok, 0);
+}
+
+// Every controller config shipped under docs/ loads over the paper's defaults for the Panda (the figures that
+// name them are reproducible), and every --config a sweep grid there names exists.
+TEST(AdaptiveController, ShippedConfigFilesLoad) {
+  namespace fs = std::filesystem;
+  const fs::path root(RCLRC_SOURCE_DIR);
+  const Model m = Model::panda();
+  const int N = numParams(m);
+  const std::regex config_arg("\"--config\",\\s*\"([^\"]+)\"");
+  int configs = 0, grids = 0;
+  for (const char* dir : {"docs/robustness", "docs/payload"}) {
+    for (const fs::directory_entry& e : fs::directory_iterator(root / dir)) {
+      if (e.path().extension() != ".yaml") continue;
+      std::ifstream in(e.path());
+      std::stringstream text;
+      text << in.rdbuf();
+      const std::string body = text.str();
+      if (body.find("\nvary:") != std::string::npos) {  // a sweep grid
+        ++grids;
+        for (std::sregex_iterator it(body.begin(), body.end(), config_arg), end; it != end; ++it)
+          EXPECT_TRUE(fs::is_regular_file(root / (*it)[1].str())) << e.path() << " names " << (*it)[1];
+        continue;
+      }
+      ++configs;
+      EXPECT_NO_THROW(loadControllerConfig(e.path().string(), m, N)) << e.path();
+    }
+  }
+  EXPECT_GT(configs, 20);
+  EXPECT_GT(grids, 20);
 }
 
 }  // namespace
