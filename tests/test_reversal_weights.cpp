@@ -143,6 +143,30 @@ ControllerConfig weightedConfig(const Model& m, ControllerKind kind) {
 
 class WeightedKinds : public ::testing::TestWithParam<ControllerKind> {};
 
+// Steps `ctrl` through 3 s of the replay (inside a 4 s window: no block has left it) and sums Σ T Φ_fᵀ D Φ_f,
+// Σ T Φ_fᵀ Φ_f and Σ T Φ_fᵀ D τ_f from its filtered samples, D = diag(weights(q̇)) of each sample.
+struct Sums {
+  MatrixX theta, theta_unweighted;
+  VectorX n;
+};
+template <class Weights>
+Sums weightedSums(const Model& m, const ControllerConfig& cfg, AdaptiveController& ctrl, Weights weights) {
+  const int n = m.dof(), N = ctrl.numParameters();
+  Sums s{MatrixX::Zero(N, N), MatrixX::Zero(N, N), VectorX::Zero(N)};
+  Replay r(m);
+  Command cmd(n);
+  for (int k = 0; k < 3000; ++k) {
+    r.at(k);
+    EXPECT_EQ(ctrl.step(Measurement{r.q, r.qd}, Reference{r.q_d, r.qd_d, r.qdd_d}, cmd), Status::Ok) << k;
+    const VectorX d = weights(r.qd);
+    const MatrixX& P = ctrl.filteredRegressor();
+    s.theta.noalias() += cfg.dt * P.transpose() * d.asDiagonal() * P;
+    s.theta_unweighted.noalias() += cfg.dt * P.transpose() * P;
+    s.n.noalias() += cfg.dt * P.transpose() * d.asDiagonal() * ctrl.filteredTorque();
+  }
+  return s;
+}
+
 // The memory's Θ and N are Σ T Φ_fᵀ D Φ_f and Σ T Φ_fᵀ D τ_f over the window, D from an independent run of the
 // weights on the same speeds; the weights are not trivial along the way (rows near reversals count less).
 TEST_P(WeightedKinds, MemoryHoldsTheWeightedSums) {
@@ -152,24 +176,17 @@ TEST_P(WeightedKinds, MemoryHoldsTheWeightedSums) {
   AdaptiveController ctrl(m, cfg);
   ASSERT_NE(ctrl.reversalWeights(), nullptr);
   ReversalWeights w(cfg.alpha, cfg.dt, cfg.filter_order, cfg.reversal_weight_speed, cfg.reversal_weight_power, n);
-  const int N = ctrl.numParameters();
-  MatrixX Th = MatrixX::Zero(N, N), ThU = MatrixX::Zero(N, N);
-  VectorX Nv = VectorX::Zero(N);
-  Replay r(m);
-  Command cmd(n);
   double smallest = 1.0;
-  for (int k = 0; k < 3000; ++k) {  // 3 s: inside the 4 s window, no block has left it
-    r.at(k);
-    ASSERT_EQ(ctrl.step(Measurement{r.q, r.qd}, Reference{r.q_d, r.qd_d, r.qdd_d}, cmd), Status::Ok);
-    w.prepare(r.qd, cfg.dt);
+  const Sums sums = weightedSums(m, cfg, ctrl, [&](const VectorX& qd) {
+    w.prepare(qd, cfg.dt);
     w.commit();
     const VectorX d = w.rootWeights().cwiseAbs2();
     smallest = std::min(smallest, d.minCoeff());
-    const MatrixX& P = ctrl.filteredRegressor();
-    Th.noalias() += cfg.dt * P.transpose() * d.asDiagonal() * P;
-    ThU.noalias() += cfg.dt * P.transpose() * P;
-    Nv.noalias() += cfg.dt * P.transpose() * d.asDiagonal() * ctrl.filteredTorque();
-  }
+    return d;
+  });
+  const MatrixX& Th = sums.theta;
+  const MatrixX& ThU = sums.theta_unweighted;
+  const VectorX& Nv = sums.n;
   EXPECT_LT(smallest, 0.5);  // some rows count less than half
   const double scale = Th.cwiseAbs().maxCoeff();
   EXPECT_LE((ctrl.memory().theta() - Th).cwiseAbs().maxCoeff(), 1e-10 * scale);
@@ -483,22 +500,14 @@ TEST_P(WeightedKinds, JointWeightsInTheMemory) {
     ASSERT_EQ(ctrl.jointRootWeights().size(), n);
     EXPECT_LE((ctrl.jointRootWeights().cwiseAbs2() - omega).cwiseAbs().maxCoeff(), 1e-12 * omega.maxCoeff());
     ReversalWeights w(cfg.alpha, cfg.dt, cfg.filter_order, 0.05, cfg.reversal_weight_power, n);
-    const int N = ctrl.numParameters();
-    MatrixX Th = MatrixX::Zero(N, N), ThU = MatrixX::Zero(N, N);
-    VectorX Nv = VectorX::Zero(N);
-    Replay r(m);
-    Command cmd(n);
-    for (int k = 0; k < 3000; ++k) {
-      r.at(k);
-      ASSERT_EQ(ctrl.step(Measurement{r.q, r.qd}, Reference{r.q_d, r.qd_d, r.qdd_d}, cmd), Status::Ok);
-      w.prepare(r.qd, cfg.dt);
+    const Sums sums = weightedSums(m, cfg, ctrl, [&](const VectorX& qd) {
+      w.prepare(qd, cfg.dt);
       w.commit();
-      const VectorX d = reversal ? VectorX(w.rootWeights().cwiseAbs2().cwiseProduct(omega)) : omega;
-      const MatrixX& P = ctrl.filteredRegressor();
-      Th.noalias() += cfg.dt * P.transpose() * d.asDiagonal() * P;
-      ThU.noalias() += cfg.dt * P.transpose() * P;
-      Nv.noalias() += cfg.dt * P.transpose() * d.asDiagonal() * ctrl.filteredTorque();
-    }
+      return reversal ? VectorX(w.rootWeights().cwiseAbs2().cwiseProduct(omega)) : omega;
+    });
+    const MatrixX& Th = sums.theta;
+    const MatrixX& ThU = sums.theta_unweighted;
+    const VectorX& Nv = sums.n;
     const double scale = Th.cwiseAbs().maxCoeff();
     EXPECT_LE((ctrl.memory().theta() - Th).cwiseAbs().maxCoeff(), 1e-10 * scale) << reversal;
     EXPECT_LE((ctrl.memory().n() - Nv).cwiseAbs().maxCoeff(), 1e-10 * Nv.cwiseAbs().maxCoeff()) << reversal;
@@ -511,7 +520,7 @@ TEST_P(WeightedKinds, JointWeightsNoAllocRejectedInputAndReset) {
   noAllocRejectedInputAndReset(m, jointWeightedConfig(m, GetParam(), true));
 }
 
-// Off by default; `auto`, `none` and given weights from YAML, a given list winning over auto; the errors name
+// Auto by default; `auto`, `none` and given weights from YAML, a given list winning over auto; errors name
 // the field; auto yields to qd_noise, and given weights beside it are refused; no memory, nothing to weight.
 TEST(JointWeights, ConfigAndPrecedence) {
   const Model m = test::smoothPanda();
@@ -537,11 +546,10 @@ TEST(JointWeights, ConfigAndPrecedence) {
   ControllerConfig slotine = a;
   slotine.kind = ControllerKind::SlotineLi;
   EXPECT_EQ(AdaptiveController(m, slotine).jointRootWeights().size(), 0);
-  auto message = [&](const std::string& yaml) { return configError(m, N, yaml); };
   for (const std::string bad : {"joint_weights: [1, 2]\n", "joint_weights: [1, 1, 1, 1, 1, 1, 0]\n",
                                 "joint_weights: [1, 1, 1, 1, 1, 1, 2e6]\n", "joint_weights: heavy\n",
                                 "joint_weights: [1, 1, 1, 1, 1, 1, 1]\nqd_noise: 0.01\n"}) {
-    const std::string e = message(bad);
+    const std::string e = configError(m, N, bad);
     EXPECT_NE(e.find("joint_weights"), std::string::npos) << bad << ": " << e;
   }
 }
